@@ -1,0 +1,15 @@
+# Clients: the programmed expert (a library, shared by `arl experiment` and, later, arl-expert)
+# and the `arl` front end.
+add_library(arl_expert STATIC expert/programmed_expert.cc)
+target_include_directories(arl_expert PUBLIC ${PROJECT_SOURCE_DIR})
+arl_warnings(arl_expert)
+
+add_library(arl_frontend STATIC arl/experiment_command.cc arl/report.cc)
+target_include_directories(arl_frontend PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_frontend PUBLIC arl_config arl_expert nlohmann_json::nlohmann_json
+                      PRIVATE Threads::Threads)
+arl_warnings(arl_frontend)
+
+add_executable(arl arl/main.cc)
+target_link_libraries(arl PRIVATE arl_frontend CLI11::CLI11)
+arl_warnings(arl)

@@ -1,0 +1,42 @@
+// `arl`: the ARL front end. `arl experiment` runs Table I in-process over seeds; `arl plot`
+// draws several experiments' curves in one figure.
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "clients/arl/experiment_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ARL: active reward learning (Daniel et al., RSS 2014)"};
+  app.require_subcommand(1);
+
+  arl::ExperimentCommand experiment;
+  CLI::App* exp = app.add_subcommand("experiment", "Run an experiment in-process over seeds");
+  exp->add_option("config", experiment.config,
+                  "ExperimentConfig in protobuf text format (default: built-in defaults)");
+  exp->add_option("--seeds", experiment.seeds, "Run the config's seed and the N-1 after it")
+      ->check(CLI::PositiveNumber);
+  exp->add_option("--out", experiment.out, "Output directory")->capture_default_str();
+  exp->add_option("--set", experiment.sets,
+                  "Text-format fragment merged over the config, e.g. 'acquisition: EI'");
+  exp->add_option("--jobs", experiment.jobs, "Seeds run at once (default: one per core)");
+  exp->add_flag("!--no-progress", experiment.progress, "No progress line");
+
+  std::vector<std::string> dirs;
+  std::string plot_out = "curves.svg", title = "ARL";
+  CLI::App* plot = app.add_subcommand("plot", "Plot several experiment directories together");
+  plot->add_option("dirs", dirs, "DIR or DIR=LABEL, one per line of the plot")->required();
+  plot->add_option("--out", plot_out, "SVG file to write")->capture_default_str();
+  plot->add_option("--title", title, "Figure title");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*exp) return arl::runExperimentCommand(experiment);
+    if (*plot) return arl::runPlotCommand(dirs, plot_out, title);
+  } catch (const std::exception& e) {
+    std::cerr << "arl: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 1;
+}

@@ -1,0 +1,201 @@
+#include "clients/arl/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace arl {
+namespace {
+
+std::ofstream openForWrite(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << std::setprecision(10);
+  return out;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+double stddev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Rounds for JSON so that the file reads well; the value is still a pure function of the run.
+double tidy(double x) { return std::round(x * 1e6) / 1e6; }
+
+}  // namespace
+
+void writeSeedCsv(const std::string& path, const SeedRun& run) {
+  std::ofstream out = openForWrite(path);
+  out << "iteration,rollouts,queries,true_reward,predicted_reward,sample_kl,policy_kl,eta\n";
+  for (const IterationRecord& r : run.result.iterations) {
+    out << r.iteration << ',' << r.rollouts << ',' << r.queries << ',' << r.true_reward << ','
+        << r.predicted_reward << ',' << r.update.sample_kl << ',' << r.update.policy_kl << ','
+        << r.update.eta << '\n';
+  }
+}
+
+nlohmann::json summarize(const std::string& task, const std::string& acquisition,
+                         const std::vector<SeedRun>& runs, double wall_seconds) {
+  std::vector<double> finals, queries;
+  nlohmann::json per_seed = nlohmann::json::array();
+  for (const SeedRun& r : runs) {
+    const int q = r.result.iterations.empty() ? 0 : r.result.iterations.back().queries;
+    finals.push_back(r.result.final_true_reward);
+    queries.push_back(q);
+    per_seed.push_back(
+        {{"seed", r.seed}, {"final_reward", tidy(r.result.final_true_reward)}, {"queries", q}});
+  }
+  nlohmann::json curve = nlohmann::json::array();
+  const std::size_t iterations = runs.empty() ? 0 : runs.front().result.iterations.size();
+  for (std::size_t i = 0; i < iterations; ++i) {
+    std::vector<double> reward, q;
+    for (const SeedRun& r : runs) {
+      reward.push_back(r.result.iterations.at(i).true_reward);
+      q.push_back(r.result.iterations.at(i).queries);
+    }
+    curve.push_back({{"rollouts", runs.front().result.iterations[i].rollouts},
+                     {"reward_mean", tidy(mean(reward))},
+                     {"reward_std", tidy(stddev(reward))},
+                     {"queries_mean", tidy(mean(q))}});
+  }
+  const int rollouts = iterations ? runs.front().result.iterations.back().rollouts : 0;
+  return {{"task", task},
+          {"acquisition", acquisition},
+          {"seeds", runs.size()},
+          {"rollouts", rollouts},
+          {"final_reward", {{"mean", tidy(mean(finals))}, {"std", tidy(stddev(finals))}}},
+          {"queries",
+           {{"median", median(queries)},
+            {"mean", tidy(mean(queries))},
+            {"max", queries.empty() ? 0.0 : *std::max_element(queries.begin(), queries.end())}}},
+          {"per_seed", per_seed},
+          {"curve", curve},
+          {"wall_seconds", tidy(wall_seconds)}};
+}
+
+Curve curveFromSummary(const nlohmann::json& summary, const std::string& label) {
+  Curve c;
+  c.label = label;
+  for (const auto& p : summary.at("curve")) {
+    c.rollouts.push_back(p.at("rollouts").get<double>());
+    c.reward_mean.push_back(p.at("reward_mean").get<double>());
+    c.reward_std.push_back(p.at("reward_std").get<double>());
+    c.queries_mean.push_back(p.at("queries_mean").get<double>());
+  }
+  return c;
+}
+
+void writeJson(const std::string& path, const nlohmann::json& value) {
+  std::ofstream out = openForWrite(path);
+  out << value.dump(2) << '\n';
+}
+
+namespace {
+
+struct Panel {
+  double x0, y0, w, h;  // pixel box of the plot area
+  double xmin, xmax, ymin, ymax;
+  double px(double x) const { return x0 + (x - xmin) / (xmax - xmin) * w; }
+  double py(double y) const { return y0 + h - (y - ymin) / (ymax - ymin) * h; }
+};
+
+double niceStep(double range) {
+  const double raw = range / 5.0;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (raw <= m * mag) return m * mag;
+  }
+  return 10.0 * mag;
+}
+
+void axes(std::ostringstream& s, const Panel& p, const std::string& xlabel,
+          const std::string& ylabel) {
+  s << "<rect x='" << p.x0 << "' y='" << p.y0 << "' width='" << p.w << "' height='" << p.h
+    << "' fill='none' stroke='#333'/>\n";
+  const double xs = niceStep(p.xmax - p.xmin), ys = niceStep(p.ymax - p.ymin);
+  for (double x = std::ceil(p.xmin / xs) * xs; x <= p.xmax + 1e-9; x += xs) {
+    s << "<line x1='" << p.px(x) << "' y1='" << p.y0 + p.h << "' x2='" << p.px(x) << "' y2='"
+      << p.y0 + p.h + 5 << "' stroke='#333'/><text x='" << p.px(x) << "' y='" << p.y0 + p.h + 18
+      << "' text-anchor='middle'>" << x << "</text>\n";
+  }
+  for (double y = std::ceil(p.ymin / ys) * ys; y <= p.ymax + 1e-9; y += ys) {
+    s << "<line x1='" << p.x0 - 5 << "' y1='" << p.py(y) << "' x2='" << p.x0 + p.w << "' y2='"
+      << p.py(y) << "' stroke='#ddd'/><text x='" << p.x0 - 8 << "' y='" << p.py(y) + 4
+      << "' text-anchor='end'>" << y << "</text>\n";
+  }
+  s << "<text x='" << p.x0 + p.w / 2 << "' y='" << p.y0 + p.h + 36 << "' text-anchor='middle'>"
+    << xlabel << "</text>\n<text transform='translate(" << p.x0 - 48 << "," << p.y0 + p.h / 2
+    << ") rotate(-90)' text-anchor='middle'>" << ylabel << "</text>\n";
+}
+
+void line(std::ostringstream& s, const Panel& p, const std::vector<double>& x,
+          const std::vector<double>& y, const std::string& colour) {
+  s << "<polyline fill='none' stroke='" << colour << "' stroke-width='2' points='";
+  for (std::size_t i = 0; i < x.size(); ++i) s << p.px(x[i]) << ',' << p.py(y[i]) << ' ';
+  s << "'/>\n";
+}
+
+}  // namespace
+
+void writeCurvesSvg(const std::string& path, const std::string& title,
+                    const std::vector<Curve>& curves) {
+  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                   "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+  double xmax = 1, rmin = 1e300, rmax = -1e300, qmax = 1;
+  for (const Curve& c : curves) {
+    for (std::size_t i = 0; i < c.rollouts.size(); ++i) {
+      xmax = std::max(xmax, c.rollouts[i]);
+      rmin = std::min(rmin, c.reward_mean[i]);
+      rmax = std::max(rmax, c.reward_mean[i]);
+      qmax = std::max(qmax, c.queries_mean[i]);
+    }
+  }
+  if (!(rmin < rmax)) {
+    rmin -= 1;
+    rmax += 1;
+  }
+  const double pad = 0.05 * (rmax - rmin);
+  const Panel reward{70, 40, 380, 260, 0, xmax, rmin - pad, std::min(rmax + pad, 1000.0 + pad)};
+  const Panel queries{540, 40, 380, 260, 0, xmax, 0, qmax * 1.05};
+  std::ostringstream s;
+  s << std::setprecision(6) << "<svg xmlns='http://www.w3.org/2000/svg' width='960' height='"
+    << 360 + 18 * curves.size()
+    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
+       "fill='white'/>\n<text x='480' y='22' text-anchor='middle' font-size='15'>"
+    << title << "</text>\n";
+  axes(s, reward, "Rollouts", "True reward of the policy mean");
+  axes(s, queries, "Rollouts", "Expert queries");
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    const std::string colour = kColours[k % 8];
+    line(s, reward, curves[k].rollouts, curves[k].reward_mean, colour);
+    line(s, queries, curves[k].rollouts, curves[k].queries_mean, colour);
+    const double y = 362 + 18 * static_cast<double>(k);
+    s << "<line x1='70' y1='" << y - 4 << "' x2='95' y2='" << y - 4 << "' stroke='" << colour
+      << "' stroke-width='2'/><text x='102' y='" << y << "'>" << curves[k].label << "</text>\n";
+  }
+  s << "</svg>\n";
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << s.str();
+}
+
+}  // namespace arl

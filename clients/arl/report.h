@@ -1,0 +1,40 @@
+// What `arl experiment` (and later `arl run`) writes: a CSV per seed, summary.json, and a
+// two-panel SVG of reward and queries against rollouts in the style of the paper's Fig. 4.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "services/experiment/experiment.h"
+
+namespace arl {
+
+struct SeedRun {
+  std::uint64_t seed = 0;
+  ExperimentResult result;
+  double simulation_seconds = 0.0;  // time spent inside the task's execute()
+  double wall_seconds = 0.0;
+};
+
+// One line of a plot: the mean over seeds, iteration by iteration.
+struct Curve {
+  std::string label;
+  std::vector<double> rollouts;
+  std::vector<double> reward_mean;
+  std::vector<double> reward_std;
+  std::vector<double> queries_mean;
+};
+
+void writeSeedCsv(const std::string& path, const SeedRun& run);
+// Everything but wall_seconds is a function of the configuration alone.
+nlohmann::json summarize(const std::string& task, const std::string& acquisition,
+                         const std::vector<SeedRun>& runs, double wall_seconds);
+Curve curveFromSummary(const nlohmann::json& summary, const std::string& label);
+void writeCurvesSvg(const std::string& path, const std::string& title,
+                    const std::vector<Curve>& curves);
+void writeJson(const std::string& path, const nlohmann::json& value);
+
+}  // namespace arl

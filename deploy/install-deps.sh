@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs every build and run-time dependency of ARL from Debian 12's own packages.
+# Idempotent; run as root (or with sudo available). Nothing is downloaded from outside Debian.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libfastrtps-dev fastddsgen fastdds-tools   # Fast DDS 2.9.1, IDL code generator, CLI
+  libeigen3-dev                              # linear algebra
+  libode-dev                                 # rigid-body simulation
+  libnlopt-cxx-dev                           # L-BFGS for GP hyperparameters and the REPS dual
+  libprotobuf-dev protobuf-compiler          # stored records and configs
+  libgtest-dev libbenchmark-dev              # tests and micro-benchmarks
+  libcli11-dev                               # command-line parsing
+  nlohmann-json3-dev                         # summary.json
+  clang-format
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+echo "install-deps: all ${#packages[@]} packages present"

@@ -1,0 +1,1 @@
+# The hardware bridge (DESIGN §6) arrives with a later issue.

@@ -1,0 +1,29 @@
+# Generates the DDS types (fastddsgen) and the protobuf records (protoc) into the build tree.
+set(ARL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
+file(MAKE_DIRECTORY ${ARL_GEN_DIR})
+
+set(dds_sources
+    ${ARL_GEN_DIR}/arl.cxx ${ARL_GEN_DIR}/arlPubSubTypes.cxx ${ARL_GEN_DIR}/arlTypeObject.cxx)
+add_custom_command(
+  OUTPUT ${dds_sources} ${ARL_GEN_DIR}/arl.h ${ARL_GEN_DIR}/arlPubSubTypes.h
+         ${ARL_GEN_DIR}/arlTypeObject.h
+  COMMAND ${FASTDDSGEN} -typeobject -replace -d ${ARL_GEN_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/arl.idl
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/arl.idl
+  COMMENT "fastddsgen arl.idl"
+  VERBATIM)
+add_library(arl_idl STATIC ${dds_sources})
+target_include_directories(arl_idl SYSTEM PUBLIC ${ARL_GEN_DIR})
+target_link_libraries(arl_idl PUBLIC fastrtps fastcdr)
+set_target_properties(arl_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_custom_command(
+  OUTPUT ${ARL_GEN_DIR}/arl.pb.cc ${ARL_GEN_DIR}/arl.pb.h
+  COMMAND protobuf::protoc --cpp_out=${ARL_GEN_DIR} -I${CMAKE_CURRENT_SOURCE_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/arl.proto
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/arl.proto
+  COMMENT "protoc arl.proto"
+  VERBATIM)
+add_library(arl_proto STATIC ${ARL_GEN_DIR}/arl.pb.cc)
+target_include_directories(arl_proto SYSTEM PUBLIC ${ARL_GEN_DIR})
+target_link_libraries(arl_proto PUBLIC protobuf::libprotobuf)
+set_target_properties(arl_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,10 @@
+# The algorithm libraries (no DDS, no files, no threads) and, later, their service shells.
+add_subdirectory(reward_model)
+add_subdirectory(policy_search)
+add_subdirectory(experiment)
+
+# arl_config: protobuf text-format configs -> the libraries' option structs and tasks.
+add_library(arl_config STATIC common/config.cc)
+target_include_directories(arl_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_config PUBLIC arl_proto arl_experiment arl_sim)
+arl_warnings(arl_config)

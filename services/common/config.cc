@@ -1,0 +1,248 @@
+#include "services/common/config.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include "sim/five_link_task.h"
+#include "sim/via_point_task.h"
+
+namespace arl {
+namespace {
+
+class Collector final : public google::protobuf::io::ErrorCollector {
+ public:
+  explicit Collector(std::string source) : source_(std::move(source)) {}
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    // The parser counts from zero; editors count from one.
+    if (errors_.empty()) {
+      errors_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " +
+                message;
+    }
+  }
+  void AddWarning(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
+  const std::string& errors() const { return errors_; }
+
+ private:
+  std::string source_;
+  std::string errors_;
+};
+
+void merge(const std::string& text, const std::string& source, pb::ExperimentConfig* config) {
+  google::protobuf::TextFormat::Parser parser;
+  Collector collector(source);
+  parser.RecordErrorsTo(&collector);
+  if (!parser.MergeFromString(text, config)) {
+    throw ConfigError(collector.errors().empty() ? source + ": invalid configuration"
+                                                 : collector.errors());
+  }
+}
+
+void require(bool ok, const std::string& field, const std::string& why) {
+  if (!ok) throw ConfigError("config field '" + field + "' " + why);
+}
+
+Eigen::VectorXd toVector(const google::protobuf::RepeatedField<double>& r) {
+  Eigen::VectorXd v(r.size());
+  for (int i = 0; i < r.size(); ++i) v[i] = r.Get(i);
+  return v;
+}
+
+}  // namespace
+
+pb::ExperimentConfig parseConfig(const std::string& text, const std::string& source) {
+  pb::ExperimentConfig config;
+  merge(text, source, &config);
+  return config;
+}
+
+pb::ExperimentConfig loadConfig(const std::string& path,
+                                const std::vector<std::string>& fragments) {
+  pb::ExperimentConfig config;
+  if (!path.empty()) {
+    std::ifstream in(path);
+    if (!in) throw ConfigError(path + ": cannot open the configuration file");
+    std::stringstream text;
+    text << in.rdbuf();
+    merge(text.str(), path, &config);
+  }
+  for (std::size_t i = 0; i < fragments.size(); ++i) {
+    merge(fragments[i], "--set #" + std::to_string(i + 1) + " '" + fragments[i] + "'", &config);
+  }
+  validateConfig(config);
+  return config;
+}
+
+void validateConfig(const pb::ExperimentConfig& c) {
+  require(c.total_rollouts() > 0, "total_rollouts", "must be > 0");
+  const auto& ps = c.policy_search();
+  require(ps.rollouts_per_iteration() >= 2, "policy_search.rollouts_per_iteration", "must be >= 2");
+  require(ps.rollouts_per_iteration() <= c.total_rollouts(), "policy_search.rollouts_per_iteration",
+          "must not exceed total_rollouts");
+  require(ps.reuse_iterations() >= 1, "policy_search.reuse_iterations", "must be >= 1");
+  require(ps.epsilon() > 0.0, "policy_search.epsilon", "must be > 0");
+  require(ps.initial_std() > 0.0, "policy_search.initial_std", "must be > 0");
+  require(ps.initial_mean_std() >= 0.0, "policy_search.initial_mean_std", "must be >= 0");
+  require(ps.min_std() > 0.0, "policy_search.min_std", "must be > 0");
+  const auto& rm = c.reward_model();
+  require(rm.signal_std() > 0.0, "reward_model.signal_std", "must be > 0");
+  require(rm.length_scale() > 0.0, "reward_model.length_scale", "must be > 0");
+  require(rm.noise_std() > 0.0, "reward_model.noise_std", "must be > 0");
+  require(rm.min_noise_std() > 0.0 && rm.min_noise_std() < rm.max_noise_std(),
+          "reward_model.min_noise_std", "must be > 0 and below max_noise_std");
+  require(rm.min_length_scale() > 0.0 && rm.min_length_scale() < rm.max_length_scale(),
+          "reward_model.min_length_scale", "must be > 0 and below max_length_scale");
+  require(rm.min_signal_std() > 0.0 && rm.min_signal_std() < rm.max_signal_std(),
+          "reward_model.min_signal_std", "must be > 0 and below max_signal_std");
+  const auto& q = c.query();
+  require(q.lambda() >= 0.0, "query.lambda", "must be >= 0");
+  require(q.ucb_v() > 0.0, "query.ucb_v", "must be > 0");
+  require(q.ucb_delta() > 0.0 && q.ucb_delta() < 1.0, "query.ucb_delta", "must be in (0, 1)");
+  require(q.hedge_eta() > 0.0, "query.hedge_eta", "must be > 0");
+  require(q.scale_min() < q.scale_max(), "query.scale_min", "must be below query.scale_max");
+  require(c.expert().noise_std() >= 0.0, "expert.noise_std", "must be >= 0");
+  const auto& t = c.task();
+  if (t.has_five_link()) {
+    const auto& f = t.five_link();
+    require(f.links() >= 1, "task.five_link.links", "must be >= 1");
+    require(f.target_size() == 0 || f.target_size() == 2, "task.five_link.target",
+            "needs exactly 2 values (x, y)");
+    require(f.start_size() == 0 || f.start_size() == static_cast<int>(f.links()),
+            "task.five_link.start", "needs one angle per link");
+    require(f.goal_size() == 0 || f.goal_size() == static_cast<int>(f.links()),
+            "task.five_link.goal", "needs one angle per link");
+    require(f.time_step() > 0.0 && f.time_step() < f.duration(), "task.five_link.time_step",
+            "must be > 0 and below duration");
+    require(f.via_time() >= 0.0 && f.via_time() <= f.duration(), "task.five_link.via_time",
+            "must lie within [0, duration]");
+    require(f.basis_functions() >= 2, "task.five_link.basis_functions", "must be >= 2");
+  } else if (t.has_via_point()) {
+    const auto& v = t.via_point();
+    require(v.via_points() == 1 || v.via_points() == 2 || v.points_size() > 0,
+            "task.via_point.via_points", "must be 1 or 2 unless points are given");
+    require(v.points_size() % 2 == 0, "task.via_point.points", "needs x y pairs");
+    require(v.points_size() / 2 == v.times_size(), "task.via_point.times",
+            "needs one time per via point");
+    require(v.basis_functions() >= 2, "task.via_point.basis_functions", "must be >= 2");
+    require(v.time_step() > 0.0 && v.time_step() < v.duration(), "task.via_point.time_step",
+            "must be > 0 and below duration");
+  }
+}
+
+std::unique_ptr<Task> makeTask(const pb::TaskConfig& t) {
+  if (t.has_via_point()) {
+    const auto& v = t.via_point();
+    ViaPointOptions o;
+    o.count = static_cast<int>(v.via_points());
+    for (int i = 0; i + 1 < v.points_size(); i += 2) {
+      o.points.emplace_back(v.points(i), v.points(i + 1));
+    }
+    o.times.assign(v.times().begin(), v.times().end());
+    o.duration = v.duration();
+    o.time_step = v.time_step();
+    o.basis_functions = static_cast<int>(v.basis_functions());
+    o.outcome =
+        v.outcome() == pb::VIA_POSITION ? ViaPointOutcome::kPosition : ViaPointOutcome::kDistance;
+    return std::make_unique<ViaPointTask>(o);
+  }
+  // Five-link is the default task.
+  const auto& f = t.five_link();
+  FiveLinkOptions o;
+  o.links = static_cast<int>(f.links());
+  o.link_length = f.link_length();
+  o.link_mass = f.link_mass();
+  if (f.target_size() == 2) o.target = Eigen::Vector2d(f.target(0), f.target(1));
+  o.via_time = f.via_time();
+  o.duration = f.duration();
+  o.time_step = f.time_step();
+  o.basis_functions = static_cast<int>(f.basis_functions());
+  o.kp = f.kp();
+  o.max_torque = f.max_torque();
+  o.start = toVector(f.start());
+  o.goal = toVector(f.goal());
+  return std::make_unique<FiveLinkTask>(o);
+}
+
+std::string taskName(const pb::ExperimentConfig& c) {
+  if (c.task().has_via_point()) {
+    const auto& v = c.task().via_point();
+    const int k = v.points_size() > 0 ? v.points_size() / 2 : static_cast<int>(v.via_points());
+    return "via_point_" + std::to_string(k) +
+           (v.outcome() == pb::VIA_POSITION ? "_position" : "_distance");
+  }
+  return "five_link";
+}
+
+std::string acquisitionName(const pb::ExperimentConfig& c) {
+  return pb::AcquisitionKind_Name(c.acquisition());
+}
+
+ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
+  ExperimentOptions o;
+  o.seed = c.seed();
+  o.total_rollouts = static_cast<int>(c.total_rollouts());
+  o.vanilla = c.acquisition() == pb::VANILLA;
+  const auto& ps = c.policy_search();
+  o.policy_search.rollouts_per_iteration = static_cast<int>(ps.rollouts_per_iteration());
+  o.policy_search.reuse_iterations = static_cast<int>(ps.reuse_iterations());
+  o.reps.epsilon = ps.epsilon();
+  o.reps.diagonal_covariance = ps.covariance() == pb::DIAGONAL;
+  o.reps.min_std = ps.min_std();
+  o.reps.bounded_step = ps.bounded_step();
+  o.initial_std = ps.initial_std();
+  o.initial_mean_std = ps.initial_mean_std();
+
+  const auto& rm = c.reward_model();
+  const int outcome_dim = makeTask(c.task())->outcomeDim();
+  o.hyperparameters.signal_std = rm.signal_std();
+  o.hyperparameters.noise_std = rm.noise_std();
+  o.hyperparameters.length_scales = Eigen::VectorXd::Constant(
+      rm.per_dimension_length_scales() ? outcome_dim : 1, rm.length_scale());
+  o.prior_mean = rm.prior_mean() == pb::DATA_MEAN ? PriorMean::kDataMean : PriorMean::kZero;
+
+  const auto& q = c.query();
+  switch (c.acquisition()) {
+    case pb::EI:
+      o.function.kind = AcquisitionKind::kEI;
+      break;
+    case pb::UCB:
+      o.function.kind = AcquisitionKind::kUCB;
+      break;
+    case pb::HEDGE:
+      o.function.kind = AcquisitionKind::kHedge;
+      break;
+    default:
+      o.function.kind = AcquisitionKind::kPI;
+      break;
+  }
+  o.function.xi = q.xi();
+  o.function.ucb_v = q.ucb_v();
+  o.function.ucb_delta = q.ucb_delta();
+  o.function.hedge_eta = q.hedge_eta();
+
+  AcquisitionOptions& a = o.acquisition;
+  a.lambda = q.lambda();
+  a.budget = static_cast<int>(q.budget());
+  a.sparse = q.sparse();
+  a.max_per_iteration = static_cast<int>(q.max_per_iteration());
+  a.initial_ratings = static_cast<int>(q.initial_ratings());
+  a.budget_iterations = static_cast<int>(q.budget_iterations());
+  a.incumbent =
+      q.incumbent() == pb::BEST_MEAN ? IncumbentRule::kBestMean : IncumbentRule::kBestRating;
+  a.fit_hyperparameters = rm.fit_hyperparameters();
+  a.fit_after_ratings = static_cast<int>(rm.fit_after_ratings());
+  a.restarts = static_cast<int>(rm.restarts());
+  a.bounds.min_signal_std = rm.min_signal_std();
+  a.bounds.max_signal_std = rm.max_signal_std();
+  a.bounds.min_length_scale = rm.min_length_scale();
+  a.bounds.max_length_scale = rm.max_length_scale();
+  a.bounds.min_noise_std = rm.min_noise_std();
+  a.bounds.max_noise_std = rm.max_noise_std();
+  return o;
+}
+
+}  // namespace arl

@@ -1,0 +1,34 @@
+// Experiment configuration: protobuf text format (idl/arl.proto, ExperimentConfig) read from a
+// file, with `--set` fragments merged over it, validated, and turned into the algorithm
+// library's option structs and a task. Errors name the file or fragment, line, column and field.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "arl.pb.h"
+#include "services/experiment/experiment.h"
+#include "sim/task.h"
+
+namespace arl {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Parses text format; `source` names the text in error messages.
+pb::ExperimentConfig parseConfig(const std::string& text, const std::string& source);
+// Reads `path` (empty: the built-in defaults) and merges each fragment over it, in order.
+pb::ExperimentConfig loadConfig(const std::string& path, const std::vector<std::string>& fragments);
+// Throws ConfigError naming the first invalid field.
+void validateConfig(const pb::ExperimentConfig& config);
+
+std::unique_ptr<Task> makeTask(const pb::TaskConfig& config);
+ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& config);
+std::string taskName(const pb::ExperimentConfig& config);
+std::string acquisitionName(const pb::ExperimentConfig& config);
+
+}  // namespace arl

@@ -1,0 +1,128 @@
+#include "services/experiment/experiment.h"
+
+#include <map>
+#include <random>
+#include <stdexcept>
+
+#include "services/common/seed.h"
+
+namespace arl {
+
+GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options) {
+  // Table I: "Initialize pi using a single Gaussian with random mean".
+  std::mt19937_64 rng(episodeSeed(options.seed, SeedStream::kInitialPolicy, 0));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd mean(dim);
+  for (int i = 0; i < dim; ++i) mean[i] = options.initial_mean_std * normal(rng);
+  const Eigen::MatrixXd cov =
+      Eigen::MatrixXd::Identity(dim, dim) * (options.initial_std * options.initial_std);
+  return GaussianPolicy(mean, cov);
+}
+
+ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,
+                               const RolloutExecutor& execute, const RatingSource& rate,
+                               const ProgressCallback& progress) {
+  if (task.contextDim() != 0) {
+    throw std::invalid_argument("runExperiment: contextual tasks are not supported yet");
+  }
+  const int per_iteration = options.policy_search.rollouts_per_iteration;
+  if (options.total_rollouts < per_iteration) {
+    throw std::invalid_argument(
+        "runExperiment: total_rollouts (" + std::to_string(options.total_rollouts) +
+        ") is below rollouts_per_iteration (" + std::to_string(per_iteration) + ")");
+  }
+  const int iterations = options.total_rollouts / per_iteration;
+
+  PolicySearch search(
+      std::make_unique<Reps>(initialPolicy(task.parameterDim(), options), options.reps),
+      options.policy_search, options.seed);
+  AcquisitionAlgorithm acquisition(
+      RewardModel(task.outcomeDim(), options.hyperparameters, options.prior_mean),
+      makeAcquisitionFunction(options.function, episodeSeed(options.seed, SeedStream::kModel, 0)),
+      options.acquisition, episodeSeed(options.seed, SeedStream::kModel, 1));
+
+  const Eigen::VectorXd no_context(0);
+  auto evaluate = [&]() {
+    return task.execute(search.learner().policy().meanFor(no_context), no_context, 0).ground_truth;
+  };
+
+  ExperimentResult result;
+  result.initial_true_reward = evaluate();
+  // Episodes still in the window: their rollouts (for the expert) and vanilla ratings.
+  std::map<std::uint64_t, Rollout> rollouts;
+  std::map<std::uint64_t, Episode> episodes_by_id;
+  std::map<std::uint64_t, double> ratings;
+  int rollouts_done = 0;
+  int queries = 0;
+
+  for (int it = 0; it < iterations; ++it) {
+    const std::vector<Episode> episodes = search.sampleIteration();
+    std::vector<std::uint64_t> ids;
+    std::vector<Outcome> outcomes;
+    for (const Episode& e : episodes) {  // results are consumed in episode-id order
+      Rollout r = execute(e);
+      if (r.outcome.size() != task.outcomeDim()) {
+        throw std::runtime_error("runExperiment: episode " + std::to_string(e.id) +
+                                 " returned an outcome of the wrong size");
+      }
+      search.setOutcome(e.id, r.outcome);
+      ids.push_back(e.id);
+      outcomes.push_back(r.outcome);
+      episodes_by_id[e.id] = e;
+      rollouts[e.id] = std::move(r);
+    }
+    rollouts_done += static_cast<int>(episodes.size());
+
+    IterationRecord record;
+    record.iteration = it;
+    std::vector<double> rewards;
+    const std::vector<Episode> window = search.window();
+    if (options.vanilla) {
+      for (const Episode& e : episodes) {
+        ratings[e.id] = rate(e, rollouts.at(e.id));
+        ++queries;
+      }
+      double sum = 0.0;
+      for (const Episode& e : episodes) sum += ratings.at(e.id);
+      record.predicted_reward = sum / static_cast<double>(episodes.size());
+      for (const Episode& e : window) rewards.push_back(ratings.at(e.id));
+    } else {
+      const Expert expert = [&](std::uint64_t episode_id, const Outcome&) {
+        return rate(episodes_by_id.at(episode_id), rollouts.at(episode_id));
+      };
+      const std::vector<Query> asked = acquisition.update(it, ids, outcomes, expert);
+      queries += static_cast<int>(asked.size());
+      result.queries.insert(result.queries.end(), asked.begin(), asked.end());
+      const std::vector<Outcome> window_outcomes = search.windowOutcomes();
+      Eigen::MatrixXd o(task.outcomeDim(), static_cast<Eigen::Index>(window_outcomes.size()));
+      for (std::size_t i = 0; i < window_outcomes.size(); ++i) {
+        o.col(static_cast<Eigen::Index>(i)) = window_outcomes[i];
+      }
+      const Prediction p = acquisition.predict(o);
+      rewards.assign(p.mean.data(), p.mean.data() + p.mean.size());
+      record.predicted_reward = p.mean.tail(static_cast<Eigen::Index>(episodes.size())).mean();
+    }
+    record.update = search.update(rewards);
+    record.rollouts = rollouts_done;
+    record.queries = queries;
+    record.true_reward = evaluate();
+    result.iterations.push_back(record);
+    if (progress) progress(record);
+
+    // Forget the rollouts that have left the window: the expert can only be asked about
+    // candidates, and every candidate ever seen must stay rateable, so keep those too.
+    if (options.vanilla) {
+      const std::uint64_t oldest = window.front().id;
+      for (auto i = rollouts.begin(); i != rollouts.end() && i->first < oldest;) {
+        ratings.erase(i->first);
+        i = rollouts.erase(i);
+      }
+    }
+  }
+  result.final_true_reward =
+      result.iterations.empty() ? result.initial_true_reward : result.iterations.back().true_reward;
+  result.final_hyperparameters = acquisition.model().hyperparameters();
+  return result;
+}
+
+}  // namespace arl

@@ -1,0 +1,64 @@
+// Active reward learning with REPS, in one process (Table I end to end): each iteration samples
+// episodes from the policy, executes them, lets the acquisition algorithm query the expert, and
+// updates the policy with the reward model's mean mu(o) over the sample window. "Vanilla" RL
+// (the paper's baseline) has the expert rate every rollout and uses the ratings directly.
+// Execution and rating are callbacks: the caller times them, runs them wherever it likes.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "services/policy_search/policy_search.h"
+#include "services/policy_search/reps.h"
+#include "services/reward_model/acquisition_algorithm.h"
+#include "services/reward_model/make_acquisition_function.h"
+#include "sim/task.h"
+
+namespace arl {
+
+struct ExperimentOptions {
+  std::uint64_t seed = 1;
+  int total_rollouts = 800;
+  bool vanilla = false;
+  PolicySearchOptions policy_search;
+  RepsOptions reps;
+  double initial_std = 1.0;       // of each omega component
+  double initial_mean_std = 0.0;  // the initial mean is N(0, this^2) per component
+  Hyperparameters hyperparameters;
+  PriorMean prior_mean = PriorMean::kZero;
+  AcquisitionFunctionOptions function;
+  AcquisitionOptions acquisition;
+};
+
+struct IterationRecord {
+  int iteration = 0;
+  int rollouts = 0;               // rollouts so far, this iteration's included
+  int queries = 0;                // expert ratings so far
+  double true_reward = 0.0;       // ground truth of the policy mean after this iteration's update
+  double predicted_reward = 0.0;  // mean of mu(o) (or of the ratings) over this iteration's samples
+  UpdateReport update;
+};
+
+struct ExperimentResult {
+  std::vector<IterationRecord> iterations;
+  std::vector<Query> queries;
+  double initial_true_reward = 0.0;  // of the initial policy mean
+  double final_true_reward = 0.0;
+  Hyperparameters final_hyperparameters;
+};
+
+// Executes one episode (the in-process runner calls the task; a service would dispatch it).
+using RolloutExecutor = std::function<Rollout(const Episode&)>;
+// The expert's rating of an executed episode (the programmed expert reads its ground truth).
+using RatingSource = std::function<double(const Episode&, const Rollout&)>;
+using ProgressCallback = std::function<void(const IterationRecord&)>;
+
+GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options);
+
+ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,
+                               const RolloutExecutor& execute, const RatingSource& rate,
+                               const ProgressCallback& progress = nullptr);
+
+}  // namespace arl

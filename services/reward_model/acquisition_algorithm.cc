@@ -1,0 +1,116 @@
+#include "services/reward_model/acquisition_algorithm.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace arl {
+
+AcquisitionAlgorithm::AcquisitionAlgorithm(RewardModel model,
+                                           std::unique_ptr<AcquisitionFunction> function,
+                                           AcquisitionOptions options, std::uint64_t seed)
+    : model_(std::move(model)),
+      function_(std::move(function)),
+      options_(options),
+      seed_(seed),
+      candidates_(model_.outcomeDim(), 0) {
+  if (!function_) throw std::invalid_argument("AcquisitionAlgorithm: no acquisition function");
+  if (!(options_.lambda >= 0.0)) {
+    throw std::invalid_argument("AcquisitionAlgorithm: lambda must be >= 0");
+  }
+  if (options_.budget < 0 || options_.max_per_iteration < 0 || options_.initial_ratings < 0) {
+    throw std::invalid_argument("AcquisitionAlgorithm: budgets must be >= 0");
+  }
+}
+
+double AcquisitionAlgorithm::incumbent() const {
+  if (model_.size() == 0) return 0.0;
+  if (options_.incumbent == IncumbentRule::kBestRating) return model_.ratings().maxCoeff();
+  return model_.predict(model_.outcomes()).mean.maxCoeff();
+}
+
+int AcquisitionAlgorithm::allowance(int iteration, int asked_this_iteration) const {
+  int left = std::numeric_limits<int>::max();
+  if (options_.budget > 0) {
+    left = options_.budget - queries_;
+    if (options_.budget_iterations > 0) {
+      // Cumulative share of the budget up to and including this iteration.
+      const int k = std::min(iteration + 1, options_.budget_iterations);
+      const int share = static_cast<int>(
+          std::ceil(static_cast<double>(options_.budget) * k / options_.budget_iterations));
+      left = std::min(left, share - queries_);
+    }
+  }
+  if (options_.max_per_iteration > 0) {
+    left = std::min(left, options_.max_per_iteration - asked_this_iteration);
+  }
+  return std::max(left, 0);
+}
+
+std::vector<Query> AcquisitionAlgorithm::update(int iteration,
+                                                const std::vector<std::uint64_t>& episode_ids,
+                                                const std::vector<Outcome>& outcomes,
+                                                const Expert& expert) {
+  if (episode_ids.size() != outcomes.size()) {
+    throw std::invalid_argument(
+        "AcquisitionAlgorithm::update: " + std::to_string(episode_ids.size()) +
+        " episode ids for " + std::to_string(outcomes.size()) + " outcomes");
+  }
+  const int d = model_.outcomeDim();
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (outcomes[i].size() != d || !outcomes[i].allFinite()) {
+      throw std::invalid_argument("AcquisitionAlgorithm::update: outcome of episode " +
+                                  std::to_string(episode_ids[i]) + " must have " +
+                                  std::to_string(d) + " finite values");
+    }
+  }
+  const Eigen::Index c0 = candidates_.cols();
+  candidates_.conservativeResize(Eigen::NoChange, c0 + static_cast<Eigen::Index>(outcomes.size()));
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    candidates_.col(c0 + static_cast<Eigen::Index>(i)) = outcomes[i];
+    candidate_ids_.push_back(episode_ids[i]);
+    rated_.push_back(false);
+  }
+
+  std::vector<Query> asked;
+  const int forced = queries_ == 0 ? options_.initial_ratings : 0;
+  while (allowance(iteration, static_cast<int>(asked.size())) > 0) {
+    const Prediction posterior = model_.predict(candidates_);
+    const AcquisitionContext context{incumbent(), model_.size(), d};
+    std::vector<bool> unrated(rated_.size());
+    for (std::size_t i = 0; i < rated_.size(); ++i) unrated[i] = !rated_[i];
+    // Sparse sampling searches rated outcomes too, so that a rated argmax can stop the loop.
+    const std::vector<bool> eligible =
+        options_.sparse ? std::vector<bool>(rated_.size(), true) : unrated;
+    const bool warm_start = static_cast<int>(asked.size()) < forced;
+    // A warm start asks where the model knows least among the unrated outcomes.
+    const Eigen::Index nominee = warm_start ? argmaxEligible(posterior.variance, unrated)
+                                            : function_->nominate(posterior, context, eligible);
+    if (nominee < 0) break;                                // nothing left to ask about
+    if (rated_[static_cast<std::size_t>(nominee)]) break;  // sparse sampling: stop
+    const double ratio =
+        std::sqrt(posterior.variance[nominee]) / model_.hyperparameters().noise_std;
+    if (!warm_start && !(ratio > options_.lambda)) break;  // explained by the noise
+
+    const Outcome o = candidates_.col(nominee);
+    const std::uint64_t episode = candidate_ids_[static_cast<std::size_t>(nominee)];
+    const double rating = expert(episode, o);
+    if (!std::isfinite(rating)) {
+      throw std::invalid_argument("AcquisitionAlgorithm: the expert's rating of episode " +
+                                  std::to_string(episode) + " is not finite");
+    }
+    model_.addRating(o, rating);
+    rated_[static_cast<std::size_t>(nominee)] = true;
+    ++queries_;
+    asked.push_back(Query{episode, iteration, o, rating, ratio});
+    if (options_.fit_hyperparameters && model_.size() >= options_.fit_after_ratings) {
+      model_.fitHyperparameters(options_.bounds, options_.restarts,
+                                seed_ + static_cast<std::uint64_t>(fits_++));
+    }
+  }
+  return asked;
+}
+
+}  // namespace arl

@@ -1,0 +1,84 @@
+// The acquisition algorithm of §II-A.2 and Table I ("Reward model update"). After each
+// policy-search iteration, with candidates = every outcome seen so far, rated or not:
+//   repeat: o+ = argmax u(o); if o+ is rated -> stop (sparse sampling);
+//           else if sigma(o+) / sqrt(beta) > lambda -> query the expert, D = D u {(o+, R+)},
+//                update the GP and its hyperparameters; else -> stop.
+// The expert is a callback, so the same code serves the in-process runner and the DDS service.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "services/reward_model/acquisition_function.h"
+#include "services/reward_model/reward_model.h"
+
+namespace arl {
+
+enum class IncumbentRule {
+  kBestRating,  // f(o*) = max rating in D (the paper: "the best sample in the training set")
+  kBestMean,    // f(o*) = max posterior mean over the rated outcomes (robust to a lucky rating)
+};
+
+struct AcquisitionOptions {
+  double lambda = 1.0;        // query only when sigma(o+) / sqrt(beta) > lambda
+  int budget = 0;             // total queries over the experiment; 0 = unlimited
+  bool sparse = true;         // false: the "standard" algorithm, argmax over unrated only
+  int max_per_iteration = 0;  // 0 = unlimited
+  int initial_ratings = 0;    // queries forced in the first iteration (a warm start)
+  int budget_iterations = 0;  // >0: spread the budget evenly over the first such iterations
+  IncumbentRule incumbent = IncumbentRule::kBestRating;
+  bool fit_hyperparameters = true;
+  int fit_after_ratings = 1;  // keep the initial hyperparameters until n >= this
+  int restarts = 3;
+  HyperparameterBounds bounds;
+};
+
+// One question put to the expert and its answer.
+struct Query {
+  std::uint64_t episode_id = 0;
+  int iteration = 0;
+  Outcome outcome;
+  double rating = 0.0;
+  double sigma_ratio = 0.0;  // sigma(o+) / sqrt(beta) when it was asked
+};
+
+// Returns the expert's rating of the episode whose outcome is shown.
+using Expert = std::function<double(std::uint64_t episode_id, const Outcome& outcome)>;
+
+class AcquisitionAlgorithm {
+ public:
+  AcquisitionAlgorithm(RewardModel model, std::unique_ptr<AcquisitionFunction> function,
+                       AcquisitionOptions options, std::uint64_t seed);
+
+  // Adds the iteration's outcomes to the candidates and runs the query loop. Returns the
+  // queries made, in the order they were asked.
+  std::vector<Query> update(int iteration, const std::vector<std::uint64_t>& episode_ids,
+                            const std::vector<Outcome>& outcomes, const Expert& expert);
+
+  // mu(o), sigma(o) for outcomes as columns.
+  Prediction predict(const Eigen::MatrixXd& outcomes) const { return model_.predict(outcomes); }
+
+  const RewardModel& model() const { return model_; }
+  const AcquisitionFunction& function() const { return *function_; }
+  int queries() const { return queries_; }
+  int candidates() const { return static_cast<int>(candidate_ids_.size()); }
+  const AcquisitionOptions& options() const { return options_; }
+
+ private:
+  double incumbent() const;
+  int allowance(int iteration, int asked_this_iteration) const;
+
+  RewardModel model_;
+  std::unique_ptr<AcquisitionFunction> function_;
+  AcquisitionOptions options_;
+  std::uint64_t seed_;
+  Eigen::MatrixXd candidates_;  // d x c, every outcome seen so far
+  std::vector<std::uint64_t> candidate_ids_;
+  std::vector<bool> rated_;
+  int queries_ = 0;
+  int fits_ = 0;
+};
+
+}  // namespace arl

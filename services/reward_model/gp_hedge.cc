@@ -1,0 +1,43 @@
+#include "services/reward_model/gp_hedge.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace arl {
+
+GpHedge::GpHedge(std::vector<std::unique_ptr<AcquisitionFunction>> portfolio, double eta,
+                 std::uint64_t seed)
+    : portfolio_(std::move(portfolio)),
+      eta_(eta),
+      gains_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(portfolio_.size()))),
+      rng_(seed) {
+  if (portfolio_.empty()) throw std::invalid_argument("GP-Hedge: the portfolio is empty");
+  if (!(eta > 0.0)) {
+    throw std::invalid_argument("GP-Hedge: eta must be > 0, got " + std::to_string(eta));
+  }
+}
+
+Eigen::VectorXd GpHedge::probabilities() const {
+  // Softmax shifted by the largest gain so that large rewards (the scale is +-1000) don't overflow.
+  const Eigen::ArrayXd z = eta_ * (gains_.array() - gains_.maxCoeff());
+  const Eigen::ArrayXd e = z.exp();
+  return (e / e.sum()).matrix();
+}
+
+Eigen::VectorXd GpHedge::utility(const Prediction& posterior,
+                                 const AcquisitionContext& context) const {
+  return portfolio_[static_cast<std::size_t>(last_)]->utility(posterior, context);
+}
+
+Eigen::Index GpHedge::nominate(const Prediction& posterior, const AcquisitionContext& context,
+                               const std::vector<bool>& eligible) {
+  const Eigen::VectorXd p = probabilities();
+  std::discrete_distribution<int> pick(p.data(), p.data() + p.size());
+  last_ = pick(rng_);
+  const Eigen::Index nominee =
+      portfolio_[static_cast<std::size_t>(last_)]->nominate(posterior, context, eligible);
+  if (nominee >= 0) gains_[last_] += posterior.mean[nominee];
+  return nominee;
+}
+
+}  // namespace arl

@@ -1,0 +1,87 @@
+// The Gaussian-process reward model p(R | o, D) of §II-A (equations of "Active Reward Learning"):
+//   R(o) = f(o) + eta,  eta ~ N(0, beta),  f ~ GP(m, k),  k(o, o') = theta0^2 exp(-|o - o'|^2 / (2
+//   theta1^2)) mu(o) = m + k^T K^-1 (R - m),  sigma^2(o) = k(o, o) - k^T K^-1 k,  K = [k(o_i, o_j)]
+//   + beta I.
+// sigma is the latent (noise-free) std; the acquisition threshold sigma / sqrt(beta) > lambda needs
+// it. Adding one rating with fixed hyperparameters extends the Cholesky factor by one row, O(n^2).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "services/reward_model/hyperparameters.h"
+#include "services/reward_model/outcome.h"
+
+namespace arl {
+
+// Predictive posterior for a batch of outcomes.
+struct Prediction {
+  Eigen::VectorXd mean;
+  Eigen::VectorXd variance;  // latent variance sigma^2(o), without the noise beta
+  Eigen::VectorXd stddev() const { return variance.cwiseMax(0.0).cwiseSqrt(); }
+};
+
+enum class PriorMean {
+  kZero,      // m = 0, as in the paper
+  kDataMean,  // m = mean rating of D: rewards are modelled around their mean
+};
+
+class RewardModel {
+ public:
+  RewardModel(int outcome_dim, Hyperparameters hyperparameters,
+              PriorMean prior_mean = PriorMean::kZero);
+
+  int outcomeDim() const { return outcome_dim_; }
+  int size() const { return static_cast<int>(ratings_.size()); }
+  const Hyperparameters& hyperparameters() const { return hyperparameters_; }
+  PriorMean priorMean() const { return prior_mean_; }
+  // Columns are the rated outcomes o_1..o_n.
+  const Eigen::MatrixXd& outcomes() const { return outcomes_; }
+  const Eigen::VectorXd& ratings() const { return ratings_; }
+
+  // Adds (o, R) to D: an O(n^2) Cholesky row append. Throws on a wrong dimension or a
+  // non-finite value, leaving the model unchanged.
+  void addRating(const Outcome& outcome, double rating);
+
+  // Replaces theta and refactorises K (O(n^3)).
+  void setHyperparameters(const Hyperparameters& hyperparameters);
+
+  // Posterior at each column of `outcomes` (d x m).
+  Prediction predict(const Eigen::MatrixXd& outcomes) const;
+
+  // log p(R | O, theta) of D under the current hyperparameters.
+  double logMarginalLikelihood() const;
+  // log p(R | O, theta) for any theta; with `gradient`, also d/d(log parameters), ordered
+  // [log theta0, log theta1 (1 or d entries), log sqrt(beta)]. Returns -inf if K is not
+  // positive definite even with jitter.
+  double logMarginalLikelihood(const Hyperparameters& theta, Eigen::VectorXd* gradient) const;
+
+  struct FitResult {
+    double log_marginal_likelihood = 0.0;
+    int evaluations = 0;
+    int restarts = 0;
+  };
+  // Maximises the log marginal likelihood with NLopt L-BFGS in log space within `bounds`,
+  // from the current theta and `restarts` random starts drawn from `seed`. Keeps the best.
+  FitResult fitHyperparameters(const HyperparameterBounds& bounds, int restarts,
+                               std::uint64_t seed);
+
+ private:
+  double priorMeanValue() const;
+  void refactorise();
+  void solveAlpha();
+
+  int outcome_dim_;
+  Hyperparameters hyperparameters_;
+  PriorMean prior_mean_;
+  Eigen::MatrixXd outcomes_;  // d x n
+  Eigen::VectorXd ratings_;   // n
+  Eigen::MatrixXd chol_;      // lower-triangular L, L L^T = K
+  Eigen::VectorXd alpha_;     // K^-1 (R - m)
+  double jitter_ = 0.0;       // added to the diagonal when K needed it
+};
+
+}  // namespace arl

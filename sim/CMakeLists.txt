@@ -1,0 +1,8 @@
+# arl_sim: DMPs and the tasks (ODE five-link arm, via points); later arl-sim-worker.
+add_library(arl_sim STATIC
+  dmp.cc
+  five_link_task.cc
+  via_point_task.cc)
+target_include_directories(arl_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_sim PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE)
+arl_warnings(arl_sim)

@@ -1,0 +1,178 @@
+#include "sim/five_link_task.h"
+
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <ode/ode.h>
+
+namespace arl {
+namespace {
+
+// ODE needs one global initialisation per process and per-thread data on each thread using it.
+void ensureOde() {
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+  thread_local const bool allocated = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
+  if (!allocated) throw std::runtime_error("ODE: could not allocate per-thread data");
+}
+
+// One simulation: a world with its own joint group and its own self-threaded stepping
+// implementation (ODE's default one is process-global, so worlds on two threads would share it).
+class OdeWorld {
+ public:
+  OdeWorld()
+      : threading_(dThreadingAllocateSelfThreadedImplementation()),
+        world_(dWorldCreate()),
+        joints_(dJointGroupCreate(0)) {
+    if (!threading_ || !world_ || !joints_) throw std::runtime_error("ODE: allocation failed");
+    dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_),
+                                         threading_);
+  }
+  ~OdeWorld() {
+    dJointGroupDestroy(joints_);
+    dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
+    dWorldDestroy(world_);
+    dThreadingFreeImplementation(threading_);
+  }
+  OdeWorld(const OdeWorld&) = delete;
+  OdeWorld& operator=(const OdeWorld&) = delete;
+
+  dWorldID world() const { return world_; }
+  dJointGroupID joints() const { return joints_; }
+
+ private:
+  dThreadingImplementationID threading_;
+  dWorldID world_;
+  dJointGroupID joints_;
+};
+
+}  // namespace
+
+FiveLinkTask::FiveLinkTask(FiveLinkOptions options)
+    : options_(std::move(options)),
+      dmp_(options_.links, DmpParameters{options_.basis_functions, options_.duration}) {
+  const int n = options_.links;
+  if (n < 1) throw std::invalid_argument("five_link: links must be >= 1");
+  if (!(options_.link_length > 0.0) || !(options_.link_mass > 0.0)) {
+    throw std::invalid_argument("five_link: link_length and link_mass must be > 0");
+  }
+  if (!(options_.kp > 0.0) || !(options_.max_torque > 0.0)) {
+    throw std::invalid_argument("five_link: kp and max_torque must be > 0");
+  }
+  if (!(options_.time_step > 0.0) || !(options_.duration > options_.time_step)) {
+    throw std::invalid_argument("five_link: need 0 < time_step < duration");
+  }
+  if (!(options_.via_time >= 0.0 && options_.via_time <= options_.duration)) {
+    throw std::invalid_argument("five_link: via_time must lie within [0, duration]");
+  }
+  if (options_.start.size() == 0) options_.start = Eigen::VectorXd::Zero(n);
+  if (options_.goal.size() == 0) options_.goal = options_.start;
+  if (options_.start.size() != n || options_.goal.size() != n) {
+    throw std::invalid_argument("five_link: start and goal need " + std::to_string(n) +
+                                " joint angles");
+  }
+}
+
+Eigen::Vector2d FiveLinkTask::endEffector(const Eigen::VectorXd& q) const {
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  double angle = 0.0;
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    angle += q[i];
+    p += options_.link_length * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  }
+  return p;
+}
+
+double FiveLinkTask::reward(const Eigen::Vector2d& end_effector) const {
+  return 1000.0 - 100.0 * (end_effector - options_.target).norm();
+}
+
+Rollout FiveLinkTask::execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
+                              std::uint64_t /*seed: the simulation is noise-free*/) const {
+  if (context.size() != 0) throw std::invalid_argument("five_link: the task takes no context");
+  ensureOde();
+  const int n = options_.links;
+  const double dt = options_.time_step;
+  const DmpTrajectory desired = dmp_.integrate(options_.start, options_.goal, omega, dt);
+  const int steps = static_cast<int>(desired.position.rows()) - 1;
+  const int via_step = static_cast<int>(std::lround(options_.via_time / dt));
+
+  const OdeWorld sim;
+  dWorldSetGravity(sim.world(), 0, 0, 0);  // the arm moves in a horizontal plane
+  std::vector<dBodyID> bodies;
+  std::vector<dJointID> hinges;
+  const double l = options_.link_length;
+  double angle = 0.0;
+  Eigen::Vector2d base = Eigen::Vector2d::Zero();
+  for (int i = 0; i < n; ++i) {
+    angle += options_.start[i];
+    const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d centre = base + 0.5 * l * dir;
+    dBodyID b = dBodyCreate(sim.world());
+    dMass mass;
+    dMassSetBoxTotal(&mass, options_.link_mass, l, 0.05, 0.05);
+    dBodySetMass(b, &mass);
+    dBodySetPosition(b, centre.x(), centre.y(), 0.0);
+    dMatrix3 r;
+    dRFromAxisAndAngle(r, 0, 0, 1, angle);
+    dBodySetRotation(b, r);
+    dJointID h = dJointCreateHinge(sim.world(), sim.joints());
+    dJointAttach(h, b, i == 0 ? nullptr : bodies.back());  // body1 = child: + angle is CCW
+    dJointSetHingeAnchor(h, base.x(), base.y(), 0.0);
+    dJointSetHingeAxis(h, 0, 0, 1);
+    dJointSetHingeParam(h, dParamFMax, options_.max_torque);
+    bodies.push_back(b);
+    hinges.push_back(h);
+    base += l * dir;
+  }
+
+  Eigen::VectorXd q(n);
+  Eigen::MatrixXd joint_log(steps + 1, n);
+  Eigen::MatrixXd ee_log(steps + 1, 2);
+  Rollout out;
+  auto sense = [&](int s) {
+    for (int i = 0; i < n; ++i) {
+      // Hinge angles read zero in the configuration the joints were attached in: the start.
+      q[i] = options_.start[i] + dJointGetHingeAngle(hinges[static_cast<std::size_t>(i)]);
+    }
+    dVector3 tip;
+    dBodyGetRelPointPos(bodies.back(), 0.5 * l, 0, 0, tip);
+    joint_log.row(s) = q.transpose();
+    ee_log(s, 0) = tip[0];
+    ee_log(s, 1) = tip[1];
+  };
+  for (int s = 0; s <= steps; ++s) {
+    sense(s);
+    if (s == via_step) {
+      out.outcome = q;
+      out.ground_truth = reward(ee_log.row(s).transpose());
+    }
+    if (s == steps) break;
+    for (int i = 0; i < n; ++i) {
+      // PD servo on ODE's implicit hinge motor: velocity command q'_d + kp (q_d - q), reached
+      // within the torque limit. An explicit torque PD on these light links needs damping
+      // gains that are unstable at a 1 ms step; the motor's damping is implicit.
+      const double command = desired.velocity(s, i) + options_.kp * (desired.position(s, i) - q[i]);
+      dJointSetHingeParam(hinges[static_cast<std::size_t>(i)], dParamVel, command);
+    }
+    dWorldStep(sim.world(), dt);
+  }
+
+  out.trajectory.duration = options_.duration;
+  const int frames = std::min(kDisplayFrames, steps + 1);
+  out.trajectory.joint_angles.resize(frames, n);
+  out.trajectory.end_effector.resize(frames, 2);
+  for (int f = 0; f < frames; ++f) {
+    const int s = static_cast<int>(std::lround(static_cast<double>(f) * steps / (frames - 1)));
+    out.trajectory.joint_angles.row(f) = joint_log.row(s);
+    out.trajectory.end_effector.row(f) = ee_log.row(s);
+  }
+  if (!out.outcome.allFinite()) {
+    throw std::runtime_error("five_link: the simulation diverged (non-finite joint angles)");
+  }
+  return out;
+}
+
+}  // namespace arl

@@ -1,0 +1,45 @@
+// The task interface (DESIGN §5): what a rollout worker executes. A task maps control parameters
+// omega (and a context s) to an outcome o = phi(tau) plus a compact trajectory to show the expert.
+// Ground truth is for the programmed expert and for evaluation only; the learner never sees it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "services/reward_model/outcome.h"
+
+namespace arl {
+
+// A rollout reduced for display: frames evenly spaced in time.
+struct Trajectory {
+  double duration = 0.0;
+  Eigen::MatrixXd joint_angles;  // frames x joints
+  Eigen::MatrixXd end_effector;  // frames x 2 (planar)
+};
+
+struct Rollout {
+  Outcome outcome;
+  Trajectory trajectory;
+  double ground_truth = 0.0;  // the task's hand-coded reward (valid if the task has one)
+};
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual std::string name() const = 0;
+  virtual int parameterDim() const = 0;  // dim(omega)
+  virtual int outcomeDim() const = 0;    // dim(o)
+  virtual int contextDim() const { return 0; }
+  virtual bool hasGroundTruth() const { return true; }
+  // Deterministic in (omega, context, seed). Throws std::invalid_argument on a wrong size.
+  virtual Rollout execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
+                          std::uint64_t seed) const = 0;
+};
+
+// Frames of a display trajectory: how many rows to keep from a densely sampled one.
+constexpr int kDisplayFrames = 50;
+
+}  // namespace arl
