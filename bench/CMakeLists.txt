@@ -1,1 +1,17 @@
+# Micro-benchmarks (Google Benchmark) and the scikit-learn comparison driver. See README.md.
+add_executable(gp_bench gp_bench.cc)
+target_link_libraries(gp_bench PRIVATE arl_reward_model benchmark::benchmark_main)
+arl_warnings(gp_bench)
 
+add_executable(reps_bench reps_bench.cc)
+target_link_libraries(reps_bench PRIVATE arl_policy_search benchmark::benchmark_main)
+arl_warnings(reps_bench)
+
+add_executable(five_link_bench five_link_bench.cc)
+target_link_libraries(five_link_bench PRIVATE arl_sim benchmark::benchmark_main)
+arl_warnings(five_link_bench)
+
+# Reads the CSVs written by sklearn_gp_compare.py; run both with run_gp_compare.sh.
+add_executable(gp_compare gp_compare.cc)
+target_link_libraries(gp_compare PRIVATE arl_reward_model)
+arl_warnings(gp_compare)

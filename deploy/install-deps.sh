@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake pkg-config git
   libfastrtps-dev fastddsgen fastdds-tools   # Fast DDS 2.9.1, IDL code generator, CLI
   libeigen3-dev                              # linear algebra
   libode-dev                                 # rigid-body simulation

@@ -109,6 +109,7 @@ int runExperimentCommand(const ExperimentCommand& command) {
   double simulation = 0.0;
   for (const SeedRun& r : runs) {
     writeSeedCsv(command.out + "/seed-" + std::to_string(r.seed) + ".csv", r);
+    writeQueriesCsv(command.out + "/queries-" + std::to_string(r.seed) + ".csv", r);
     simulation += r.simulation_seconds;
   }
   const nlohmann::json summary = summarize(task, acquisition, runs, wall);

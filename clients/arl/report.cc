@@ -43,6 +43,14 @@ double tidy(double x) { return std::round(x * 1e6) / 1e6; }
 
 }  // namespace
 
+void writeQueriesCsv(const std::string& path, const SeedRun& run) {
+  std::ofstream out = openForWrite(path);
+  out << "iteration,episode,rating,sigma_ratio\n";
+  for (const Query& q : run.result.queries) {
+    out << q.iteration << ',' << q.episode_id << ',' << q.rating << ',' << q.sigma_ratio << '\n';
+  }
+}
+
 void writeSeedCsv(const std::string& path, const SeedRun& run) {
   std::ofstream out = openForWrite(path);
   out << "iteration,rollouts,queries,true_reward,predicted_reward,sample_kl,policy_kl,eta\n";
@@ -61,8 +69,23 @@ nlohmann::json summarize(const std::string& task, const std::string& acquisition
     const int q = r.result.iterations.empty() ? 0 : r.result.iterations.back().queries;
     finals.push_back(r.result.final_true_reward);
     queries.push_back(q);
-    per_seed.push_back(
-        {{"seed", r.seed}, {"final_reward", tidy(r.result.final_true_reward)}, {"queries", q}});
+    const Hyperparameters& h = r.result.final_hyperparameters;
+    std::vector<double> lengths;
+    for (Eigen::Index i = 0; i < h.length_scales.size(); ++i) {
+      lengths.push_back(tidy(h.length_scales[i]));
+    }
+    per_seed.push_back({{"seed", r.seed},
+                        {"final_reward", tidy(r.result.final_true_reward)},
+                        {"queries", q},
+                        {"hyperparameters",
+                         {{"signal_std", tidy(h.signal_std)},
+                          {"length_scales", lengths},
+                          {"noise_std", tidy(h.noise_std)}}},
+                        {"stops",
+                         {{"rated_argmax", r.result.stops.rated_argmax},
+                          {"threshold", r.result.stops.threshold},
+                          {"budget", r.result.stops.budget},
+                          {"exhausted", r.result.stops.exhausted}}}});
   }
   nlohmann::json curve = nlohmann::json::array();
   const std::size_t iterations = runs.empty() ? 0 : runs.front().result.iterations.size();

@@ -29,6 +29,8 @@ struct Curve {
 };
 
 void writeSeedCsv(const std::string& path, const SeedRun& run);
+// Every query the expert answered: iteration, episode, rating, sigma(o+)/sqrt(beta).
+void writeQueriesCsv(const std::string& path, const SeedRun& run);
 // Everything but wall_seconds is a function of the configuration alone.
 nlohmann::json summarize(const std::string& task, const std::string& acquisition,
                          const std::vector<SeedRun>& runs, double wall_seconds);

@@ -223,6 +223,7 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
   o.function.ucb_v = q.ucb_v();
   o.function.ucb_delta = q.ucb_delta();
   o.function.hedge_eta = q.hedge_eta();
+  o.function.hedge_update_all = q.hedge_update_all();
 
   AcquisitionOptions& a = o.acquisition;
   a.lambda = q.lambda();

@@ -122,6 +122,7 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
   result.final_true_reward =
       result.iterations.empty() ? result.initial_true_reward : result.iterations.back().true_reward;
   result.final_hyperparameters = acquisition.model().hyperparameters();
+  result.stops = acquisition.stops();
   return result;
 }
 

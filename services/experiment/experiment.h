@@ -47,6 +47,7 @@ struct ExperimentResult {
   double initial_true_reward = 0.0;  // of the initial policy mean
   double final_true_reward = 0.0;
   Hyperparameters final_hyperparameters;
+  StopCounts stops;
 };
 
 // Executes one episode (the in-process runner calls the task; a service would dispatch it).

@@ -76,7 +76,11 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
 
   std::vector<Query> asked;
   const int forced = queries_ == 0 ? options_.initial_ratings : 0;
-  while (allowance(iteration, static_cast<int>(asked.size())) > 0) {
+  for (;;) {
+    if (allowance(iteration, static_cast<int>(asked.size())) <= 0) {
+      ++stops_.budget;
+      break;
+    }
     const Prediction posterior = model_.predict(candidates_);
     const AcquisitionContext context{incumbent(), model_.size(), d};
     std::vector<bool> unrated(rated_.size());
@@ -88,11 +92,20 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
     // A warm start asks where the model knows least among the unrated outcomes.
     const Eigen::Index nominee = warm_start ? argmaxEligible(posterior.variance, unrated)
                                             : function_->nominate(posterior, context, eligible);
-    if (nominee < 0) break;                                // nothing left to ask about
-    if (rated_[static_cast<std::size_t>(nominee)]) break;  // sparse sampling: stop
+    if (nominee < 0) {  // nothing left to ask about
+      ++stops_.exhausted;
+      break;
+    }
+    if (rated_[static_cast<std::size_t>(nominee)]) {  // sparse sampling
+      ++stops_.rated_argmax;
+      break;
+    }
     const double ratio =
         std::sqrt(posterior.variance[nominee]) / model_.hyperparameters().noise_std;
-    if (!warm_start && !(ratio > options_.lambda)) break;  // explained by the noise
+    if (!warm_start && !(ratio > options_.lambda)) {  // explained by the noise
+      ++stops_.threshold;
+      break;
+    }
 
     const Outcome o = candidates_.col(nominee);
     const std::uint64_t episode = candidate_ids_[static_cast<std::size_t>(nominee)];

@@ -44,6 +44,14 @@ struct Query {
   double sigma_ratio = 0.0;  // sigma(o+) / sqrt(beta) when it was asked
 };
 
+// Why the query loop ended, counted over all iterations.
+struct StopCounts {
+  int rated_argmax = 0;  // o+ was already rated (sparse sampling)
+  int threshold = 0;     // sigma(o+) / sqrt(beta) <= lambda
+  int budget = 0;        // the budget, its per-iteration share, or max_per_iteration
+  int exhausted = 0;     // no eligible candidate left
+};
+
 // Returns the expert's rating of the episode whose outcome is shown.
 using Expert = std::function<double(std::uint64_t episode_id, const Outcome& outcome)>;
 
@@ -63,6 +71,7 @@ class AcquisitionAlgorithm {
   const RewardModel& model() const { return model_; }
   const AcquisitionFunction& function() const { return *function_; }
   int queries() const { return queries_; }
+  const StopCounts& stops() const { return stops_; }
   int candidates() const { return static_cast<int>(candidate_ids_.size()); }
   const AcquisitionOptions& options() const { return options_; }
 
@@ -78,6 +87,7 @@ class AcquisitionAlgorithm {
   std::vector<std::uint64_t> candidate_ids_;
   std::vector<bool> rated_;
   int queries_ = 0;
+  StopCounts stops_;
   int fits_ = 0;
 };
 

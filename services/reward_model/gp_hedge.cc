@@ -6,9 +6,10 @@
 namespace arl {
 
 GpHedge::GpHedge(std::vector<std::unique_ptr<AcquisitionFunction>> portfolio, double eta,
-                 std::uint64_t seed)
+                 std::uint64_t seed, HedgeUpdate update)
     : portfolio_(std::move(portfolio)),
       eta_(eta),
+      update_(update),
       gains_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(portfolio_.size()))),
       rng_(seed) {
   if (portfolio_.empty()) throw std::invalid_argument("GP-Hedge: the portfolio is empty");
@@ -34,9 +35,14 @@ Eigen::Index GpHedge::nominate(const Prediction& posterior, const AcquisitionCon
   const Eigen::VectorXd p = probabilities();
   std::discrete_distribution<int> pick(p.data(), p.data() + p.size());
   last_ = pick(rng_);
-  const Eigen::Index nominee =
-      portfolio_[static_cast<std::size_t>(last_)]->nominate(posterior, context, eligible);
-  if (nominee >= 0) gains_[last_] += posterior.mean[nominee];
+  Eigen::Index nominee = -1;
+  for (std::size_t j = 0; j < portfolio_.size(); ++j) {
+    const auto member = static_cast<int>(j);
+    if (update_ == HedgeUpdate::kSelected && member != last_) continue;
+    const Eigen::Index n = portfolio_[j]->nominate(posterior, context, eligible);
+    if (n >= 0) gains_[member] += posterior.mean[n];
+    if (member == last_) nominee = n;
+  }
   return nominee;
 }
 

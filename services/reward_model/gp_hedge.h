@@ -1,6 +1,8 @@
 // GP-Hedge (§III-D d, Hoffman et al.): a portfolio that picks member j with probability
-// p(j) = exp(eta g_j) / sum_i exp(eta g_i) and lets it nominate; then g_j += mu(o_j+), the
-// posterior mean at j's nominee. As the paper states it, only the selected member's gain grows.
+// p(j) = exp(eta g_j) / sum_i exp(eta g_i) and lets it nominate; gains grow by mu(o_j+), the
+// posterior mean at member j's nominee. Hoffman et al. update every member's gain with the mean
+// at its own nominee (the default here); the paper's text reads as updating only the selected
+// member, which with rewards on a +-1000 scale locks the portfolio onto its first pick.
 #pragma once
 
 #include <cstdint>
@@ -12,10 +14,15 @@
 
 namespace arl {
 
+enum class HedgeUpdate {
+  kAllMembers,  // Hoffman et al. (2011)
+  kSelected,    // the paper's wording
+};
+
 class GpHedge final : public AcquisitionFunction {
  public:
   GpHedge(std::vector<std::unique_ptr<AcquisitionFunction>> portfolio, double eta,
-          std::uint64_t seed);
+          std::uint64_t seed, HedgeUpdate update = HedgeUpdate::kAllMembers);
   std::string name() const override { return "Hedge"; }
   // The utility of the member that nominated last (the first member before any nomination).
   Eigen::VectorXd utility(const Prediction& posterior,
@@ -31,6 +38,7 @@ class GpHedge final : public AcquisitionFunction {
  private:
   std::vector<std::unique_ptr<AcquisitionFunction>> portfolio_;
   double eta_;
+  HedgeUpdate update_;
   Eigen::VectorXd gains_;
   std::mt19937_64 rng_;
   int last_ = 0;

@@ -23,7 +23,9 @@ std::unique_ptr<AcquisitionFunction> makeAcquisitionFunction(
       portfolio.push_back(std::make_unique<ProbabilityOfImprovement>(options.xi));
       portfolio.push_back(std::make_unique<ExpectedImprovement>(options.xi));
       portfolio.push_back(std::make_unique<UpperConfidenceBound>(options.ucb_v, options.ucb_delta));
-      return std::make_unique<GpHedge>(std::move(portfolio), options.hedge_eta, seed);
+      return std::make_unique<GpHedge>(
+          std::move(portfolio), options.hedge_eta, seed,
+          options.hedge_update_all ? HedgeUpdate::kAllMembers : HedgeUpdate::kSelected);
     }
   }
   return nullptr;

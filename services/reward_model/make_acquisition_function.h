@@ -17,6 +17,7 @@ struct AcquisitionFunctionOptions {
   double ucb_v = 1.0;
   double ucb_delta = 0.1;
   double hedge_eta = 0.01;
+  bool hedge_update_all = true;  // see GpHedge
 };
 
 std::unique_ptr<AcquisitionFunction> makeAcquisitionFunction(

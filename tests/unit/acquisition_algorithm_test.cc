@@ -1,0 +1,361 @@
+// Tests the acquisition algorithm (Table I's query loop): stopping rules, lambda, budgets, experts.
+#include "services/reward_model/acquisition_algorithm.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "services/reward_model/make_acquisition_function.h"
+#include "services/reward_model/probability_of_improvement.h"
+
+namespace arl {
+namespace {
+
+Hyperparameters theta(double signal, double length, double noise) {
+  Hyperparameters h;
+  h.signal_std = signal;
+  h.length_scales = Eigen::VectorXd::Constant(1, length);
+  h.noise_std = noise;
+  return h;
+}
+
+AcquisitionOptions fixedHyperparameters() {
+  AcquisitionOptions o;
+  o.fit_hyperparameters = false;
+  return o;
+}
+
+AcquisitionAlgorithm make(AcquisitionKind kind, const AcquisitionOptions& options,
+                          const Hyperparameters& h, int dim = 1, std::uint64_t seed = 1) {
+  AcquisitionFunctionOptions f;
+  f.kind = kind;
+  return AcquisitionAlgorithm(RewardModel(dim, h), makeAcquisitionFunction(f, seed), options, seed);
+}
+
+Outcome scalar(double x) { return Eigen::VectorXd::Constant(1, x); }
+
+// The two-candidate scene: o = 0 is rated 10 by the expert, o = 5 rated 0; theta = (1, 1, 0.1).
+// With D empty both have mu = 0, sigma = 1, so PI nominates the first (o = 0). After that rating
+// mu(0) = 10 / 1.01 = 9.90 and sigma(0) = 0.0995, so PI(0) = Phi(-1.1) = 0.14, while at o = 5
+// mu = 0, sigma = 1 and PI(5) = Phi(-10) ~ 0: the argmax is the rated outcome.
+double twoCandidateExpert(std::uint64_t, const Outcome& o) { return o[0] == 0.0 ? 10.0 : 0.0; }
+
+TEST(AcquisitionAlgorithmTest, SparseSamplingStopsWhenArgmaxIsRated) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.lambda = 1.0;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  const std::vector<Query> asked =
+      algo.update(0, {100, 101}, {scalar(0.0), scalar(5.0)}, twoCandidateExpert);
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(asked[0].episode_id, 100u);
+  EXPECT_EQ(asked[0].iteration, 0);
+  EXPECT_EQ(asked[0].rating, 10.0);
+  EXPECT_NEAR(asked[0].sigma_ratio, 10.0, 1e-12);  // sigma = theta0 = 1 over sqrt(beta) = 0.1
+  EXPECT_EQ(algo.queries(), 1);
+  EXPECT_EQ(algo.model().size(), 1);
+  EXPECT_EQ(algo.candidates(), 2);
+
+  // Confirm the reason for stopping independently: PI's argmax over all candidates is o = 0.
+  Eigen::MatrixXd c(1, 2);
+  c << 0.0, 5.0;
+  const Prediction p = algo.predict(c);
+  const Eigen::VectorXd u =
+      ProbabilityOfImprovement(0.01).utility(p, AcquisitionContext{10.0, 1, 1});
+  EXPECT_GT(u[0], u[1]);
+  // ...while the unrated o = 5 would still pass the lambda test.
+  EXPECT_GT(std::sqrt(p.variance[1]) / 0.1, o.lambda);
+}
+
+TEST(AcquisitionAlgorithmTest, NonSparseQueriesUnratedWhenArgmaxIsRated) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.sparse = false;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  const std::vector<Query> asked =
+      algo.update(0, {100, 101}, {scalar(0.0), scalar(5.0)}, twoCandidateExpert);
+  ASSERT_EQ(asked.size(), 2u);
+  EXPECT_EQ(asked[0].episode_id, 100u);
+  EXPECT_EQ(asked[1].episode_id, 101u);
+  EXPECT_EQ(asked[1].outcome, scalar(5.0));
+  EXPECT_EQ(algo.model().size(), 2);
+  // Everything is rated now: nothing left to ask, even with new calls.
+  EXPECT_TRUE(algo.update(1, {}, {}, twoCandidateExpert).empty());
+}
+
+TEST(AcquisitionAlgorithmTest, LambdaThresholdIsStrict) {
+  // D empty: sigma = theta0 = 1, sqrt(beta) = 0.5, so the ratio is exactly 2.
+  const Hyperparameters h = theta(1.0, 1.0, 0.5);
+  int calls = 0;
+  const Expert expert = [&](std::uint64_t, const Outcome&) {
+    ++calls;
+    return 1.0;
+  };
+  AcquisitionOptions at = fixedHyperparameters();
+  at.lambda = 2.0;
+  AcquisitionAlgorithm no = make(AcquisitionKind::kPI, at, h);
+  EXPECT_TRUE(no.update(0, {1, 2, 3}, {scalar(0.0), scalar(4.0), scalar(8.0)}, expert).empty());
+  EXPECT_EQ(calls, 0);
+
+  AcquisitionOptions below = fixedHyperparameters();
+  below.lambda = 1.99;
+  AcquisitionAlgorithm yes = make(AcquisitionKind::kPI, below, h);
+  const std::vector<Query> asked =
+      yes.update(0, {1, 2, 3}, {scalar(0.0), scalar(4.0), scalar(8.0)}, expert);
+  ASSERT_FALSE(asked.empty());
+  EXPECT_NEAR(asked[0].sigma_ratio, 2.0, 1e-12);
+  for (const Query& q : asked) EXPECT_GT(q.sigma_ratio, 1.99);
+  EXPECT_EQ(calls, static_cast<int>(asked.size()));
+}
+
+TEST(AcquisitionAlgorithmTest, HugeLambdaMeansNoQueries) {
+  AcquisitionOptions o;  // hyperparameter fitting on: still nothing may be asked
+  o.lambda = 1e9;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kUCB, o, theta(100.0, 1.0, 20.0));
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n(0.0, 3.0);
+  int calls = 0;
+  const Expert expert = [&](std::uint64_t, const Outcome&) { return static_cast<double>(++calls); };
+  std::uint64_t id = 0;
+  for (int it = 0; it < 5; ++it) {
+    std::vector<std::uint64_t> ids;
+    std::vector<Outcome> outcomes;
+    for (int i = 0; i < 8; ++i) {
+      ids.push_back(id++);
+      outcomes.push_back(scalar(n(rng)));
+    }
+    EXPECT_TRUE(algo.update(it, ids, outcomes, expert).empty());
+  }
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(algo.queries(), 0);
+  EXPECT_EQ(algo.model().size(), 0);
+  EXPECT_EQ(algo.candidates(), 40);
+}
+
+// Outcomes ten length scales apart and an expert that rates 0: UCB always prefers an unrated
+// candidate (mu = 0, sigma = 1) over a rated one (mu ~ 0, sigma ~ 0.1), so only limits stop it.
+struct SpreadScene {
+  std::uint64_t next_id = 0;
+  double next_x = 0.0;
+  void iteration(int count, std::vector<std::uint64_t>* ids, std::vector<Outcome>* outcomes) {
+    ids->clear();
+    outcomes->clear();
+    for (int i = 0; i < count; ++i) {
+      ids->push_back(next_id++);
+      outcomes->push_back(scalar(next_x));
+      next_x += 10.0;
+    }
+  }
+};
+
+TEST(AcquisitionAlgorithmTest, BudgetIsNeverExceededAcrossUpdates) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.budget = 5;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kUCB, o, theta(1.0, 1.0, 0.1));
+  SpreadScene scene;
+  int calls = 0;
+  const Expert expert = [&](std::uint64_t, const Outcome&) {
+    ++calls;
+    return 0.0;
+  };
+  int total = 0;
+  std::vector<std::uint64_t> ids;
+  std::vector<Outcome> outcomes;
+  for (int it = 0; it < 10; ++it) {
+    scene.iteration(3, &ids, &outcomes);
+    total += static_cast<int>(algo.update(it, ids, outcomes, expert).size());
+    EXPECT_LE(total, 5) << "after iteration " << it;
+    EXPECT_EQ(algo.queries(), total);
+  }
+  // The scene wants a query per candidate (30), so the budget is what stopped it.
+  EXPECT_EQ(total, 5);
+  EXPECT_EQ(calls, 5);
+  EXPECT_EQ(algo.model().size(), 5);
+}
+
+TEST(AcquisitionAlgorithmTest, UnlimitedBudgetQueriesEveryCandidateInTheSpreadScene) {
+  // The control for the budget tests: without limits the scene asks about everything.
+  AcquisitionAlgorithm algo =
+      make(AcquisitionKind::kUCB, fixedHyperparameters(), theta(1.0, 1.0, 0.1));
+  SpreadScene scene;
+  std::vector<std::uint64_t> ids;
+  std::vector<Outcome> outcomes;
+  scene.iteration(6, &ids, &outcomes);
+  EXPECT_EQ(algo.update(0, ids, outcomes, [](std::uint64_t, const Outcome&) { return 0.0; }).size(),
+            6u);
+}
+
+TEST(AcquisitionAlgorithmTest, MaxPerIterationIsRespected) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.max_per_iteration = 2;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kUCB, o, theta(1.0, 1.0, 0.1));
+  SpreadScene scene;
+  std::vector<std::uint64_t> ids;
+  std::vector<Outcome> outcomes;
+  for (int it = 0; it < 6; ++it) {
+    scene.iteration(5, &ids, &outcomes);
+    const auto asked = algo.update(it, ids, outcomes, [](std::uint64_t, const Outcome&) {
+      return 0.0;
+    });
+    EXPECT_EQ(asked.size(), 2u) << "iteration " << it;
+    for (const Query& q : asked) EXPECT_EQ(q.iteration, it);
+  }
+  EXPECT_EQ(algo.queries(), 12);
+}
+
+TEST(AcquisitionAlgorithmTest, BudgetSpreadOverIterations) {
+  // budget 6 over 3 iterations: cumulative shares ceil(6 k / 3) = 2, 4, 6.
+  AcquisitionOptions o = fixedHyperparameters();
+  o.budget = 6;
+  o.budget_iterations = 3;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kUCB, o, theta(1.0, 1.0, 0.1));
+  SpreadScene scene;
+  std::vector<std::uint64_t> ids;
+  std::vector<Outcome> outcomes;
+  const int expected_total[] = {2, 4, 6, 6, 6};
+  for (int it = 0; it < 5; ++it) {
+    scene.iteration(4, &ids, &outcomes);
+    algo.update(it, ids, outcomes, [](std::uint64_t, const Outcome&) { return 0.0; });
+    EXPECT_EQ(algo.queries(), expected_total[it]) << "iteration " << it;
+  }
+}
+
+TEST(AcquisitionAlgorithmTest, InitialRatingsAreForcedInTheFirstIteration) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.lambda = 1e9;  // would forbid every query
+  o.initial_ratings = 3;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  SpreadScene scene;
+  std::vector<std::uint64_t> ids;
+  std::vector<Outcome> outcomes;
+  scene.iteration(5, &ids, &outcomes);
+  const Expert zero = [](std::uint64_t, const Outcome&) { return 0.0; };
+  EXPECT_EQ(algo.update(0, ids, outcomes, zero).size(), 3u);
+  scene.iteration(5, &ids, &outcomes);
+  EXPECT_TRUE(algo.update(1, ids, outcomes, zero).empty());
+  EXPECT_EQ(algo.queries(), 3);
+}
+
+// Many iterations of a learning-like scene: outcomes concentrate (and repeat exactly) over time.
+void checkNeverAsksTwice(AcquisitionKind kind, bool sparse) {
+  AcquisitionOptions o;
+  o.sparse = sparse;
+  o.lambda = 0.5;
+  o.restarts = 1;
+  // Avoid the degenerate fit with one or two ratings (DESIGN §4, "known traps").
+  o.fit_after_ratings = 6;
+  o.initial_ratings = 4;
+  o.bounds.min_signal_std = 1.0;
+  o.bounds.min_noise_std = 1.0;
+  AcquisitionAlgorithm algo = make(kind, o, theta(20.0, 1.0, 5.0), 2, 17);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::map<std::uint64_t, int> calls;
+  std::map<std::uint64_t, Outcome> shown;
+  const Expert expert = [&](std::uint64_t id, const Outcome& outcome) {
+    ++calls[id];
+    EXPECT_TRUE(shown.count(id)) << "unknown episode " << id;
+    if (shown.count(id)) {
+      EXPECT_EQ(outcome, shown[id]) << "episode " << id;
+    }
+    // Ratings around zero, with several bumps, so that every function keeps finding
+    // improvements (PI with ratings far above the prior mean would stop after one).
+    return 20.0 * std::sin(3.0 * outcome[0]) + 20.0 * std::cos(2.0 * outcome[1]) + 5.0 * n(rng);
+  };
+  std::uint64_t id = 1000;
+  Outcome previous = Eigen::Vector2d(0.3, -0.2);
+  int total = 0;
+  for (int it = 0; it < 25; ++it) {
+    const double spread = 2.0 / (1.0 + it);
+    std::vector<std::uint64_t> ids;
+    std::vector<Outcome> outcomes;
+    for (int i = 0; i < 8; ++i) {
+      // Every fourth episode repeats the previous outcome exactly (a converged policy).
+      const Outcome out =
+          i % 4 == 3 ? previous : Outcome(Eigen::Vector2d(spread * n(rng), spread * n(rng)));
+      ids.push_back(id);
+      outcomes.push_back(out);
+      shown[id] = out;
+      previous = out;
+      ++id;
+    }
+    total += static_cast<int>(algo.update(it, ids, outcomes, expert).size());
+  }
+  EXPECT_GT(total, 3) << "the scene should make several queries";
+  EXPECT_EQ(algo.queries(), total);
+  EXPECT_EQ(static_cast<int>(calls.size()), total);
+  for (const auto& [episode, count] : calls) EXPECT_EQ(count, 1) << "episode " << episode;
+}
+
+TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwicePI) { checkNeverAsksTwice(AcquisitionKind::kPI, true); }
+TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceEI) { checkNeverAsksTwice(AcquisitionKind::kEI, true); }
+TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceUCB) { checkNeverAsksTwice(AcquisitionKind::kUCB, true); }
+TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceHedge) {
+  checkNeverAsksTwice(AcquisitionKind::kHedge, true);
+}
+TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceNonSparse) {
+  checkNeverAsksTwice(AcquisitionKind::kPI, false);
+}
+
+TEST(AcquisitionAlgorithmTest, NonFiniteExpertRatingThrows) {
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity()}) {
+    AcquisitionAlgorithm algo =
+        make(AcquisitionKind::kPI, fixedHyperparameters(), theta(1.0, 1.0, 0.1));
+    EXPECT_THROW(algo.update(0, {1, 2}, {scalar(0.0), scalar(3.0)},
+                             [&](std::uint64_t, const Outcome&) { return bad; }),
+                 std::invalid_argument);
+    EXPECT_EQ(algo.model().size(), 0);  // the bad rating was not added
+  }
+}
+
+TEST(AcquisitionAlgorithmTest, RejectsMalformedInput) {
+  AcquisitionAlgorithm algo =
+      make(AcquisitionKind::kPI, fixedHyperparameters(), theta(1.0, 1.0, 0.1), 2);
+  const Expert zero = [](std::uint64_t, const Outcome&) { return 0.0; };
+  EXPECT_THROW(algo.update(0, {1, 2}, {Eigen::Vector2d(0, 0)}, zero), std::invalid_argument);
+  EXPECT_THROW(algo.update(0, {1}, {scalar(0.0)}, zero), std::invalid_argument);
+  EXPECT_THROW(algo.update(0, {1}, {Eigen::Vector2d(0, std::nan(""))}, zero),
+               std::invalid_argument);
+  EXPECT_EQ(algo.candidates(), 0);
+
+  AcquisitionFunctionOptions f;
+  AcquisitionOptions negative;
+  negative.lambda = -1.0;
+  EXPECT_THROW(AcquisitionAlgorithm(RewardModel(1, theta(1, 1, 1)), makeAcquisitionFunction(f, 0),
+                                    negative, 0),
+               std::invalid_argument);
+  AcquisitionOptions budget;
+  budget.budget = -3;
+  EXPECT_THROW(AcquisitionAlgorithm(RewardModel(1, theta(1, 1, 1)), makeAcquisitionFunction(f, 0),
+                                    budget, 0),
+               std::invalid_argument);
+  EXPECT_THROW(AcquisitionAlgorithm(RewardModel(1, theta(1, 1, 1)), nullptr, AcquisitionOptions{}, 0),
+               std::invalid_argument);
+}
+
+TEST(AcquisitionAlgorithmTest, FitsHyperparametersAfterQueries) {
+  // With fitting on, the model's theta moves away from a poor start once there are ratings.
+  AcquisitionOptions o;
+  o.lambda = 0.1;
+  o.sparse = false;
+  o.max_per_iteration = 12;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kUCB, o, theta(1.0, 1.0, 1.0));
+  std::vector<std::uint64_t> ids;
+  std::vector<Outcome> outcomes;
+  for (int i = 0; i < 12; ++i) {
+    ids.push_back(static_cast<std::uint64_t>(i));
+    outcomes.push_back(scalar(0.5 * i));
+  }
+  algo.update(0, ids, outcomes,
+              [](std::uint64_t, const Outcome& x) { return 200.0 * std::sin(x[0]); });
+  EXPECT_EQ(algo.model().size(), 12);
+  EXPECT_GT(algo.model().hyperparameters().signal_std, 10.0)
+      << algo.model().hyperparameters().toString();
+}
+
+}  // namespace
+}  // namespace arl
