@@ -5,6 +5,7 @@
 //                       addRating avoids (reference point)
 //   BM_GpPredict800     predict() at 800 candidate outcomes (mean and latent variance)
 //   BM_GpLmlGradient    one log marginal likelihood + gradient, the fit's unit of work
+//   BM_GpLmlGradientShortLength  the same at length scale 0.02 (subnormal kernel entries)
 //   BM_GpFit            fitHyperparameters(bounds, restarts = 4, seed = 1): 5 L-BFGS starts
 //                       (the current theta + 4 random), from theta = (1, 1, 1)
 //   BM_GpFitPredict800  the fit followed by predict() at 800 candidates (compare with
@@ -158,6 +159,28 @@ void BM_GpLmlGradient(benchmark::State& state) {
 BENCHMARK(BM_GpLmlGradient)
     ->ArgName("n")
     ->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)
+    ->Unit(benchmark::kMillisecond);
+
+// The same at a short length scale (0.02, inside the fit's box [0.01, 100], where random restarts
+// land): most of K underflows, and the entries that end up subnormal make every kernel,
+// Cholesky and product operation far slower than at the fitted theta.
+void BM_GpLmlGradientShortLength(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const RewardModel model = makeModel(n, fixedTheta());
+  Hyperparameters theta = fixedTheta();
+  theta.length_scales[0] = 0.02;
+  Eigen::VectorXd gradient;
+  double lml = 0.0;
+  for (auto _ : state) {
+    lml = model.logMarginalLikelihood(theta, &gradient);
+    benchmark::DoNotOptimize(lml);
+    benchmark::DoNotOptimize(gradient.data());
+  }
+  state.counters["lml"] = lml;
+}
+BENCHMARK(BM_GpLmlGradientShortLength)
+    ->ArgName("n")
+    ->Arg(200)->Arg(400)
     ->Unit(benchmark::kMillisecond);
 
 constexpr int kRestarts = 4;  // + the start from the current theta = 5 L-BFGS runs

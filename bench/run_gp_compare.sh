@@ -5,8 +5,11 @@
 # ARL predictions, results.json) go to BUILD_DIR/gp_compare/.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-build="${1:-$here/../build-bench}"
-[[ $# -gt 0 ]] && shift
+build="$here/../build-bench"
+if [[ $# -gt 0 && "$1" != --* ]]; then
+  build="$1"
+  shift
+fi
 binary="$build/bin/gp_compare"
 if [[ ! -x "$binary" ]]; then
   echo "run_gp_compare.sh: $binary not found; build with cmake --build $build" >&2

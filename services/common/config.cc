@@ -32,14 +32,39 @@ class Collector final : public google::protobuf::io::ErrorCollector {
   std::string errors_;
 };
 
-void merge(const std::string& text, const std::string& source, pb::ExperimentConfig* config) {
+void parseInto(const std::string& text, const std::string& source, pb::ExperimentConfig* config) {
   google::protobuf::TextFormat::Parser parser;
   Collector collector(source);
   parser.RecordErrorsTo(&collector);
-  if (!parser.MergeFromString(text, config)) {
+  if (!parser.ParseFromString(text, config)) {
     throw ConfigError(collector.errors().empty() ? source + ": invalid configuration"
                                                  : collector.errors());
   }
+}
+
+// A fragment's repeated fields replace the ones below it (protobuf's merge would append, so
+// `--set 'task { five_link { target: [1, 2] } }'` would make a four-value target).
+void clearRepeatedSetIn(const google::protobuf::Message& fragment,
+                        google::protobuf::Message* config) {
+  const google::protobuf::Reflection* from = fragment.GetReflection();
+  const google::protobuf::Reflection* to = config->GetReflection();
+  std::vector<const google::protobuf::FieldDescriptor*> fields;
+  from->ListFields(fragment, &fields);
+  for (const google::protobuf::FieldDescriptor* f : fields) {
+    if (f->is_repeated()) {
+      to->ClearField(config, f);
+    } else if (f->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE &&
+               to->HasField(*config, f)) {
+      clearRepeatedSetIn(from->GetMessage(fragment, f), to->MutableMessage(config, f));
+    }
+  }
+}
+
+void merge(const std::string& text, const std::string& source, pb::ExperimentConfig* config) {
+  pb::ExperimentConfig fragment;
+  parseInto(text, source, &fragment);
+  clearRepeatedSetIn(fragment, config);
+  config->MergeFrom(fragment);
 }
 
 void require(bool ok, const std::string& field, const std::string& why) {
@@ -56,7 +81,7 @@ Eigen::VectorXd toVector(const google::protobuf::RepeatedField<double>& r) {
 
 pb::ExperimentConfig parseConfig(const std::string& text, const std::string& source) {
   pb::ExperimentConfig config;
-  merge(text, source, &config);
+  parseInto(text, source, &config);
   return config;
 }
 
@@ -68,7 +93,7 @@ pb::ExperimentConfig loadConfig(const std::string& path,
     if (!in) throw ConfigError(path + ": cannot open the configuration file");
     std::stringstream text;
     text << in.rdbuf();
-    merge(text.str(), path, &config);
+    parseInto(text.str(), path, &config);
   }
   for (std::size_t i = 0; i < fragments.size(); ++i) {
     merge(fragments[i], "--set #" + std::to_string(i + 1) + " '" + fragments[i] + "'", &config);

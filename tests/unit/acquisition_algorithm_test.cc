@@ -59,6 +59,8 @@ TEST(AcquisitionAlgorithmTest, SparseSamplingStopsWhenArgmaxIsRated) {
   EXPECT_EQ(algo.queries(), 1);
   EXPECT_EQ(algo.model().size(), 1);
   EXPECT_EQ(algo.candidates(), 2);
+  EXPECT_EQ(algo.stops().rated_argmax, 1);
+  EXPECT_EQ(algo.stops().threshold + algo.stops().budget + algo.stops().exhausted, 0);
 
   // Confirm the reason for stopping independently: PI's argmax over all candidates is o = 0.
   Eigen::MatrixXd c(1, 2);
@@ -82,6 +84,8 @@ TEST(AcquisitionAlgorithmTest, NonSparseQueriesUnratedWhenArgmaxIsRated) {
   EXPECT_EQ(asked[1].episode_id, 101u);
   EXPECT_EQ(asked[1].outcome, scalar(5.0));
   EXPECT_EQ(algo.model().size(), 2);
+  EXPECT_EQ(algo.stops().exhausted, 1);
+  EXPECT_EQ(algo.stops().rated_argmax, 0);
   // Everything is rated now: nothing left to ask, even with new calls.
   EXPECT_TRUE(algo.update(1, {}, {}, twoCandidateExpert).empty());
 }
@@ -99,6 +103,7 @@ TEST(AcquisitionAlgorithmTest, LambdaThresholdIsStrict) {
   AcquisitionAlgorithm no = make(AcquisitionKind::kPI, at, h);
   EXPECT_TRUE(no.update(0, {1, 2, 3}, {scalar(0.0), scalar(4.0), scalar(8.0)}, expert).empty());
   EXPECT_EQ(calls, 0);
+  EXPECT_EQ(no.stops().threshold, 1);
 
   AcquisitionOptions below = fixedHyperparameters();
   below.lambda = 1.99;
@@ -173,6 +178,10 @@ TEST(AcquisitionAlgorithmTest, BudgetIsNeverExceededAcrossUpdates) {
   // The scene wants a query per candidate (30), so the budget is what stopped it.
   EXPECT_EQ(total, 5);
   EXPECT_EQ(calls, 5);
+  // Iteration 0 rates its 3 candidates and stops on the rated argmax; iteration 1 asks 2 and
+  // ends on the budget, as does every later one.
+  EXPECT_EQ(algo.stops().rated_argmax, 1);
+  EXPECT_EQ(algo.stops().budget, 9);
   EXPECT_EQ(algo.model().size(), 5);
 }
 
@@ -197,9 +206,8 @@ TEST(AcquisitionAlgorithmTest, MaxPerIterationIsRespected) {
   std::vector<Outcome> outcomes;
   for (int it = 0; it < 6; ++it) {
     scene.iteration(5, &ids, &outcomes);
-    const auto asked = algo.update(it, ids, outcomes, [](std::uint64_t, const Outcome&) {
-      return 0.0;
-    });
+    const auto asked =
+        algo.update(it, ids, outcomes, [](std::uint64_t, const Outcome&) { return 0.0; });
     EXPECT_EQ(asked.size(), 2u) << "iteration " << it;
     for (const Query& q : asked) EXPECT_EQ(q.iteration, it);
   }
@@ -290,9 +298,15 @@ void checkNeverAsksTwice(AcquisitionKind kind, bool sparse) {
   for (const auto& [episode, count] : calls) EXPECT_EQ(count, 1) << "episode " << episode;
 }
 
-TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwicePI) { checkNeverAsksTwice(AcquisitionKind::kPI, true); }
-TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceEI) { checkNeverAsksTwice(AcquisitionKind::kEI, true); }
-TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceUCB) { checkNeverAsksTwice(AcquisitionKind::kUCB, true); }
+TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwicePI) {
+  checkNeverAsksTwice(AcquisitionKind::kPI, true);
+}
+TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceEI) {
+  checkNeverAsksTwice(AcquisitionKind::kEI, true);
+}
+TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceUCB) {
+  checkNeverAsksTwice(AcquisitionKind::kUCB, true);
+}
 TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceHedge) {
   checkNeverAsksTwice(AcquisitionKind::kHedge, true);
 }
@@ -301,8 +315,8 @@ TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceNonSparse) {
 }
 
 TEST(AcquisitionAlgorithmTest, NonFiniteExpertRatingThrows) {
-  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
-                           std::numeric_limits<double>::infinity()}) {
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     AcquisitionAlgorithm algo =
         make(AcquisitionKind::kPI, fixedHyperparameters(), theta(1.0, 1.0, 0.1));
     EXPECT_THROW(algo.update(0, {1, 2}, {scalar(0.0), scalar(3.0)},
@@ -333,8 +347,9 @@ TEST(AcquisitionAlgorithmTest, RejectsMalformedInput) {
   EXPECT_THROW(AcquisitionAlgorithm(RewardModel(1, theta(1, 1, 1)), makeAcquisitionFunction(f, 0),
                                     budget, 0),
                std::invalid_argument);
-  EXPECT_THROW(AcquisitionAlgorithm(RewardModel(1, theta(1, 1, 1)), nullptr, AcquisitionOptions{}, 0),
-               std::invalid_argument);
+  EXPECT_THROW(
+      AcquisitionAlgorithm(RewardModel(1, theta(1, 1, 1)), nullptr, AcquisitionOptions{}, 0),
+      std::invalid_argument);
 }
 
 TEST(AcquisitionAlgorithmTest, FitsHyperparametersAfterQueries) {

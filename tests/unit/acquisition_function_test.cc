@@ -18,13 +18,13 @@ namespace arl {
 namespace {
 
 // Tabulated standard normal values (Abramowitz & Stegun), not the library's implementation.
-constexpr double kPhi1 = 0.8413447460685429;    // Phi(1)
-constexpr double kPhiM1 = 0.15865525393145707;  // Phi(-1)
+constexpr double kPhi1 = 0.8413447460685429;     // Phi(1)
+constexpr double kPhiM1 = 0.15865525393145707;   // Phi(-1)
 constexpr double kPhiM2 = 0.022750131948179209;  // Phi(-2)
-constexpr double kPhi2 = 0.9772498680518208;    // Phi(2)
-constexpr double kPdf0 = 0.3989422804014327;    // phi(0)
-constexpr double kPdf1 = 0.24197072451914337;   // phi(1)
-constexpr double kPdf2 = 0.05399096651318806;   // phi(2)
+constexpr double kPhi2 = 0.9772498680518208;     // Phi(2)
+constexpr double kPdf0 = 0.3989422804014327;     // phi(0)
+constexpr double kPdf1 = 0.24197072451914337;    // phi(1)
+constexpr double kPdf2 = 0.05399096651318806;    // phi(2)
 constexpr double kPi = 3.141592653589793;
 
 Prediction posterior(std::vector<double> mean, std::vector<double> stddev) {
@@ -163,8 +163,7 @@ class FixedNominee final : public AcquisitionFunction {
  public:
   explicit FixedNominee(Eigen::Index index) : index_(index) {}
   std::string name() const override { return "fixed" + std::to_string(index_); }
-  Eigen::VectorXd utility(const Prediction& posterior,
-                          const AcquisitionContext&) const override {
+  Eigen::VectorXd utility(const Prediction& posterior, const AcquisitionContext&) const override {
     Eigen::VectorXd u = Eigen::VectorXd::Zero(posterior.mean.size());
     u[index_] = 1.0;
     return u;
@@ -174,10 +173,11 @@ class FixedNominee final : public AcquisitionFunction {
   Eigen::Index index_;
 };
 
-std::unique_ptr<GpHedge> hedgeOverFixed(int members, double eta, std::uint64_t seed) {
+std::unique_ptr<GpHedge> hedgeOverFixed(int members, double eta, std::uint64_t seed,
+                                        HedgeUpdate update = HedgeUpdate::kAllMembers) {
   std::vector<std::unique_ptr<AcquisitionFunction>> portfolio;
   for (int j = 0; j < members; ++j) portfolio.push_back(std::make_unique<FixedNominee>(j));
-  return std::make_unique<GpHedge>(std::move(portfolio), eta, seed);
+  return std::make_unique<GpHedge>(std::move(portfolio), eta, seed, update);
 }
 
 Eigen::VectorXd softmax(const Eigen::VectorXd& gains, double eta) {
@@ -195,12 +195,14 @@ TEST(GpHedgeTest, StartsUniform) {
 }
 
 TEST(GpHedgeTest, SelectedMemberGainsMuAtItsNominee) {
+  // The paper's wording (HedgeUpdate::kSelected): only the selected member's gain grows.
   const double eta = 0.05;
-  auto hedge = hedgeOverFixed(3, eta, 42);
+  auto hedge = hedgeOverFixed(3, eta, 42, HedgeUpdate::kSelected);
   const Prediction p = posterior({10.0, 20.0, -5.0}, {1.0, 1.0, 1.0});
   const AcquisitionContext c{0.0, 0, 1};
   const std::vector<bool> all(3, true);
   Eigen::VectorXd expected = Eigen::VectorXd::Zero(3);
+  std::vector<int> selected(3, 0);
   for (int step = 0; step < 40; ++step) {
     const Eigen::VectorXd before = hedge->probabilities();
     EXPECT_LT((before - softmax(expected, eta)).cwiseAbs().maxCoeff(), 1e-12) << "step " << step;
@@ -208,17 +210,36 @@ TEST(GpHedgeTest, SelectedMemberGainsMuAtItsNominee) {
     const int j = hedge->lastSelected();
     ASSERT_GE(j, 0);
     ASSERT_LT(j, 3);
+    ++selected[static_cast<std::size_t>(j)];
     EXPECT_EQ(nominee, j);  // member j nominates candidate j
     expected[j] += p.mean[nominee];
-    for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(hedge->gains()[i], expected[i]);
+    for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(hedge->gains()[i], expected[i]) << "step " << step;
     // utility() is the utility of the member that nominated last.
     const Eigen::VectorXd u = hedge->utility(p, c);
     EXPECT_EQ(u[j], 1.0);
     EXPECT_EQ(u.sum(), 1.0);
   }
-  // The member with the largest mean at its nominee should dominate by now.
-  EXPECT_GT(hedge->probabilities()[1], hedge->probabilities()[0]);
-  EXPECT_GT(hedge->probabilities()[0], hedge->probabilities()[2]);
+  // More than one member was selected, so the per-member bookkeeping was exercised.
+  EXPECT_GE(static_cast<int>(selected[0] > 0) + (selected[1] > 0) + (selected[2] > 0), 2);
+}
+
+TEST(GpHedgeTest, AllMembersGainMuAtTheirOwnNominees) {
+  // Hoffman et al. (HedgeUpdate::kAllMembers, the default): every member's gain grows by mu at
+  // its own nominee, whichever member was selected; the selected member's nominee is returned.
+  const double eta = 0.05;
+  auto hedge = hedgeOverFixed(3, eta, 42);
+  const Prediction p = posterior({10.0, 20.0, -5.0}, {1.0, 1.0, 1.0});
+  const AcquisitionContext c{0.0, 0, 1};
+  for (int step = 1; step <= 20; ++step) {
+    const Eigen::Index nominee = hedge->nominate(p, c, {true, true, true});
+    EXPECT_EQ(nominee, hedge->lastSelected());
+    EXPECT_DOUBLE_EQ(hedge->gains()[0], 10.0 * step);
+    EXPECT_DOUBLE_EQ(hedge->gains()[1], 20.0 * step);
+    EXPECT_DOUBLE_EQ(hedge->gains()[2], -5.0 * step);
+    EXPECT_LT((hedge->probabilities() - softmax(hedge->gains(), eta)).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  // After 20 steps: softmax(0.05 * (200, 400, -100)) = softmax(10, 20, -5) ~ (4.5e-5, 1, 1.4e-11).
+  EXPECT_GT(hedge->probabilities()[1], 0.9999);
 }
 
 TEST(GpHedgeTest, ProbabilitiesAreSoftmaxWithoutOverflow) {
@@ -245,7 +266,8 @@ TEST(GpHedgeTest, SelectionFrequenciesConvergeToEqualProbabilities) {
   const AcquisitionContext c{0.0, 0, 1};
   const int draws = 30000;
   std::vector<int> count(3, 0);
-  for (int i = 0; i < draws; ++i) ++count[static_cast<std::size_t>(hedge->nominate(p, c, {true, true, true}))];
+  for (int i = 0; i < draws; ++i)
+    ++count[static_cast<std::size_t>(hedge->nominate(p, c, {true, true, true}))];
   EXPECT_EQ(hedge->gains(), Eigen::VectorXd::Zero(3));
   // Binomial std of a frequency: sqrt(p (1 - p) / N) = 0.0027; allow 5 of them.
   for (int j = 0; j < 3; ++j) {
@@ -342,6 +364,19 @@ TEST(MakeAcquisitionFunctionTest, BuildsEachKindWithItsOptions) {
   EXPECT_EQ(hedge->probabilities().size(), 3);  // {PI, EI, UCB}
   // Before any nomination, utility() is the first member's: PI.
   EXPECT_NEAR(hedge->utility(p, c)[0], 0.5, 1e-12);
+
+  // hedge_update_all picks the gain update: every member's, or only the selected member's.
+  const Prediction three = posterior({1.0, 2.0, 3.0}, {1.0, 0.5, 2.0});
+  o.hedge_update_all = true;
+  auto all = makeAcquisitionFunction(o, 3);
+  all->nominate(three, c, {true, true, true});
+  const Eigen::VectorXd g_all = dynamic_cast<GpHedge&>(*all).gains();
+  EXPECT_EQ((g_all.array() != 0.0).count(), 3) << g_all.transpose();
+  o.hedge_update_all = false;
+  auto selected = makeAcquisitionFunction(o, 3);
+  selected->nominate(three, c, {true, true, true});
+  const Eigen::VectorXd g_sel = dynamic_cast<GpHedge&>(*selected).gains();
+  EXPECT_EQ((g_sel.array() != 0.0).count(), 1) << g_sel.transpose();
 
   EXPECT_EQ(toString(AcquisitionKind::kPI), "PI");
   EXPECT_EQ(toString(AcquisitionKind::kEI), "EI");

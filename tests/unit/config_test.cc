@@ -1,12 +1,12 @@
 // Tests the configuration layer: text-format parsing errors, validation, --set merging, conversion.
 #include "services/common/config.h"
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -31,10 +31,10 @@ std::string errorOf(const std::function<void()>& f) {
 class TempFile {
  public:
   explicit TempFile(const std::string& text) {
-    path_ = (std::filesystem::temp_directory_path() /
-             ("arl_config_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++) +
-              ".textproto"))
-                .string();
+    path_ =
+        (std::filesystem::temp_directory_path() / ("arl_config_test_" + std::to_string(::getpid()) +
+                                                   "_" + std::to_string(counter_++) + ".textproto"))
+            .string();
     std::ofstream out(path_);
     out << text;
   }
@@ -80,12 +80,10 @@ TEST(ConfigTest, ErrorOnFirstLineIsLineOne) {
 }
 
 TEST(ConfigTest, UnknownFieldIsReported) {
-  const std::string e =
-      errorOf([] { parseConfig("seed: 1\n\n  bogus_field: 2\n", "my.cfg"); });
+  const std::string e = errorOf([] { parseConfig("seed: 1\n\n  bogus_field: 2\n", "my.cfg"); });
   EXPECT_NE(e.find("my.cfg:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("bogus_field"), std::string::npos) << e;
-  const std::string nested =
-      errorOf([] { parseConfig("query {\n  lamda: 2\n}\n", "nested.cfg"); });
+  const std::string nested = errorOf([] { parseConfig("query {\n  lamda: 2\n}\n", "nested.cfg"); });
   EXPECT_NE(nested.find("nested.cfg:2:"), std::string::npos) << nested;
   EXPECT_NE(nested.find("lamda"), std::string::npos) << nested;
 }
@@ -132,8 +130,7 @@ TEST(ConfigTest, ValidationNamesTheField) {
   for (const Case& c : cases) {
     const pb::ExperimentConfig config = parseConfig(c.text, "case");
     const std::string e = errorOf([&] { validateConfig(config); });
-    EXPECT_NE(e.find(std::string("'") + c.field + "'"), std::string::npos)
-        << c.text << " -> " << e;
+    EXPECT_NE(e.find(std::string("'") + c.field + "'"), std::string::npos) << c.text << " -> " << e;
   }
 }
 
@@ -145,10 +142,10 @@ TEST(ConfigTest, LoadConfigMergesFragmentsInOrderOverTheFile) {
       "task { via_point { via_points: 2 } }\n");
   const pb::ExperimentConfig c =
       loadConfig(file.path(), {"seed: 9", "query { budget: 4 }", "seed: 11", "acquisition: UCB"});
-  EXPECT_EQ(c.seed(), 11u);               // the last fragment wins
-  EXPECT_EQ(c.total_rollouts(), 300u);    // from the file
-  EXPECT_EQ(c.query().lambda(), 2.0);     // from the file: the fragment merged into `query`...
-  EXPECT_EQ(c.query().budget(), 4u);      // ...and added budget
+  EXPECT_EQ(c.seed(), 11u);             // the last fragment wins
+  EXPECT_EQ(c.total_rollouts(), 300u);  // from the file
+  EXPECT_EQ(c.query().lambda(), 2.0);   // from the file: the fragment merged into `query`...
+  EXPECT_EQ(c.query().budget(), 4u);    // ...and added budget
   EXPECT_EQ(c.acquisition(), pb::UCB);
   EXPECT_EQ(c.task().via_point().via_points(), 2u);
 
@@ -181,16 +178,18 @@ TEST(ConfigTest, FragmentReplacesRepeatedFieldsOfTheFile) {
 
 TEST(ConfigTest, LoadConfigValidatesTheMergedResult) {
   const TempFile file("policy_search { epsilon: 0.5 }\n");
-  const std::string e = errorOf([&] { loadConfig(file.path(), {"policy_search { epsilon: -1 }"}); });
+  const std::string e =
+      errorOf([&] { loadConfig(file.path(), {"policy_search { epsilon: -1 }"}); });
   EXPECT_NE(e.find("'policy_search.epsilon'"), std::string::npos) << e;
 }
 
 TEST(ConfigTest, BadFragmentErrorNamesTheFragment) {
   const TempFile file("seed: 2\n");
-  const std::string e =
-      errorOf([&] { loadConfig(file.path(), {"seed: 3", "query { lambda: x }"}); });
+  const std::string e = errorOf([&] {
+    loadConfig(file.path(), {"seed: 3", "query { lambda: x }"});
+  });
   EXPECT_NE(e.find("query { lambda: x }"), std::string::npos) << e;
-  EXPECT_NE(e.find("#2"), std::string::npos) << e;  // the second fragment
+  EXPECT_NE(e.find("#2"), std::string::npos) << e;         // the second fragment
   EXPECT_EQ(e.find(file.path()), std::string::npos) << e;  // not blamed on the file
 }
 
@@ -198,8 +197,7 @@ TEST(ConfigTest, BadFileErrorNamesTheFileAndLine) {
   const TempFile file("seed: 2\ntotal_rollouts: many\n");
   const std::string e = errorOf([&] { loadConfig(file.path(), {}); });
   EXPECT_EQ(e.rfind(file.path() + ":2:", 0), 0u) << e;
-  const std::string missing =
-      errorOf([] { loadConfig("/nonexistent/arl/config.textproto", {}); });
+  const std::string missing = errorOf([] { loadConfig("/nonexistent/arl/config.textproto", {}); });
   EXPECT_NE(missing.find("/nonexistent/arl/config.textproto"), std::string::npos) << missing;
 }
 
@@ -212,10 +210,9 @@ TEST(ConfigTest, MakeTaskBuildsTheConfiguredTask) {
   ASSERT_NE(fl, nullptr);
   EXPECT_EQ(fl->options().target, Eigen::Vector2d(4.0, 2.5));
 
-  const auto custom =
-      makeTask(parseConfig("task { five_link { links: 3 target: [1.5, -0.5] basis_functions: 8 } }",
-                           "c")
-                   .task());
+  const auto custom = makeTask(
+      parseConfig("task { five_link { links: 3 target: [1.5, -0.5] basis_functions: 8 } }", "c")
+          .task());
   EXPECT_EQ(custom->outcomeDim(), 3);
   EXPECT_EQ(custom->parameterDim(), 24);
   EXPECT_EQ(dynamic_cast<const FiveLinkTask&>(*custom).options().target,
@@ -228,8 +225,9 @@ TEST(ConfigTest, MakeTaskBuildsTheConfiguredTask) {
   EXPECT_EQ(via->parameterDim(), 20);
 
   const auto given = makeTask(
-      parseConfig("task { via_point { points: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6] times: [0.2, 0.5, 0.8] } }",
-                  "c")
+      parseConfig(
+          "task { via_point { points: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6] times: [0.2, 0.5, 0.8] } }",
+          "c")
           .task());
   EXPECT_EQ(given->outcomeDim(), 3);
   const auto& vo = dynamic_cast<const ViaPointTask&>(*given).options();
@@ -243,13 +241,15 @@ TEST(ConfigTest, ToExperimentOptionsCopiesEveryGroup) {
       "seed: 5 total_rollouts: 120 acquisition: HEDGE\n"
       "task { via_point { via_points: 2 } }\n"
       "policy_search { epsilon: 0.7 rollouts_per_iteration: 12 reuse_iterations: 3\n"
-      "  initial_std: 0.4 initial_mean_std: 0.2 min_std: 0.01 covariance: FULL bounded_step: true }\n"
+      "  initial_std: 0.4 initial_mean_std: 0.2 min_std: 0.01 covariance: FULL bounded_step: true "
+      "}\n"
       "reward_model { signal_std: 50 length_scale: 0.3 noise_std: 7 per_dimension_length_scales: "
       "true\n"
       "  fit_hyperparameters: false fit_after_ratings: 4 restarts: 2 min_noise_std: 2\n"
       "  max_noise_std: 80 min_length_scale: 0.05 max_length_scale: 9 min_signal_std: 3\n"
       "  max_signal_std: 900 prior_mean: DATA_MEAN }\n"
-      "query { lambda: 1.5 budget: 9 sparse: false xi: 0.2 ucb_v: 2 ucb_delta: 0.3 hedge_eta: 0.05\n"
+      "query { lambda: 1.5 budget: 9 sparse: false xi: 0.2 ucb_v: 2 ucb_delta: 0.3 hedge_eta: "
+      "0.05\n"
       "  incumbent: BEST_MEAN initial_ratings: 2 max_per_iteration: 3 budget_iterations: 4 }\n",
       "c");
   ASSERT_NO_THROW(validateConfig(c));

@@ -32,7 +32,8 @@ TEST(DmpTest, ZeroWeightsReachTheGoal) {
   for (int i = 0; i < 3; ++i) {
     const double dir = goal[i] > start[i] ? 1.0 : -1.0;
     for (int s = 1; s <= 1000; ++s) {
-      ASSERT_GE(dir * (t.position(s, i) - t.position(s - 1, i)), -1e-12) << "dof " << i << " step " << s;
+      ASSERT_GE(dir * (t.position(s, i) - t.position(s - 1, i)), -1e-12)
+          << "dof " << i << " step " << s;
     }
   }
 }
@@ -110,8 +111,8 @@ TEST(DmpTest, TrajectoryIsAffineInTheWeights) {
 TEST(DmpTest, BasisIsNormalisedAndPeaksAtItsCentre) {
   const Dmp dmp(1, DmpParameters{});
   ASSERT_EQ(dmp.centres().size(), 20);
-  EXPECT_NEAR(dmp.centres()[0], 1.0, 1e-15);                 // phase at t = 0
-  EXPECT_NEAR(dmp.centres()[19], std::exp(-2.0), 1e-15);     // phase at t = tau
+  EXPECT_NEAR(dmp.centres()[0], 1.0, 1e-15);              // phase at t = 0
+  EXPECT_NEAR(dmp.centres()[19], std::exp(-2.0), 1e-15);  // phase at t = tau
   for (int j = 0; j < 20; ++j) {
     const Eigen::VectorXd psi = dmp.basis(dmp.centres()[j]);
     EXPECT_NEAR(psi.sum(), 1.0, 1e-12);

@@ -1,13 +1,13 @@
 // Tests the in-process experiment runner end to end (learning, determinism) and its report.
 #include "services/experiment/experiment.h"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -25,9 +25,7 @@ struct RunResult {
   int ratings = 0;
 };
 
-RunResult runConfig(const std::string& text) {
-  const pb::ExperimentConfig config = parseConfig(text, "experiment_test");
-  validateConfig(config);
+RunResult runConfig(const pb::ExperimentConfig& config) {
   const std::unique_ptr<Task> task = makeTask(config.task());
   const ExperimentOptions options = toExperimentOptions(config);
   const ProgrammedExpert expert(config.expert().noise_std(), config.seed());
@@ -45,11 +43,20 @@ RunResult runConfig(const std::string& text) {
   return run;
 }
 
+RunResult runConfig(const std::string& text) {
+  const pb::ExperimentConfig config = parseConfig(text, "experiment_test");
+  validateConfig(config);
+  return runConfig(config);
+}
+
 const char* const kViaPointPi = "task { via_point {} } total_rollouts: 400 query { budget: 10 }";
 
 TEST(ExperimentTest, ViaPointWithPiLearnsWithFewQueries) {
-  // One via point, distance outcome, PI, programmed expert with noise 20 (the defaults).
-  const RunResult run = runConfig(kViaPointPi);
+  // The shipped Table II config: one via point, distance outcome, PI, a budget of 10 ratings,
+  // programmed expert with noise 20. (The paper's cold start from one rating does not learn
+  // here: docs/RESULTS.md.)
+  const RunResult run =
+      runConfig(loadConfig(std::string(ARL_SOURCE_DIR) + "/configs/via1_budget10.txtpb", {}));
   const ExperimentResult& r = run.result;
   ASSERT_EQ(r.iterations.size(), 20u);  // 400 rollouts / 20 per iteration
   EXPECT_EQ(run.executions, 400);
@@ -256,7 +263,8 @@ TEST(ReportTest, WriteSeedCsv) {
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   std::remove(path.c_str());
   ASSERT_EQ(lines.size(), 3u);
-  EXPECT_EQ(lines[0], "iteration,rollouts,queries,true_reward,predicted_reward,sample_kl,policy_kl,eta");
+  EXPECT_EQ(lines[0],
+            "iteration,rollouts,queries,true_reward,predicted_reward,sample_kl,policy_kl,eta");
   EXPECT_EQ(lines[1], "0,20,1,500,490,0.5,1.5,2.5");
   EXPECT_EQ(lines[2], "1,40,3,700.25,690.25,0.5,1.5,2.5");
 }

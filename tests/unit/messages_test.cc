@@ -1,9 +1,10 @@
-// Tests the message types: CDR round trips of every DDS type (arl.idl), protobuf of every arl.proto message.
+// Tests the message types: CDR round trips of every DDS type (arl.idl), protobuf of every arl.proto
+// message.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -25,8 +26,8 @@ namespace {
 
 // The DDS types this file round-trips; checked against the structs declared in idl/arl.idl.
 const std::set<std::string> kTestedDdsTypes = {
-    "DisplayTrajectory", "WorkerStatus", "RolloutRequest", "RolloutResult",
-    "RewardRequest",     "RewardReply",  "RewardQuery",    "ExpertRating",
+    "DisplayTrajectory", "WorkerStatus",     "RolloutRequest", "RolloutResult",
+    "RewardRequest",     "RewardReply",      "RewardQuery",    "ExpertRating",
     "RatingAck",         "ExperimentStatus", "ModelStatus"};
 
 // Serialises `in` with its PubSubType into a payload of the size the type asks for, then
@@ -98,7 +99,7 @@ TEST(DdsMessagesTest, RolloutRequest) {
   in.experiment_id("exp-42");
   in.episode_id(0xfedcba9876543210ULL);
   in.worker_id("w1");
-  in.task("five_link");
+  in.task_config("five_link {}");
   in.iteration(17);
   in.seed(0x0123456789abcdefULL);
   std::vector<double> omega(100);
@@ -110,7 +111,7 @@ TEST(DdsMessagesTest, RolloutRequest) {
   EXPECT_EQ(out.experiment_id(), "exp-42");
   EXPECT_EQ(out.episode_id(), 0xfedcba9876543210ULL);
   EXPECT_EQ(out.worker_id(), "w1");
-  EXPECT_EQ(out.task(), "five_link");
+  EXPECT_EQ(out.task_config(), "five_link {}");
   EXPECT_EQ(out.iteration(), 17u);
   EXPECT_EQ(out.seed(), 0x0123456789abcdefULL);
   EXPECT_EQ(out.omega(), omega);
@@ -184,7 +185,7 @@ TEST(DdsMessagesTest, RewardQuery) {
   in.query_id(5);
   in.episode_id(161);
   in.iteration(8);
-  in.task("via_point");
+  in.task_config("via_point {}");
   in.outcome({0.02});
   in.trajectory(trajectory());
   in.omega({0.1, 0.2, 0.3});
@@ -196,7 +197,7 @@ TEST(DdsMessagesTest, RewardQuery) {
   EXPECT_EQ(out.query_id(), 5u);
   EXPECT_EQ(out.episode_id(), 161u);
   EXPECT_EQ(out.iteration(), 8u);
-  EXPECT_EQ(out.task(), "via_point");
+  EXPECT_EQ(out.task_config(), "via_point {}");
   EXPECT_EQ(out.outcome(), (std::vector<double>{0.02}));
   expectTrajectory(out.trajectory(), in.trajectory());
   EXPECT_EQ(out.omega(), (std::vector<double>{0.1, 0.2, 0.3}));
@@ -277,7 +278,7 @@ TEST(DdsMessagesTest, ModelStatus) {
   in.pending_queries(1);
   in.signal_std(123.5);
   in.length_scales({0.5, 1.5, 2.5, 3.5, 4.5});
-  in.noise_variance(400.0);
+  in.noise_std(20.0);
   in.log_marginal_likelihood(-57.25);
   const dds::ModelStatus out = cdrRoundTrip<dds::ModelStatusPubSubType>(in);
   EXPECT_EQ(out.experiment_id(), "exp-42");
@@ -286,7 +287,7 @@ TEST(DdsMessagesTest, ModelStatus) {
   EXPECT_EQ(out.pending_queries(), 1u);
   EXPECT_EQ(out.signal_std(), 123.5);
   EXPECT_EQ(out.length_scales(), (std::vector<double>{0.5, 1.5, 2.5, 3.5, 4.5}));
-  EXPECT_EQ(out.noise_variance(), 400.0);
+  EXPECT_EQ(out.noise_std(), 20.0);
   EXPECT_EQ(out.log_marginal_likelihood(), -57.25);
 }
 
@@ -369,8 +370,9 @@ void fillAll(Message* m, int salt, int choice) {
                            : r->SetUInt32(m, f, 1000u + static_cast<std::uint32_t>(v));
           break;
         case FieldDescriptor::CPPTYPE_UINT64:
-          f->is_repeated() ? r->AddUInt64(m, f, (std::uint64_t{1} << 50) + static_cast<std::uint64_t>(v))
-                           : r->SetUInt64(m, f, (std::uint64_t{1} << 50) + static_cast<std::uint64_t>(v));
+          f->is_repeated()
+              ? r->AddUInt64(m, f, (std::uint64_t{1} << 50) + static_cast<std::uint64_t>(v))
+              : r->SetUInt64(m, f, (std::uint64_t{1} << 50) + static_cast<std::uint64_t>(v));
           break;
         case FieldDescriptor::CPPTYPE_DOUBLE:
           f->is_repeated() ? r->AddDouble(m, f, -real) : r->SetDouble(m, f, -real);
@@ -380,7 +382,8 @@ void fillAll(Message* m, int salt, int choice) {
                            : r->SetFloat(m, f, static_cast<float>(real));
           break;
         case FieldDescriptor::CPPTYPE_BOOL:
-          f->is_repeated() ? r->AddBool(m, f, k % 2 == 0) : r->SetBool(m, f, !f->default_value_bool());
+          f->is_repeated() ? r->AddBool(m, f, k % 2 == 0)
+                           : r->SetBool(m, f, !f->default_value_bool());
           break;
         case FieldDescriptor::CPPTYPE_ENUM: {
           // A value other than the field's default.
@@ -424,7 +427,8 @@ void expectAllSet(const Message& m, int choice, const std::string& path) {
     }
     if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
       if (f->is_repeated()) {
-        for (int k = 0; k < r->FieldSize(m, f); ++k) expectAllSet(r->GetRepeatedMessage(m, f, k), choice, here);
+        for (int k = 0; k < r->FieldSize(m, f); ++k)
+          expectAllSet(r->GetRepeatedMessage(m, f, k), choice, here);
       } else if (r->HasField(m, f)) {
         expectAllSet(r->GetMessage(m, f), choice, here);
       }
@@ -437,7 +441,8 @@ int maxOneofSize(const Descriptor* d, int depth = 0) {
   for (int i = 0; i < d->oneof_decl_count(); ++i) n = std::max(n, d->oneof_decl(i)->field_count());
   if (depth < 4) {
     for (int i = 0; i < d->field_count(); ++i) {
-      if (d->field(i)->message_type()) n = std::max(n, maxOneofSize(d->field(i)->message_type(), depth + 1));
+      if (d->field(i)->message_type())
+        n = std::max(n, maxOneofSize(d->field(i)->message_type(), depth + 1));
     }
   }
   return n;
@@ -449,7 +454,8 @@ TEST(ProtoMessagesTest, EveryMessageRoundTripsWithEveryFieldSet) {
   std::set<std::string> tested;
   for (int i = 0; i < file->message_type_count(); ++i) {
     const Descriptor* d = file->message_type(i);
-    const Message* prototype = google::protobuf::MessageFactory::generated_factory()->GetPrototype(d);
+    const Message* prototype =
+        google::protobuf::MessageFactory::generated_factory()->GetPrototype(d);
     ASSERT_NE(prototype, nullptr) << d->full_name();
     for (int choice = 0; choice < maxOneofSize(d); ++choice) {
       SCOPED_TRACE(d->full_name() + " oneof choice " + std::to_string(choice));
@@ -461,8 +467,9 @@ TEST(ProtoMessagesTest, EveryMessageRoundTripsWithEveryFieldSet) {
       EXPECT_FALSE(wire.empty());
       std::unique_ptr<Message> out(prototype->New());
       ASSERT_TRUE(out->ParseFromString(wire));
-      EXPECT_TRUE(MessageDifferencer::Equals(*in, *out))
-          << "in:\n" << in->DebugString() << "out:\n" << out->DebugString();
+      EXPECT_TRUE(MessageDifferencer::Equals(*in, *out)) << "in:\n"
+                                                         << in->DebugString() << "out:\n"
+                                                         << out->DebugString();
       expectAllSet(*out, choice, d->name());
       // The comparison is sensitive: a different message is not Equal.
       std::unique_ptr<Message> other(prototype->New());

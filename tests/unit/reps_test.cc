@@ -66,9 +66,9 @@ TEST(RepsDualTest, GradientMatchesFiniteDifferencesWithContext) {
       Eigen::VectorXd up = v, down = v;
       up[j] += h;
       down[j] -= h;
-      const double fd =
-          (repsDual(eta, up, r, features, eps).value - repsDual(eta, down, r, features, eps).value) /
-          (2.0 * h);
+      const double fd = (repsDual(eta, up, r, features, eps).value -
+                         repsDual(eta, down, r, features, eps).value) /
+                        (2.0 * h);
       EXPECT_NEAR(g.d_v[j], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "eta " << eta << " v" << j;
     }
     // d_v = phi_hat - sum w_i phi_i is not trivially zero here.
@@ -183,9 +183,8 @@ TEST(RepsTest, WeightsAreExponentialInReward) {
   std::mt19937_64 rng(2);
   Reps reps(GaussianPolicy(Eigen::VectorXd::Zero(3), Eigen::MatrixXd::Identity(3, 3)),
             RepsOptions{});
-  const std::vector<Sample> s = sampleFrom(reps.policy(), 20, rng, [](const Eigen::VectorXd& w) {
-    return 10.0 - w.squaredNorm();
-  });
+  const std::vector<Sample> s = sampleFrom(
+      reps.policy(), 20, rng, [](const Eigen::VectorXd& w) { return 10.0 - w.squaredNorm(); });
   const UpdateReport r = reps.update(s);
   const Eigen::VectorXd& w = reps.weights();
   for (int i = 1; i < 20; ++i) {
@@ -243,9 +242,8 @@ TEST(RepsTest, ConvergesOnHundredDimensionalQuadratic) {
   ps.rollouts_per_iteration = 30;
   ps.reuse_iterations = 1;
   PolicySearch search(
-      std::make_unique<Reps>(GaussianPolicy(Eigen::VectorXd::Zero(dim),
-                                            Eigen::MatrixXd::Identity(dim, dim)),
-                             o),
+      std::make_unique<Reps>(
+          GaussianPolicy(Eigen::VectorXd::Zero(dim), Eigen::MatrixXd::Identity(dim, dim)), o),
       ps, 2024);
   const auto t0 = std::chrono::steady_clock::now();
   double previous = reward(search.learner().policy().mean());

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "services/reward_model/kernel.h"
 

@@ -1,4 +1,5 @@
-// Tests the tasks (FiveLinkTask in ODE, ViaPointTask): determinism, ground truth, kinematics, threads.
+// Tests the tasks (FiveLinkTask in ODE, ViaPointTask): determinism, ground truth, kinematics,
+// threads.
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -142,13 +143,13 @@ TEST(FiveLinkTaskTest, Deterministic) {
 
 TEST(FiveLinkTaskTest, ConcurrentExecutionMatchesSequential) {
   const FiveLinkTask task{FiveLinkOptions{}};
-  const int n = 6;
+  const int n = 8;
   std::vector<Eigen::VectorXd> omegas;
   for (int i = 0; i < n; ++i) omegas.push_back(randomOmega(100, 0.4, 100 + i));
   std::vector<Rollout> sequential;
   for (int i = 0; i < n; ++i) sequential.push_back(task.execute(omegas[i], Eigen::VectorXd(0), i));
 
-  for (int round = 0; round < 2; ++round) {
+  for (int round = 0; round < 3; ++round) {
     std::vector<Rollout> parallel(n);
     // Two threads, each running every other omega, at the same time.
     auto worker = [&](int first) {
@@ -161,7 +162,8 @@ TEST(FiveLinkTaskTest, ConcurrentExecutionMatchesSequential) {
     t1.join();
     for (int i = 0; i < n; ++i) {
       SCOPED_TRACE("round " + std::to_string(round) + " rollout " + std::to_string(i));
-      expectIdentical(parallel[static_cast<std::size_t>(i)], sequential[static_cast<std::size_t>(i)]);
+      expectIdentical(parallel[static_cast<std::size_t>(i)],
+                      sequential[static_cast<std::size_t>(i)]);
     }
   }
 }
@@ -248,7 +250,8 @@ TEST(ViaPointTaskTest, ZeroOmegaFollowsTheUnforcedDmp) {
 TEST(ViaPointTaskTest, Deterministic) {
   const ViaPointTask task = viaPoint(2, ViaPointOutcome::kPosition);
   const Eigen::VectorXd omega = randomOmega(20, 1.0, 3);
-  expectIdentical(task.execute(omega, Eigen::VectorXd(0), 5), task.execute(omega, Eigen::VectorXd(0), 5));
+  expectIdentical(task.execute(omega, Eigen::VectorXd(0), 5),
+                  task.execute(omega, Eigen::VectorXd(0), 5));
   EXPECT_NE(task.execute(omega, Eigen::VectorXd(0), 5).outcome,
             task.execute(randomOmega(20, 1.0, 4), Eigen::VectorXd(0), 5).outcome);
 }
@@ -271,7 +274,8 @@ TEST(ViaPointTaskTest, CustomPointsAndValidation) {
   count.count = 3;  // no defaults for three via points
   EXPECT_THROW(ViaPointTask{count}, std::invalid_argument);
   const ViaPointTask one = viaPoint(1, ViaPointOutcome::kDistance);
-  EXPECT_THROW(one.execute(Eigen::VectorXd::Zero(10), Eigen::VectorXd(0), 0), std::invalid_argument);
+  EXPECT_THROW(one.execute(Eigen::VectorXd::Zero(10), Eigen::VectorXd(0), 0),
+               std::invalid_argument);
   EXPECT_THROW(one.execute(Eigen::VectorXd::Zero(20), Eigen::VectorXd::Zero(2), 0),
                std::invalid_argument);
 }

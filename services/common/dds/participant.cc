@@ -1,0 +1,99 @@
+#include "services/common/dds/participant.h"
+
+#include <stdexcept>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+namespace arl::dds {
+
+Participant::Participant(int domain, const std::string& name, double lease_seconds) : name_(name) {
+  auto* factory = fd::DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant(domain, participantQos(name, lease_seconds));
+  if (!participant_) {
+    throw std::runtime_error("DDS: cannot create participant '" + name + "' on domain " +
+                             std::to_string(domain));
+  }
+  publisher_ = participant_->create_publisher(fd::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fd::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) {
+    factory->delete_participant(participant_);
+    throw std::runtime_error("DDS: cannot create publisher/subscriber for '" + name + "'");
+  }
+}
+
+Participant::~Participant() {
+  participant_->delete_contained_entities();
+  fd::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fd::Topic* Participant::createTopic(const std::string& name, const std::string& type) {
+  fd::Topic* t = participant_->create_topic(name, type, fd::TOPIC_QOS_DEFAULT);
+  if (!t) throw std::runtime_error("DDS: cannot create topic '" + name + "'");
+  return t;
+}
+
+fd::ContentFilteredTopic* Participant::filteredTopic(fd::Topic* related, const std::string& name,
+                                                     const std::string& expression,
+                                                     const std::vector<std::string>& parameters) {
+  fd::ContentFilteredTopic* t =
+      participant_->create_contentfilteredtopic(name, related, expression, parameters);
+  if (!t) {
+    throw std::runtime_error("DDS: cannot create content filter '" + expression + "' on '" +
+                             related->get_name() + "'");
+  }
+  return t;
+}
+
+fd::DataWriter* Participant::createWriter(fd::Topic* topic, TopicClass c) {
+  fd::DataWriterQos qos = writerQos(c);
+  // A profile of the class's name in the loaded XML replaces the compiled-in preset.
+  publisher_->get_datawriter_qos_from_profile(profileName(c), qos);
+  fd::DataWriter* w = publisher_->create_datawriter(topic, qos);
+  if (!w) throw std::runtime_error("DDS: cannot create writer on '" + topic->get_name() + "'");
+  return w;
+}
+
+fd::DataReader* Participant::createReader(fd::TopicDescription* topic, TopicClass c) {
+  fd::DataReaderQos qos = readerQos(c);
+  subscriber_->get_datareader_qos_from_profile(profileName(c), qos);
+  fd::DataReader* r = subscriber_->create_datareader(topic, qos);
+  if (!r) throw std::runtime_error("DDS: cannot create reader on '" + topic->get_name() + "'");
+  return r;
+}
+
+bool waitForReaders(fd::DataWriter* writer, int count, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    fd::PublicationMatchedStatus s;
+    writer->get_publication_matched_status(s);
+    if (s.current_count >= count) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+bool waitForWriters(fd::DataReader* reader, int count, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    fd::SubscriptionMatchedStatus s;
+    reader->get_subscription_matched_status(s);
+    if (s.current_count >= count) return true;
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void DataWaiter::attach(fd::DataReader* reader) {
+  fd::StatusCondition& c = reader->get_statuscondition();
+  c.set_enabled_statuses(fd::StatusMask::data_available());
+  waitset_.attach_condition(c);
+}
+
+void DataWaiter::wait(std::chrono::milliseconds timeout) {
+  fd::ConditionSeq active;
+  waitset_.wait(active,
+                eprosima::fastrtps::Duration_t(static_cast<double>(timeout.count()) / 1000.0));
+}
+
+}  // namespace arl::dds

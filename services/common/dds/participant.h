@@ -1,0 +1,149 @@
+// RAII around a Fast DDS DomainParticipant and typed endpoints on it. A service is one
+// Participant; its Writers and Readers are deleted with it. Topics are registered once per name.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "services/common/dds/qos.h"
+#include "services/common/dds/types.h"
+
+namespace arl::dds {
+
+namespace fd = eprosima::fastdds::dds;
+
+class Participant {
+ public:
+  // lease_seconds: how soon other participants notice that this one died.
+  Participant(int domain, const std::string& name, double lease_seconds = 3.0);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  template <class T>
+  fd::Topic* topic(const std::string& name) {
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    fd::TypeSupport type(new typename PubSub<T>::type());
+    if (!participant_->find_type(type.get_type_name())) type.register_type(participant_);
+    return topics_[name] = createTopic(name, type.get_type_name());
+  }
+  fd::ContentFilteredTopic* filteredTopic(fd::Topic* related, const std::string& name,
+                                          const std::string& expression,
+                                          const std::vector<std::string>& parameters);
+  fd::DataWriter* createWriter(fd::Topic* topic, TopicClass c);
+  fd::DataReader* createReader(fd::TopicDescription* topic, TopicClass c);
+
+  fd::DomainParticipant* get() const { return participant_; }
+  const std::string& name() const { return name_; }
+
+ private:
+  fd::Topic* createTopic(const std::string& name, const std::string& type);
+
+  std::string name_;
+  fd::DomainParticipant* participant_ = nullptr;  // owned: deleted with its contents
+  fd::Publisher* publisher_ = nullptr;
+  fd::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fd::Topic*> topics_;
+};
+
+// Waits until `writer` is matched with at least `count` readers (samples written before
+// discovery completes are lost). Returns false on time-out.
+bool waitForReaders(fd::DataWriter* writer, int count, std::chrono::milliseconds timeout);
+bool waitForWriters(fd::DataReader* reader, int count, std::chrono::milliseconds timeout);
+
+template <class T>
+class Writer {
+ public:
+  Writer(Participant& p, const std::string& topic, TopicClass c)
+      : writer_(p.createWriter(p.topic<T>(topic), c)) {}
+  // False when the sample could not be queued within the reliability's max_blocking_time.
+  bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
+  bool dispose(const T& sample) {
+    const fd::InstanceHandle_t h = writer_->lookup_instance(const_cast<T*>(&sample));
+    return writer_->dispose(const_cast<T*>(&sample), h) == ReturnCode_t::RETCODE_OK;
+  }
+  bool unregister(const T& sample) {
+    const fd::InstanceHandle_t h = writer_->lookup_instance(const_cast<T*>(&sample));
+    return writer_->unregister_instance(const_cast<T*>(&sample), h) == ReturnCode_t::RETCODE_OK;
+  }
+  bool waitForReaders(int count, std::chrono::milliseconds timeout) {
+    return dds::waitForReaders(writer_, count, timeout);
+  }
+  int matched() const {
+    fd::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+  fd::DataWriter* raw() const { return writer_; }
+
+ private:
+  fd::DataWriter* writer_;
+};
+
+template <class T>
+struct Received {
+  T data;
+  fd::SampleInfo info;
+  bool valid() const { return info.valid_data; }
+};
+
+template <class T>
+class Reader {
+ public:
+  Reader(Participant& p, const std::string& topic, TopicClass c)
+      : reader_(p.createReader(p.topic<T>(topic), c)) {}
+  // A reader that only receives samples matching `expression` (DDSSQL, e.g. "worker_id = %0").
+  Reader(Participant& p, const std::string& topic, TopicClass c, const std::string& filter_name,
+         const std::string& expression, const std::vector<std::string>& parameters)
+      : reader_(p.createReader(
+            p.filteredTopic(p.topic<T>(topic), filter_name, expression, parameters), c)) {}
+
+  // Every available sample, valid or an instance-state change, in reception order.
+  std::vector<Received<T>> take() {
+    std::vector<Received<T>> out;
+    Received<T> r;
+    while (reader_->take_next_sample(&r.data, &r.info) == ReturnCode_t::RETCODE_OK) {
+      out.push_back(r);
+      r = Received<T>();
+    }
+    return out;
+  }
+  bool wait(std::chrono::milliseconds timeout) {
+    return reader_->wait_for_unread_message(
+        eprosima::fastrtps::Duration_t(static_cast<double>(timeout.count()) / 1000.0));
+  }
+  bool waitForWriters(int count, std::chrono::milliseconds timeout) {
+    return dds::waitForWriters(reader_, count, timeout);
+  }
+  fd::DataReader* raw() const { return reader_; }
+
+ private:
+  fd::DataReader* reader_;
+};
+
+// Blocks until one of the attached readers has data, or the time-out passes.
+class DataWaiter {
+ public:
+  void attach(fd::DataReader* reader);
+  void wait(std::chrono::milliseconds timeout);
+
+ private:
+  fd::WaitSet waitset_;
+};
+
+}  // namespace arl::dds
