@@ -19,6 +19,19 @@ GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options) {
   return GaussianPolicy(mean, cov);
 }
 
+PolicySearch makePolicySearch(const Task& task, const ExperimentOptions& options) {
+  return PolicySearch(
+      std::make_unique<Reps>(initialPolicy(task.parameterDim(), options), options.reps),
+      options.policy_search, options.seed);
+}
+
+AcquisitionAlgorithm makeAcquisitionAlgorithm(const Task& task, const ExperimentOptions& options) {
+  return AcquisitionAlgorithm(
+      RewardModel(task.outcomeDim(), options.hyperparameters, options.prior_mean),
+      makeAcquisitionFunction(options.function, episodeSeed(options.seed, SeedStream::kModel, 0)),
+      options.acquisition, episodeSeed(options.seed, SeedStream::kModel, 1));
+}
+
 ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,
                                const RolloutExecutor& execute, const RatingSource& rate,
                                const ProgressCallback& progress) {
@@ -33,13 +46,8 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
   }
   const int iterations = options.total_rollouts / per_iteration;
 
-  PolicySearch search(
-      std::make_unique<Reps>(initialPolicy(task.parameterDim(), options), options.reps),
-      options.policy_search, options.seed);
-  AcquisitionAlgorithm acquisition(
-      RewardModel(task.outcomeDim(), options.hyperparameters, options.prior_mean),
-      makeAcquisitionFunction(options.function, episodeSeed(options.seed, SeedStream::kModel, 0)),
-      options.acquisition, episodeSeed(options.seed, SeedStream::kModel, 1));
+  PolicySearch search = makePolicySearch(task, options);
+  AcquisitionAlgorithm acquisition = makeAcquisitionAlgorithm(task, options);
 
   const Eigen::VectorXd no_context(0);
   auto evaluate = [&]() {

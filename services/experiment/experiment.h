@@ -58,6 +58,11 @@ using ProgressCallback = std::function<void(const IterationRecord&)>;
 
 GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options);
 
+// The two halves of Table I, built exactly as runExperiment builds them, so the services
+// (policy search and reward model in separate processes) reproduce it number for number.
+PolicySearch makePolicySearch(const Task& task, const ExperimentOptions& options);
+AcquisitionAlgorithm makeAcquisitionAlgorithm(const Task& task, const ExperimentOptions& options);
+
 ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,
                                const RolloutExecutor& execute, const RatingSource& rate,
                                const ProgressCallback& progress = nullptr);

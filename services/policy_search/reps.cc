@@ -177,7 +177,9 @@ UpdateReport Reps::update(const std::vector<Sample>& samples) {
       c > 0 ? Eigen::MatrixXd(coef.bottomRows(c).transpose()) : Eigen::MatrixXd(dim, 0);
   const GaussianPolicy fitted(mean, gain, cov);
 
-  const Eigen::MatrixXd contexts = features.transpose();  // c x n (0 x n when non-contextual)
+  // A non-contextual policy has one mean: one (empty) context, not n identical ones.
+  const Eigen::MatrixXd contexts =
+      c > 0 ? Eigen::MatrixXd(features.transpose()) : Eigen::MatrixXd(0, 1);
   report.unbounded_policy_kl = klDivergence(fitted, policy_, contexts);
   GaussianPolicy next = fitted;
   report.policy_kl = report.unbounded_policy_kl;

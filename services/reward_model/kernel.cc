@@ -1,5 +1,7 @@
 #include "services/reward_model/kernel.h"
 
+#include <cmath>
+
 namespace arl {
 
 Eigen::MatrixXd scaleByLengths(const Eigen::MatrixXd& x, const Hyperparameters& theta) {
@@ -20,7 +22,13 @@ Eigen::MatrixXd squaredDistances(const Eigen::MatrixXd& a, const Eigen::MatrixXd
 Eigen::MatrixXd squaredExponential(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                                    const Hyperparameters& theta) {
   const Eigen::MatrixXd d2 = squaredDistances(scaleByLengths(a, theta), scaleByLengths(b, theta));
-  return (theta.signal_std * theta.signal_std) * (-0.5 * d2.array()).exp().matrix();
+  return squaredExponentialFromDistances(d2, theta.signal_std);
+}
+
+Eigen::MatrixXd squaredExponentialFromDistances(const Eigen::MatrixXd& d2, double signal_std) {
+  // exp(-708) is the smallest normal double; 1400 leaves room for theta0^2 down to 1e-300.
+  const double s2 = signal_std * signal_std;
+  return d2.unaryExpr([s2](double x) { return x < 1400.0 ? s2 * std::exp(-0.5 * x) : 0.0; });
 }
 
 }  // namespace arl

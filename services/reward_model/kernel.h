@@ -15,6 +15,10 @@ Eigen::MatrixXd squaredExponential(const Eigen::MatrixXd& a, const Eigen::Matrix
 // The columns of `x` divided by the length scales (isotropic: by the one scale).
 Eigen::MatrixXd scaleByLengths(const Eigen::MatrixXd& x, const Hyperparameters& theta);
 
+// theta0^2 exp(-d2 / 2) for squared scaled distances, with entries that would underflow set to
+// zero: subnormal results make a kernel evaluation several times slower.
+Eigen::MatrixXd squaredExponentialFromDistances(const Eigen::MatrixXd& d2, double signal_std);
+
 // |a_i - b_j|^2 for scaled columns.
 Eigen::MatrixXd squaredDistances(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
 

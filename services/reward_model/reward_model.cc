@@ -1,5 +1,6 @@
 #include "services/reward_model/reward_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -125,20 +126,28 @@ void RewardModel::addRating(const Outcome& outcome, double rating) {
   const double kss = hyperparameters_.signal_std * hyperparameters_.signal_std +
                      hyperparameters_.noiseVariance() + jitter_;
 
+  // [L 0; l^T d] with L l = k and d^2 = kss - |l|^2 (BayesOpt's cholesky_add_row), guarded:
+  // a pivot that rounding has made tiny or negative falls back to a jittered refactorisation.
+  Eigen::VectorXd l = k;
+  if (n > 0) factor().triangularView<Eigen::Lower>().solveInPlace(l);
+  const double d2 = kss - l.squaredNorm();
+
   outcomes_.conservativeResize(Eigen::NoChange, n + 1);
   outcomes_.col(n) = outcome;
   ratings_.conservativeResize(n + 1);
   ratings_[n] = rating;
 
-  // [L 0; l^T d] with L l = k and d^2 = kss - |l|^2 (BayesOpt's cholesky_add_row), guarded:
-  // a pivot that rounding has made tiny or negative falls back to a jittered refactorisation.
-  Eigen::VectorXd l = k;
-  if (n > 0) chol_.triangularView<Eigen::Lower>().solveInPlace(l);
-  const double d2 = kss - l.squaredNorm();
   if (d2 > 1e-12 * kss) {
-    chol_.conservativeResize(n + 1, n + 1);
+    if (chol_.rows() < n + 1) {
+      // Grow the buffer geometrically: reallocating and copying the whole factor on every
+      // rating, not the row solve, would dominate the cost of an add.
+      const Eigen::Index capacity = std::max<Eigen::Index>(2 * chol_.rows(), 16);
+      Eigen::MatrixXd grown(capacity, capacity);
+      grown.topLeftCorner(n, n) = chol_.topLeftCorner(n, n);
+      chol_.swap(grown);
+    }
     chol_.row(n).head(n) = l.transpose();
-    chol_.col(n).setZero();
+    chol_.col(n).head(n).setZero();
     chol_(n, n) = std::sqrt(d2);
     solveAlpha();
   } else {
@@ -177,8 +186,8 @@ void RewardModel::refactorise() {
 
 void RewardModel::solveAlpha() {
   alpha_ = ratings_.array() - priorMeanValue();
-  chol_.triangularView<Eigen::Lower>().solveInPlace(alpha_);
-  chol_.triangularView<Eigen::Lower>().transpose().solveInPlace(alpha_);
+  factor().triangularView<Eigen::Lower>().solveInPlace(alpha_);
+  factor().transpose().triangularView<Eigen::Upper>().solveInPlace(alpha_);
 }
 
 Prediction RewardModel::predict(const Eigen::MatrixXd& outcomes) const {
@@ -194,7 +203,7 @@ Prediction RewardModel::predict(const Eigen::MatrixXd& outcomes) const {
   if (ratings_.size() == 0) return p;
   Eigen::MatrixXd ks = squaredExponential(outcomes_, outcomes, hyperparameters_);  // n x m
   p.mean.noalias() += ks.transpose() * alpha_;
-  chol_.triangularView<Eigen::Lower>().solveInPlace(ks);  // V = L^-1 k
+  factor().triangularView<Eigen::Lower>().solveInPlace(ks);  // V = L^-1 k
   p.variance.array() -= ks.colwise().squaredNorm().transpose().array();
   p.variance = p.variance.cwiseMax(0.0);
   return p;
@@ -203,7 +212,7 @@ Prediction RewardModel::predict(const Eigen::MatrixXd& outcomes) const {
 double RewardModel::logMarginalLikelihood() const {
   if (ratings_.size() == 0) return 0.0;
   const Eigen::VectorXd centred = ratings_.array() - priorMeanValue();
-  return -0.5 * centred.dot(alpha_) - chol_.diagonal().array().log().sum() -
+  return -0.5 * centred.dot(alpha_) - factor().diagonal().array().log().sum() -
          0.5 * static_cast<double>(ratings_.size()) * kLog2Pi;
 }
 
@@ -215,8 +224,7 @@ double RewardModel::logMarginalLikelihood(const Hyperparameters& theta,
 
   const Eigen::MatrixXd scaled = scaleByLengths(outcomes_, theta);
   const Eigen::MatrixXd d2 = squaredDistances(scaled, scaled);
-  const double s2 = theta.signal_std * theta.signal_std;
-  const Eigen::MatrixXd kf = s2 * (-0.5 * d2.array()).exp().matrix();
+  const Eigen::MatrixXd kf = squaredExponentialFromDistances(d2, theta.signal_std);
   Eigen::MatrixXd k = kf;
   k.diagonal().array() += theta.noiseVariance();
   Eigen::MatrixXd chol;

@@ -71,6 +71,9 @@ class RewardModel {
 
  private:
   double priorMeanValue() const;
+  Eigen::Block<const Eigen::MatrixXd> factor() const {
+    return chol_.topLeftCorner(ratings_.size(), ratings_.size());
+  }
   void refactorise();
   void solveAlpha();
 
@@ -79,9 +82,10 @@ class RewardModel {
   PriorMean prior_mean_;
   Eigen::MatrixXd outcomes_;  // d x n
   Eigen::VectorXd ratings_;   // n
-  Eigen::MatrixXd chol_;      // lower-triangular L, L L^T = K
-  Eigen::VectorXd alpha_;     // K^-1 (R - m)
-  double jitter_ = 0.0;       // added to the diagonal when K needed it
+  // L (lower, L L^T = K) in the top-left n x n corner of a buffer with room to grow.
+  Eigen::MatrixXd chol_;
+  Eigen::VectorXd alpha_;  // K^-1 (R - m)
+  double jitter_ = 0.0;    // added to the diagonal when K needed it
 };
 
 }  // namespace arl

@@ -1,0 +1,23 @@
+#include "services/common/shutdown.h"
+
+#include <atomic>
+#include <csignal>
+
+namespace arl {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void onSignal(int) { g_stop.store(true); }
+
+}  // namespace
+
+void installShutdownHandlers() {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+}
+
+bool shutdownRequested() { return g_stop.load(); }
+void requestShutdown() { g_stop.store(true); }
+
+}  // namespace arl

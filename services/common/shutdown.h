@@ -1,0 +1,11 @@
+// Cooperative shutdown on SIGINT / SIGTERM: services poll the flag in their event loop and
+// leave it, so every DDS entity is deleted (a killed process leaves its peers waiting for a lease).
+#pragma once
+
+namespace arl {
+
+void installShutdownHandlers();
+bool shutdownRequested();
+void requestShutdown();
+
+}  // namespace arl
