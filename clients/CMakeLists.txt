@@ -4,12 +4,16 @@ add_library(arl_expert STATIC expert/programmed_expert.cc)
 target_include_directories(arl_expert PUBLIC ${PROJECT_SOURCE_DIR})
 arl_warnings(arl_expert)
 
-add_library(arl_frontend STATIC arl/experiment_command.cc arl/report.cc)
+add_library(arl_frontend STATIC arl/experiment_command.cc)
 target_include_directories(arl_frontend PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(arl_frontend PUBLIC arl_config arl_expert nlohmann_json::nlohmann_json
+target_link_libraries(arl_frontend PUBLIC arl_config arl_expert arl_report
                       PRIVATE Threads::Threads)
 arl_warnings(arl_frontend)
 
 add_executable(arl arl/main.cc)
 target_link_libraries(arl PRIVATE arl_frontend CLI11::CLI11)
 arl_warnings(arl)
+
+add_executable(arl-expert expert/expert_client.cc expert/expert_main.cc)
+target_link_libraries(arl-expert PRIVATE arl_service arl_expert)
+arl_warnings(arl-expert)

@@ -15,3 +15,24 @@ add_library(arl_dds STATIC common/dds/participant.cc common/dds/qos.cc common/co
 target_include_directories(arl_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_dds PUBLIC arl_idl arl_sim fastrtps)
 arl_warnings(arl_dds)
+
+# arl_report: experiment directories (CSV, summary.json, SVG curves).
+add_library(arl_report STATIC common/report.cc)
+target_include_directories(arl_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_report PUBLIC arl_config nlohmann_json::nlohmann_json)
+arl_warnings(arl_report)
+
+# arl_service: what every service shell shares (command line, config loading).
+add_library(arl_service STATIC common/service_options.cc)
+target_include_directories(arl_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_service PUBLIC arl_config arl_dds arl_report CLI11::CLI11)
+arl_warnings(arl_service)
+
+add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc)
+target_link_libraries(arl-reward PRIVATE arl_service)
+arl_warnings(arl-reward)
+
+add_executable(arl-policy policy_search/service/dispatcher.cc
+               policy_search/service/policy_service.cc policy_search/service/policy_main.cc)
+target_link_libraries(arl-policy PRIVATE arl_service)
+arl_warnings(arl-policy)

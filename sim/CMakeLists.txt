@@ -6,3 +6,7 @@ add_library(arl_sim STATIC
 target_include_directories(arl_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_sim PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE)
 arl_warnings(arl_sim)
+
+add_executable(arl-sim-worker worker/rollout_worker.cc worker/worker_main.cc)
+target_link_libraries(arl-sim-worker PRIVATE arl_service)
+arl_warnings(arl-sim-worker)

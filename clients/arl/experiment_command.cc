@@ -60,7 +60,6 @@ int runExperimentCommand(const ExperimentCommand& command) {
   const int n = command.seeds;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::min(n, command.jobs > 0 ? command.jobs : cores);
-  std::filesystem::create_directories(command.out);
 
   std::vector<SeedRun> runs(static_cast<std::size_t>(n));
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
@@ -104,27 +103,9 @@ int runExperimentCommand(const ExperimentCommand& command) {
   }
   const double wall = secondsSince(t0);
 
+  const nlohmann::json summary = writeExperimentOutputs(command.out, base, runs, wall, jobs);
   const std::string task = taskName(base);
   const std::string acquisition = acquisitionName(base);
-  double simulation = 0.0;
-  for (const SeedRun& r : runs) {
-    writeSeedCsv(command.out + "/seed-" + std::to_string(r.seed) + ".csv", r);
-    writeQueriesCsv(command.out + "/queries-" + std::to_string(r.seed) + ".csv", r);
-    simulation += r.simulation_seconds;
-  }
-  const nlohmann::json summary = summarize(task, acquisition, runs, wall);
-  writeJson(command.out + "/summary.json", summary);
-  writeJson(command.out + "/timing.json",
-            {{"wall_seconds", wall},
-             {"simulation_seconds", simulation},
-             {"jobs", jobs},
-             {"wall_over_simulation_per_core", wall * jobs / std::max(simulation, 1e-12)}});
-  writeCurvesSvg(command.out + "/curves.svg", task + ", " + std::to_string(n) + " seeds",
-                 {curveFromSummary(summary, acquisition)});
-  std::string text;
-  google::protobuf::TextFormat::PrintToString(base, &text);
-  std::ofstream(command.out + "/config.txt") << text;
-
   std::cout << task << " " << acquisition << ": final true reward "
             << summary["final_reward"]["mean"].get<double>() << " +- "
             << summary["final_reward"]["std"].get<double>() << ", queries median "

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "clients/arl/report.h"
+#include "services/common/report.h"
 
 namespace arl {
 

@@ -202,6 +202,24 @@ std::string taskName(const pb::ExperimentConfig& c) {
   return "five_link";
 }
 
+std::string taskConfigText(const pb::TaskConfig& task) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(task, &text);
+  return text;
+}
+
+pb::TaskConfig parseTaskConfig(const std::string& text) {
+  pb::TaskConfig task;
+  google::protobuf::TextFormat::Parser parser;
+  Collector collector("task_config");
+  parser.RecordErrorsTo(&collector);
+  if (!parser.ParseFromString(text, &task)) throw ConfigError(collector.errors());
+  pb::ExperimentConfig check;
+  *check.mutable_task() = task;
+  validateConfig(check);
+  return task;
+}
+
 std::string acquisitionName(const pb::ExperimentConfig& c) {
   return pb::AcquisitionKind_Name(c.acquisition());
 }

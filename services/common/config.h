@@ -29,6 +29,9 @@ void validateConfig(const pb::ExperimentConfig& config);
 std::unique_ptr<Task> makeTask(const pb::TaskConfig& config);
 ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& config);
 std::string taskName(const pb::ExperimentConfig& config);
+// The task in text format, as RolloutRequest.task_config carries it; parseTaskConfig reverses it.
+std::string taskConfigText(const pb::TaskConfig& task);
+pb::TaskConfig parseTaskConfig(const std::string& text);
 std::string acquisitionName(const pb::ExperimentConfig& config);
 
 }  // namespace arl

@@ -32,6 +32,23 @@ AcquisitionAlgorithm makeAcquisitionAlgorithm(const Task& task, const Experiment
       options.acquisition, episodeSeed(options.seed, SeedStream::kModel, 1));
 }
 
+double iterationMean(const std::vector<double>& window_rewards, std::size_t count) {
+  if (count == 0 || count > window_rewards.size()) {
+    throw std::invalid_argument("iterationMean: " + std::to_string(count) + " of " +
+                                std::to_string(window_rewards.size()) + " rewards");
+  }
+  double sum = 0.0;
+  for (std::size_t i = window_rewards.size() - count; i < window_rewards.size(); ++i) {
+    sum += window_rewards[i];
+  }
+  return sum / static_cast<double>(count);
+}
+
+double evaluatePolicyMean(const Task& task, const GaussianPolicy& policy) {
+  const Eigen::VectorXd no_context(0);
+  return task.execute(policy.meanFor(no_context), no_context, 0).ground_truth;
+}
+
 ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,
                                const RolloutExecutor& execute, const RatingSource& rate,
                                const ProgressCallback& progress) {
@@ -49,10 +66,7 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
   PolicySearch search = makePolicySearch(task, options);
   AcquisitionAlgorithm acquisition = makeAcquisitionAlgorithm(task, options);
 
-  const Eigen::VectorXd no_context(0);
-  auto evaluate = [&]() {
-    return task.execute(search.learner().policy().meanFor(no_context), no_context, 0).ground_truth;
-  };
+  auto evaluate = [&]() { return evaluatePolicyMean(task, search.learner().policy()); };
 
   ExperimentResult result;
   result.initial_true_reward = evaluate();
@@ -90,9 +104,6 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
         ratings[e.id] = rate(e, rollouts.at(e.id));
         ++queries;
       }
-      double sum = 0.0;
-      for (const Episode& e : episodes) sum += ratings.at(e.id);
-      record.predicted_reward = sum / static_cast<double>(episodes.size());
       for (const Episode& e : window) rewards.push_back(ratings.at(e.id));
     } else {
       const Expert expert = [&](std::uint64_t episode_id, const Outcome&) {
@@ -108,8 +119,8 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
       }
       const Prediction p = acquisition.predict(o);
       rewards.assign(p.mean.data(), p.mean.data() + p.mean.size());
-      record.predicted_reward = p.mean.tail(static_cast<Eigen::Index>(episodes.size())).mean();
     }
+    record.predicted_reward = iterationMean(rewards, episodes.size());
     record.update = search.update(rewards);
     record.rollouts = rollouts_done;
     record.queries = queries;

@@ -62,6 +62,11 @@ GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options);
 // (policy search and reward model in separate processes) reproduce it number for number.
 PolicySearch makePolicySearch(const Task& task, const ExperimentOptions& options);
 AcquisitionAlgorithm makeAcquisitionAlgorithm(const Task& task, const ExperimentOptions& options);
+// The mean of the last `count` window rewards (the iteration's own samples), summed in order so
+// that every process computing it gets the same bits.
+double iterationMean(const std::vector<double>& window_rewards, std::size_t count);
+// The noise-free ground truth of the policy's mean: how the curves score a policy.
+double evaluatePolicyMean(const Task& task, const GaussianPolicy& policy);
 
 ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,
                                const RolloutExecutor& execute, const RatingSource& rate,

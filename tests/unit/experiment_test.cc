@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "clients/arl/report.h"
+#include "services/common/report.h"
 #include "clients/expert/programmed_expert.h"
 #include "services/common/config.h"
 

@@ -5,9 +5,14 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "arlTypeObject.h"
+
 namespace arl::dds {
 
 Participant::Participant(int domain, const std::string& name, double lease_seconds) : name_(name) {
+  // The DDSSQL content filter (workers read only their own requests) needs the TypeObjects.
+  static const bool registered = (registerarlTypes(), true);
+  (void)registered;
   auto* factory = fd::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(domain, participantQos(name, lease_seconds));
   if (!participant_) {

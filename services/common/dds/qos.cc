@@ -6,7 +6,7 @@ namespace {
 
 // Keyed topics hold one instance per episode or query: the default limit of 10 instances
 // would stall the eleventh. These bounds are generous for an experiment of 10^5 episodes.
-constexpr int32_t kMaxInstances = 200000;
+constexpr int32_t kMaxInstances = 100000;
 constexpr int32_t kMaxSamples = 400000;
 
 template <class Qos>

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "arl.pb.h"
 #include "services/experiment/experiment.h"
 
 namespace arl {
@@ -38,5 +39,12 @@ Curve curveFromSummary(const nlohmann::json& summary, const std::string& label);
 void writeCurvesSvg(const std::string& path, const std::string& title,
                     const std::vector<Curve>& curves);
 void writeJson(const std::string& path, const nlohmann::json& value);
+
+// Everything an experiment directory holds: seed-K.csv and queries-K.csv per seed,
+// summary.json, timing.json, curves.svg and config.txt (the effective configuration).
+// Returns the summary.
+nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::ExperimentConfig& config,
+                                      const std::vector<SeedRun>& runs, double wall_seconds,
+                                      int jobs);
 
 }  // namespace arl

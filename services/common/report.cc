@@ -1,11 +1,16 @@
-#include "clients/arl/report.h"
+#include "services/common/report.h"
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+
+#include <google/protobuf/text_format.h>
+
+#include "services/common/config.h"
 
 namespace arl {
 namespace {
@@ -219,6 +224,33 @@ void writeCurvesSvg(const std::string& path, const std::string& title,
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
   out << s.str();
+}
+
+nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::ExperimentConfig& config,
+                                      const std::vector<SeedRun>& runs, double wall_seconds,
+                                      int jobs) {
+  std::filesystem::create_directories(dir);
+  double simulation = 0.0;
+  for (const SeedRun& r : runs) {
+    writeSeedCsv(dir + "/seed-" + std::to_string(r.seed) + ".csv", r);
+    writeQueriesCsv(dir + "/queries-" + std::to_string(r.seed) + ".csv", r);
+    simulation += r.simulation_seconds;
+  }
+  const std::string task = taskName(config);
+  const std::string acquisition = acquisitionName(config);
+  const nlohmann::json summary = summarize(task, acquisition, runs, wall_seconds);
+  writeJson(dir + "/summary.json", summary);
+  writeJson(dir + "/timing.json",
+            {{"wall_seconds", wall_seconds},
+             {"simulation_seconds", simulation},
+             {"jobs", jobs},
+             {"wall_over_simulation_per_core", wall_seconds * jobs / std::max(simulation, 1e-12)}});
+  writeCurvesSvg(dir + "/curves.svg", task + ", " + std::to_string(runs.size()) + " seeds",
+                 {curveFromSummary(summary, acquisition)});
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(config, &text);
+  std::ofstream(dir + "/config.txt") << text;
+  return summary;
 }
 
 }  // namespace arl

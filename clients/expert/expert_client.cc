@@ -1,0 +1,68 @@
+#include "clients/expert/expert_client.h"
+
+#include <chrono>
+#include <iostream>
+
+#include "clients/expert/programmed_expert.h"
+#include "services/common/config.h"
+#include "services/common/convert.h"
+#include "services/common/shutdown.h"
+
+namespace arl {
+
+using namespace std::chrono_literals;
+
+ExpertClient::ExpertClient(dds::Participant& participant, std::string expert_id,
+                           std::string experiment_id)
+    : expert_id_(std::move(expert_id)),
+      experiment_id_(std::move(experiment_id)),
+      queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
+      ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
+      acks_(participant, topics::kRatingAck, dds::TopicClass::kWork) {}
+
+void ExpertClient::run(const RatingPolicy& rate) {
+  dds::DataWaiter waiter;
+  waiter.attach(queries_.raw());
+  waiter.attach(acks_.raw());
+  while (!shutdownRequested()) {
+    waiter.wait(200ms);
+    for (const auto& q : queries_.take()) {
+      if (!q.valid()) continue;  // disposed: answered already
+      const arl::dds::RewardQuery& query = q.data;
+      if (!experiment_id_.empty() && query.experiment_id() != experiment_id_) continue;
+      const auto key = std::make_pair(query.experiment_id(), query.query_id());
+      if (rated_.count(key)) continue;  // a re-announcement of a query this expert answered
+      const std::optional<double> r = rate(query);
+      if (!r) continue;
+      arl::dds::ExpertRating rating;
+      rating.experiment_id(query.experiment_id());
+      rating.query_id(query.query_id());
+      rating.expert_id(expert_id_);
+      rating.rating(*r);
+      if (ratings_.write(rating)) rated_.insert(key);
+    }
+    for (const auto& a : acks_.take()) {
+      if (!a.valid() || a.data.expert_id() != expert_id_) continue;
+      if (a.data.verdict() != arl::dds::RATING_ACCEPTED) {
+        std::cerr << "[" << expert_id_ << "] rating of query " << a.data.query_id()
+                  << " not kept: " << a.data.reason() << "\n";
+      }
+    }
+  }
+}
+
+RatingPolicy programmedRatings(double noise_std, std::uint64_t experiment_seed) {
+  auto tasks = std::make_shared<std::map<std::string, std::unique_ptr<Task>>>();
+  const ProgrammedExpert expert(noise_std, experiment_seed);
+  return [tasks, expert](const arl::dds::RewardQuery& q) -> std::optional<double> {
+    auto it = tasks->find(q.task_config());
+    if (it == tasks->end()) {
+      it = tasks->emplace(q.task_config(), makeTask(parseTaskConfig(q.task_config()))).first;
+    }
+    // "Demonstrate the corresponding trajectory": the same omega and seed give the same rollout.
+    const Rollout r = it->second->execute(fromWire(q.omega()), Eigen::VectorXd(0), q.seed());
+    return expert.rate(q.episode_id(), r.ground_truth);
+  };
+}
+
+}  // namespace arl

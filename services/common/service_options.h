@@ -1,0 +1,27 @@
+// The command line every ARL service shares: --domain, --experiment, a config and --set
+// fragments (the same ExperimentConfig the in-process runner reads).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "arl.pb.h"
+
+namespace arl {
+
+struct ServiceOptions {
+  int domain = 0;
+  std::string experiment = "arl";
+  std::string config;
+  std::vector<std::string> sets;
+};
+
+void addServiceOptions(CLI::App& app, ServiceOptions& options);
+// Loads and validates the config; also checks the experiment id (it is a DDS key).
+pb::ExperimentConfig loadServiceConfig(const ServiceOptions& options);
+// Throws std::invalid_argument unless 1-64 characters of [A-Za-z0-9._-].
+void validateExperimentId(const std::string& id);
+
+}  // namespace arl

@@ -1,0 +1,74 @@
+// Dispatch of rollouts to workers (DESIGN §2): each RolloutRequest goes to one live worker,
+// least loaded first, at most `in_flight` at a time per worker. A worker that falls silent for
+// longer than its lease, or that does not answer a request in time, has its outstanding
+// episodes re-assigned; the first result per episode wins and later ones are dropped.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "services/common/dds/participant.h"
+#include "services/common/dds/topics.h"
+#include "services/policy_search/policy_search.h"
+
+namespace arl {
+
+struct DispatchOptions {
+  std::chrono::milliseconds worker_lease{2500};      // silence after which a worker is lost
+  std::chrono::milliseconds rollout_timeout{60000};  // a request unanswered this long is moved
+  int in_flight = 2;                                 // requests queued per worker
+  // A worker gets work only once announced this long: by then its filtered request reader
+  // has matched (a request written before the match would be lost).
+  std::chrono::milliseconds join_grace{600};
+  int max_attempts = 3;  // a rollout failing this often fails the run
+};
+
+class Dispatcher {
+ public:
+  Dispatcher(dds::Participant& participant, std::string experiment_id, std::string task_config,
+             DispatchOptions options);
+
+  // Runs the episodes and returns their results by episode id. Blocks until every episode has
+  // a result (throws if shutdown is requested or a rollout keeps failing).
+  std::map<std::uint64_t, arl::dds::RolloutResult> run(const std::vector<Episode>& episodes);
+  // Waits until at least `count` workers are alive.
+  bool waitForWorkers(int count, std::chrono::milliseconds timeout);
+  std::vector<std::string> liveWorkers() const;
+  int reassignments() const { return reassignments_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct Worker {
+    Clock::time_point first_seen;
+    Clock::time_point last_seen;
+    std::string experiment_id;
+    std::set<std::uint64_t> outstanding;
+  };
+  struct Assignment {
+    std::string worker;
+    Clock::time_point sent;
+    int attempts = 0;
+  };
+
+  void pollWorkers();
+  void expireWorkers(std::vector<std::uint64_t>* orphans);
+  bool assign(const Episode& episode, int attempts);
+
+  std::string experiment_id_;
+  std::string task_config_;
+  DispatchOptions options_;
+  dds::Reader<arl::dds::WorkerStatus> workers_in_;
+  dds::Writer<arl::dds::RolloutRequest> requests_;
+  dds::Reader<arl::dds::RolloutResult> results_;
+  std::map<std::string, Worker> workers_;
+  std::map<std::uint64_t, Assignment> assigned_;
+  int reassignments_ = 0;
+  int iteration_ = 0;
+};
+
+}  // namespace arl

@@ -1,0 +1,47 @@
+// arl-policy: the policy-search service; runs one experiment to its end.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "services/common/service_options.h"
+#include "services/common/shutdown.h"
+#include "services/policy_search/service/policy_service.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"arl-policy: REPS policy search of one ARL experiment, over DDS"};
+  arl::ServiceOptions options;
+  arl::addServiceOptions(app, options);
+  arl::PolicyServiceOptions policy;
+  double reward_timeout = 10.0, rollout_timeout = 30.0, startup_timeout = 60.0;
+  app.add_option("--out", policy.out, "Experiment directory to write (summary.json, CSV, SVG)");
+  app.add_option("--min-workers", policy.min_workers, "Workers to wait for before starting")
+      ->capture_default_str();
+  app.add_option("--reward-timeout", reward_timeout, "Seconds before a reward request is re-sent")
+      ->capture_default_str();
+  app.add_option("--rollout-timeout", rollout_timeout,
+                 "Seconds before an unanswered rollout moves to another worker")
+      ->capture_default_str();
+  app.add_option("--startup-timeout", startup_timeout, "Seconds to wait for workers and arl-reward")
+      ->capture_default_str();
+  app.add_flag("!--no-progress", policy.progress, "No progress line");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    arl::installShutdownHandlers();
+    const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
+    auto ms = [](double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000)); };
+    policy.reward_timeout = ms(reward_timeout);
+    policy.dispatch.rollout_timeout = ms(rollout_timeout);
+    policy.startup_timeout = ms(startup_timeout);
+    arl::dds::Participant participant(options.domain, "arl-policy/" + options.experiment);
+    arl::PolicyService service(participant, options.experiment, config, policy);
+    const arl::SeedRun run = service.run();
+    std::cout << "experiment " << options.experiment << ": final true reward "
+              << run.result.final_true_reward << ", "
+              << (run.result.iterations.empty() ? 0 : run.result.iterations.back().queries)
+              << " queries, " << run.wall_seconds << " s\n";
+  } catch (const std::exception& e) {
+    std::cerr << "arl-policy: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,184 @@
+#include "services/policy_search/service/policy_service.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+
+#include "services/common/config.h"
+#include "services/common/convert.h"
+#include "services/common/dds/topics.h"
+#include "services/common/shutdown.h"
+
+namespace arl {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+PolicyService::PolicyService(dds::Participant& participant, std::string experiment_id,
+                             const pb::ExperimentConfig& config, PolicyServiceOptions options)
+    : participant_(participant),
+      experiment_id_(std::move(experiment_id)),
+      config_(config),
+      options_(std::move(options)),
+      dispatcher_(participant, experiment_id_, taskConfigText(config.task()), options_.dispatch),
+      reward_requests_(participant, topics::kRewardRequest, dds::TopicClass::kWork),
+      reward_replies_(participant, topics::kRewardReply, dds::TopicClass::kWork),
+      status_(participant, topics::kExperimentStatus, dds::TopicClass::kState) {}
+
+arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardRequest& request) {
+  // The replier answers only after its query loop; a human may take long, so a time-out
+  // re-sends the same request (the service replies to a repeat from its store).
+  dds::DataWaiter waiter;
+  waiter.attach(reward_replies_.raw());
+  for (;;) {
+    if (shutdownRequested()) throw std::runtime_error("shut down while waiting for rewards");
+    if (!reward_requests_.write(request)) {
+      throw std::runtime_error("could not send the reward request of iteration " +
+                               std::to_string(request.iteration()));
+    }
+    const auto deadline = Clock::now() + options_.reward_timeout;
+    while (Clock::now() < deadline && !shutdownRequested()) {
+      waiter.wait(100ms);
+      for (const auto& r : reward_replies_.take()) {
+        if (!r.valid() || r.data.experiment_id() != experiment_id_ ||
+            r.data.iteration() != request.iteration()) {
+          continue;
+        }
+        if (!r.data.error().empty()) {
+          throw std::runtime_error("reward model: " + r.data.error());
+        }
+        if (r.data.mean().size() != request.episode_ids().size()) {
+          throw std::runtime_error("reward model replied with " +
+                                   std::to_string(r.data.mean().size()) + " rewards for " +
+                                   std::to_string(request.episode_ids().size()) + " episodes");
+        }
+        return r.data;
+      }
+    }
+  }
+}
+
+void PolicyService::publishStatus(int iteration, int rollouts, int queries, double predicted,
+                                  bool finished) {
+  arl::dds::ExperimentStatus s;
+  s.experiment_id(experiment_id_);
+  s.task(taskName(config_));
+  s.iteration(static_cast<uint32_t>(iteration));
+  s.rollouts(static_cast<uint32_t>(rollouts));
+  s.total_rollouts(config_.total_rollouts());
+  s.queries(static_cast<uint32_t>(queries));
+  s.mean_predicted_reward(predicted);
+  s.workers(dispatcher_.liveWorkers());
+  s.finished(finished);
+  status_.write(s);
+}
+
+SeedRun PolicyService::run() {
+  const auto t0 = Clock::now();
+  const std::unique_ptr<Task> task = makeTask(config_.task());
+  const ExperimentOptions options = toExperimentOptions(config_);
+  PolicySearch search = makePolicySearch(*task, options);
+  const int per_iteration = options.policy_search.rollouts_per_iteration;
+  const int iterations = options.total_rollouts / per_iteration;
+  const std::string task_config = taskConfigText(config_.task());
+
+  publishStatus(0, 0, 0, 0.0, false);
+  if (!dispatcher_.waitForWorkers(options_.min_workers, options_.startup_timeout)) {
+    throw std::runtime_error("no rollout worker appeared within " +
+                             std::to_string(options_.startup_timeout.count() / 1000) + " s");
+  }
+  if (!reward_requests_.waitForReaders(1, options_.startup_timeout) ||
+      !reward_replies_.waitForWriters(1, options_.startup_timeout)) {
+    throw std::runtime_error("no reward-model service answered within " +
+                             std::to_string(options_.startup_timeout.count() / 1000) + " s");
+  }
+
+  SeedRun run;
+  run.seed = config_.seed();
+  ExperimentResult& result = run.result;
+  result.initial_true_reward = evaluatePolicyMean(*task, search.learner().policy());
+  std::map<std::uint64_t, arl::dds::RolloutResult> window_results;
+  const bool tty = options_.progress && isatty(fileno(stderr));
+
+  for (int it = 0; it < iterations; ++it) {
+    const std::vector<Episode> episodes = search.sampleIteration();
+    std::map<std::uint64_t, arl::dds::RolloutResult> results = dispatcher_.run(episodes);
+    for (const Episode& e : episodes) {  // consumed in episode-id order
+      const arl::dds::RolloutResult& r = results.at(e.id);
+      if (static_cast<int>(r.outcome().size()) != task->outcomeDim()) {
+        throw std::runtime_error("episode " + std::to_string(e.id) + " returned " +
+                                 std::to_string(r.outcome().size()) + " outcome values");
+      }
+      search.setOutcome(e.id, fromWire(r.outcome()));
+      run.simulation_seconds += r.simulation_seconds();
+    }
+    window_results.insert(results.begin(), results.end());
+    const std::vector<Episode> window = search.window();
+    for (auto i = window_results.begin(); i != window_results.end();) {
+      i = i->first < window.front().id ? window_results.erase(i) : std::next(i);
+    }
+
+    arl::dds::RewardRequest request;
+    request.experiment_id(experiment_id_);
+    request.iteration(static_cast<uint32_t>(it));
+    request.request_id(next_request_id_++);
+    request.outcome_dim(static_cast<uint32_t>(task->outcomeDim()));
+    request.omega_dim(static_cast<uint32_t>(task->parameterDim()));
+    request.task_config(task_config);
+    for (const Episode& e : window) {
+      const arl::dds::RolloutResult& r = window_results.at(e.id);
+      request.episode_ids().push_back(e.id);
+      request.outcomes().insert(request.outcomes().end(), r.outcome().begin(), r.outcome().end());
+      request.seeds().push_back(e.seed);
+      request.omegas().insert(request.omegas().end(), e.omega.data(),
+                              e.omega.data() + e.omega.size());
+      request.trajectories().push_back(r.trajectory());
+    }
+    const arl::dds::RewardReply reply = requestRewards(request);
+
+    IterationRecord record;
+    record.iteration = it;
+    const std::vector<double> rewards(reply.mean().begin(), reply.mean().end());
+    record.predicted_reward = iterationMean(rewards, episodes.size());
+    for (std::size_t q = 0; q < reply.query_episode_ids().size(); ++q) {
+      const std::uint64_t id = reply.query_episode_ids()[q];
+      const auto r = window_results.find(id);
+      result.queries.push_back(
+          Query{id, it, r != window_results.end() ? fromWire(r->second.outcome()) : Outcome(),
+                reply.query_ratings()[q], reply.query_sigma_ratios()[q]});
+    }
+    record.update = search.update(rewards);
+    record.rollouts = (it + 1) * per_iteration;
+    record.queries = static_cast<int>(reply.ratings());
+    record.true_reward = evaluatePolicyMean(*task, search.learner().policy());
+    result.iterations.push_back(record);
+    result.final_hyperparameters.signal_std = reply.signal_std();
+    result.final_hyperparameters.length_scales = fromWire(reply.length_scales());
+    result.final_hyperparameters.noise_std = reply.noise_std();
+    result.stops = StopCounts{
+        static_cast<int>(reply.stops_rated_argmax()), static_cast<int>(reply.stops_threshold()),
+        static_cast<int>(reply.stops_budget()), static_cast<int>(reply.stops_exhausted())};
+    publishStatus(it + 1, record.rollouts, record.queries, record.predicted_reward, false);
+    if (tty) {
+      std::fprintf(stderr, "\r[arl] iteration %d/%d  rollouts %d  queries %d  true reward %.1f   ",
+                   it + 1, iterations, record.rollouts, record.queries, record.true_reward);
+      std::fflush(stderr);
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  result.final_true_reward =
+      result.iterations.empty() ? result.initial_true_reward : result.iterations.back().true_reward;
+  run.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const IterationRecord* last = result.iterations.empty() ? nullptr : &result.iterations.back();
+  publishStatus(iterations, last ? last->rollouts : 0, last ? last->queries : 0,
+                last ? last->predicted_reward : 0.0, true);
+  status_.raw()->wait_for_acknowledgments({2, 0});
+  if (!options_.out.empty()) {
+    writeExperimentOutputs(options_.out, config_, {run}, run.wall_seconds, 1);
+  }
+  return run;
+}
+
+}  // namespace arl

@@ -1,0 +1,49 @@
+// arl-policy: the policy-search service shell (DESIGN §2). It owns one experiment: the policy,
+// the iteration loop of Table I and the dispatch of rollouts. Results are consumed in
+// episode-id order and rewards come from the reward-model service (request/reply correlated by
+// iteration and request id, with a time-out and retries), so a run gives the same numbers as
+// the in-process runner. It writes the same experiment directory as `arl experiment`.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include "arl.pb.h"
+#include "services/common/dds/participant.h"
+#include "services/common/report.h"
+#include "services/policy_search/service/dispatcher.h"
+
+namespace arl {
+
+struct PolicyServiceOptions {
+  std::string out;                                  // experiment directory; empty: none
+  std::chrono::milliseconds reward_timeout{10000};  // before a RewardRequest is re-sent
+  std::chrono::milliseconds startup_timeout{60000};
+  int min_workers = 1;
+  bool progress = true;
+  DispatchOptions dispatch;
+};
+
+class PolicyService {
+ public:
+  PolicyService(dds::Participant& participant, std::string experiment_id,
+                const pb::ExperimentConfig& config, PolicyServiceOptions options);
+  // Runs the experiment to the end; returns the run (what summary.json is made of).
+  SeedRun run();
+
+ private:
+  arl::dds::RewardReply requestRewards(const arl::dds::RewardRequest& request);
+  void publishStatus(int iteration, int rollouts, int queries, double predicted, bool finished);
+
+  dds::Participant& participant_;
+  std::string experiment_id_;
+  pb::ExperimentConfig config_;
+  PolicyServiceOptions options_;
+  Dispatcher dispatcher_;
+  dds::Writer<arl::dds::RewardRequest> reward_requests_;
+  dds::Reader<arl::dds::RewardReply> reward_replies_;
+  dds::Writer<arl::dds::ExperimentStatus> status_;
+  std::uint64_t next_request_id_ = 1;
+};
+
+}  // namespace arl

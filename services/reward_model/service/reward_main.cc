@@ -1,0 +1,27 @@
+// arl-reward: the reward-model service of one experiment (see reward_service.h).
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "services/common/config.h"
+#include "services/common/service_options.h"
+#include "services/common/shutdown.h"
+#include "services/reward_model/service/reward_service.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"arl-reward: GP reward model and acquisition algorithm of one ARL experiment"};
+  arl::ServiceOptions options;
+  arl::addServiceOptions(app, options);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    arl::installShutdownHandlers();
+    const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
+    arl::dds::Participant participant(options.domain, "arl-reward/" + options.experiment);
+    arl::RewardService service(participant, options.experiment, config);
+    service.run();
+  } catch (const std::exception& e) {
+    std::cerr << "arl-reward: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,36 @@
+// arl-sim-worker: a rollout worker (DESIGN §2). It announces itself on WorkerStatus (a short
+// liveliness lease plus a heartbeat the policy service watches), reads only the RolloutRequests
+// addressed to it (a content filter on worker_id), executes them in ODE and returns the outcome
+// and a display trajectory. Tasks come with each request, so one worker serves any experiment.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "services/common/dds/participant.h"
+#include "services/common/dds/topics.h"
+#include "sim/task.h"
+
+namespace arl {
+
+class RolloutWorker {
+ public:
+  RolloutWorker(dds::Participant& participant, std::string worker_id, std::string experiment_id);
+  void run();  // until shutdownRequested()
+
+ private:
+  void announce();
+  arl::dds::RolloutResult execute(const arl::dds::RolloutRequest& request);
+  const Task& task(const std::string& task_config);
+
+  std::string worker_id_;
+  std::string experiment_id_;
+  dds::Writer<arl::dds::WorkerStatus> status_;
+  dds::Reader<arl::dds::RolloutRequest> requests_;
+  dds::Writer<arl::dds::RolloutResult> results_;
+  std::map<std::string, std::unique_ptr<Task>> tasks_;  // by task_config text
+  int outstanding_ = 0;
+};
+
+}  // namespace arl
