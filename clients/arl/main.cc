@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "clients/arl/experiment_command.h"
+#include "clients/arl/run_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"ARL: active reward learning (Daniel et al., RSS 2014)"};
@@ -23,6 +24,24 @@ int main(int argc, char** argv) {
   exp->add_option("--jobs", experiment.jobs, "Seeds run at once (default: one per core)");
   exp->add_flag("!--no-progress", experiment.progress, "No progress line");
 
+  arl::RunCommand run;
+  CLI::App* runc = app.add_subcommand(
+      "run",
+      "Run one experiment as DDS services on this machine (reward, policy, workers, expert)");
+  runc->add_option("config", run.config, "ExperimentConfig (default: built-in defaults)");
+  runc->add_option("--workers", run.workers, "Rollout workers")->capture_default_str();
+  runc->add_option("--out", run.out, "Output directory")->capture_default_str();
+  runc->add_option("--set", run.sets, "Text-format fragment merged over the config");
+  runc->add_option("--domain", run.domain, "DDS domain id")->capture_default_str();
+  runc->add_option("--experiment", run.experiment, "Experiment id (default: <name>-<pid>)");
+  runc->add_flag("!--no-progress", run.progress, "No progress line");
+
+  int status_domain = 0;
+  double status_wait = 1.5;
+  CLI::App* statusc = app.add_subcommand("status", "Live state of every experiment on a domain");
+  statusc->add_option("--domain", status_domain, "DDS domain id")->capture_default_str();
+  statusc->add_option("--wait", status_wait, "Seconds to listen")->capture_default_str();
+
   std::vector<std::string> dirs;
   std::string plot_out = "curves.svg", title = "ARL";
   CLI::App* plot = app.add_subcommand("plot", "Plot several experiment directories together");
@@ -34,6 +53,8 @@ int main(int argc, char** argv) {
   try {
     if (*exp) return arl::runExperimentCommand(experiment);
     if (*plot) return arl::runPlotCommand(dirs, plot_out, title);
+    if (*runc) return arl::runRunCommand(run);
+    if (*statusc) return arl::runStatusCommand(status_domain, status_wait);
   } catch (const std::exception& e) {
     std::cerr << "arl: error: " << e.what() << "\n";
     return 2;

@@ -76,6 +76,7 @@ void RolloutWorker::run() {
       ++outstanding_;
       const arl::dds::RolloutResult result = execute(r.data);
       --outstanding_;
+      ++executed_;
       if (!results_.write(result)) {
         std::cerr << "[" << worker_id_ << "] could not send the result of episode "
                   << result.episode_id() << "\n";

@@ -18,6 +18,7 @@ class RolloutWorker {
  public:
   RolloutWorker(dds::Participant& participant, std::string worker_id, std::string experiment_id);
   void run();  // until shutdownRequested()
+  int executed() const { return executed_; }
 
  private:
   void announce();
@@ -31,6 +32,7 @@ class RolloutWorker {
   dds::Writer<arl::dds::RolloutResult> results_;
   std::map<std::string, std::unique_ptr<Task>> tasks_;  // by task_config text
   int outstanding_ = 0;
+  int executed_ = 0;
 };
 
 }  // namespace arl

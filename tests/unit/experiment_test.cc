@@ -12,9 +12,9 @@
 
 #include <gtest/gtest.h>
 
-#include "services/common/report.h"
 #include "clients/expert/programmed_expert.h"
 #include "services/common/config.h"
+#include "services/common/report.h"
 
 namespace arl {
 namespace {

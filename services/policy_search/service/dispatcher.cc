@@ -83,9 +83,11 @@ bool Dispatcher::assign(const Episode& e, int attempts) {
   Worker* best = nullptr;
   std::string best_id;
   const auto now = Clock::now();
+  // With as many matched request readers as known workers, every worker can already hear us.
+  const bool all_matched = requests_.matched() >= static_cast<int>(workers_.size());
   for (auto& [id, w] : workers_) {
     if (static_cast<int>(w.outstanding.size()) >= options_.in_flight) continue;
-    if (now - w.first_seen < options_.join_grace) continue;
+    if (!all_matched && now - w.first_seen < options_.join_grace) continue;
     if (!best || w.outstanding.size() < best->outstanding.size()) {
       best = &w;
       best_id = id;

@@ -1,0 +1,196 @@
+#include "clients/arl/run_command.h"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include "services/common/config.h"
+#include "services/common/dds/participant.h"
+#include "services/common/dds/topics.h"
+#include "services/common/service_options.h"
+#include "services/common/shutdown.h"
+
+extern char** environ;
+
+namespace arl {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string binaryDir() {
+  return std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
+}
+
+// A child process, terminated (SIGTERM, then SIGKILL) if still running when it goes.
+class Child {
+ public:
+  Child(const std::string& name, const std::vector<std::string>& args) : name_(name) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
+      throw std::runtime_error("cannot start " + args[0]);
+    }
+  }
+  ~Child() { stop(); }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  // True once exited; `code` gets its exit status.
+  bool exited(int* code) {
+    if (pid_ <= 0) {
+      *code = code_;
+      return true;
+    }
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      pid_ = -1;
+      *code = code_;
+      return true;
+    }
+    return false;
+  }
+  void terminate() {
+    if (pid_ > 0) kill(pid_, SIGTERM);
+  }
+  void stop() {
+    int code = 0;
+    if (exited(&code)) return;
+    terminate();
+    for (int i = 0; i < 100 && !exited(&code); ++i) std::this_thread::sleep_for(50ms);
+    if (!exited(&code)) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+      pid_ = -1;
+    }
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  pid_t pid_ = -1;
+  int code_ = 0;
+};
+
+}  // namespace
+
+int runRunCommand(const RunCommand& command) {
+  const pb::ExperimentConfig config = loadConfig(command.config, command.sets);
+  if (command.workers < 1) throw ConfigError("--workers must be >= 1");
+  const std::string experiment = command.experiment.empty()
+                                     ? config.name() + "-" + std::to_string(getpid())
+                                     : command.experiment;
+  validateExperimentId(experiment);
+  installShutdownHandlers();
+  const std::string bin = binaryDir();
+  std::vector<std::string> common = {"--domain", std::to_string(command.domain), "--experiment",
+                                     experiment};
+  if (!command.config.empty()) common.push_back(command.config);
+  for (const std::string& s : command.sets) {
+    common.push_back("--set");
+    common.push_back(s);
+  }
+  auto with = [&](std::vector<std::string> head, const std::vector<std::string>& tail) {
+    head.insert(head.end(), tail.begin(), tail.end());
+    return head;
+  };
+
+  std::vector<std::unique_ptr<Child>> services;
+  services.push_back(std::make_unique<Child>("arl-reward", with({bin + "/arl-reward"}, common)));
+  for (int i = 0; i < command.workers; ++i) {
+    const std::string id = experiment + "-w" + std::to_string(i + 1);
+    const std::vector<std::string> args = {
+        bin + "/arl-sim-worker", "--domain", std::to_string(command.domain), "--worker-id", id,
+        "--experiment",          experiment};
+    services.push_back(std::make_unique<Child>(id, args));
+  }
+  services.push_back(
+      std::make_unique<Child>("arl-expert", with({bin + "/arl-expert", "programmed"}, common)));
+  std::vector<std::string> policy_args = with(
+      {bin + "/arl-policy", "--out", command.out, "--min-workers", std::to_string(command.workers)},
+      common);
+  if (!command.progress) policy_args.push_back("--no-progress");
+  Child policy("arl-policy", policy_args);
+
+  int code = 0;
+  while (!policy.exited(&code)) {
+    if (shutdownRequested()) {
+      std::cerr << "\n[arl] interrupted: stopping the experiment\n";
+      policy.stop();
+      for (auto& s : services) s->stop();
+      return 130;
+    }
+    for (auto& s : services) {
+      int c = 0;
+      if (s->name() == "arl-reward" && s->exited(&c)) {
+        std::cerr << "[arl] arl-reward exited (" << c << "); stopping\n";
+        policy.stop();
+        return 2;
+      }
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  for (auto& s : services) s->terminate();
+  for (auto& s : services) s->stop();
+  return code;
+}
+
+int runStatusCommand(int domain, double wait_seconds) {
+  dds::Participant participant(domain, "arl-status");
+  dds::Reader<arl::dds::ExperimentStatus> experiments(participant, topics::kExperimentStatus,
+                                                      dds::TopicClass::kState);
+  dds::Reader<arl::dds::ModelStatus> models(participant, topics::kModelStatus,
+                                            dds::TopicClass::kState);
+  dds::Reader<arl::dds::WorkerStatus> workers(participant, topics::kWorkerStatus,
+                                              dds::TopicClass::kWorker);
+  std::map<std::string, arl::dds::ExperimentStatus> e;
+  std::map<std::string, arl::dds::ModelStatus> m;
+  std::map<std::string, arl::dds::WorkerStatus> w;
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(wait_seconds * 1000));
+  while (std::chrono::steady_clock::now() < deadline) {
+    for (const auto& s : experiments.take()) {
+      if (s.valid()) e[s.data.experiment_id()] = s.data;
+    }
+    for (const auto& s : models.take()) {
+      if (s.valid()) m[s.data.experiment_id()] = s.data;
+    }
+    for (const auto& s : workers.take()) {
+      if (s.valid()) w[s.data.worker_id()] = s.data;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  std::cout << "domain " << domain << ": " << e.size() << " experiment(s), " << w.size()
+            << " worker(s)\n";
+  for (const auto& [id, s] : e) {
+    std::cout << "experiment " << id << " (" << s.task() << ")"
+              << (s.finished() ? " finished" : " running") << ": iteration " << s.iteration()
+              << ", rollouts " << s.rollouts() << "/" << s.total_rollouts() << ", queries "
+              << s.queries() << ", mean predicted reward " << std::fixed << std::setprecision(1)
+              << s.mean_predicted_reward() << ", workers " << s.workers().size() << "\n";
+    const auto it = m.find(id);
+    if (it != m.end()) {
+      std::cout << "  reward model: " << it->second.ratings() << " ratings, "
+                << it->second.candidates() << " candidates, " << it->second.pending_queries()
+                << " pending queries, noise std " << it->second.noise_std() << "\n";
+    }
+  }
+  for (const auto& [id, s] : w) {
+    std::cout << "worker " << id << " serving "
+              << (s.experiment_id().empty() ? std::string("any experiment") : s.experiment_id())
+              << ", outstanding " << s.outstanding() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace arl

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Two experiments on one domain stay apart; an expert that connects after the first query was
+# published still receives it (and every later one), and the run still equals the in-process one.
+source "$(dirname "$0")/lib.sh" "$@"
+A="$SRC/configs/via1_budget10.txtpb"
+B="$SRC/configs/via2_budget20.txtpb"
+"$BIN/arl" experiment "$A" --out "$WORK/a-inproc" --no-progress > /dev/null
+"$BIN/arl" experiment "$B" --out "$WORK/b-inproc" --no-progress > /dev/null
+start runa "$BIN/arl" run "$A" --domain $DOMAIN --experiment exp-a --workers 2 --out "$WORK/a" --no-progress
+start runb "$BIN/arl" run "$B" --domain $DOMAIN --experiment exp-b --workers 2 --out "$WORK/b" --no-progress
+wait "$PID_runa" || { cat "$WORK/runa.log"; fail "experiment a"; }
+wait "$PID_runb" || { cat "$WORK/runb.log"; fail "experiment b"; }
+same_summary "$WORK/a-inproc/summary.json" "$WORK/a/summary.json"
+same_summary "$WORK/b-inproc/summary.json" "$WORK/b/summary.json"
+
+# The late expert.
+E=late-expert
+start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$A"
+start worker "$BIN/arl-sim-worker" --domain $DOMAIN --experiment $E
+start policy "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$A" --out "$WORK/late" --no-progress
+# Wait until the reward model reports a pending query, which nobody can answer yet.
+deadline=$(( $(date +%s) + 30 ))
+until "$BIN/arl" status --domain $DOMAIN --wait 0.7 | grep -A1 "experiment $E" | grep -q "1 pending"; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "no pending query appeared"
+done
+start expert "$BIN/arl-expert" programmed --domain $DOMAIN --experiment $E "$A"
+wait "$PID_policy" || { cat "$WORK/policy.log"; fail "late-expert experiment"; }
+same_summary "$WORK/a-inproc/summary.json" "$WORK/late/summary.json"
+echo "isolation: 2 passed, 0 failed"

@@ -1,0 +1,45 @@
+# Shared helpers of the integration tests: real processes talking over DDS on this machine.
+# Usage: source lib.sh BIN_DIR SOURCE_DIR; every test gets its own DDS domain and work dir.
+set -euo pipefail
+BIN=$1
+SRC=$2
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/arl-it.XXXXXX")
+# A domain per test run, so tests running at once (or a developer's services) don't mix.
+DOMAIN=$(( (RANDOM % 200) + 20 ))
+PIDS=()
+
+cleanup() {
+  for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill "$p" 2>/dev/null || true; done
+  sleep 0.3
+  for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill -9 "$p" 2>/dev/null || true; done
+  wait 2>/dev/null || true
+  if [ "${KEEP_WORK:-0}" = 1 ]; then echo "work dir: $WORK"; else rm -rf "$WORK"; fi
+}
+trap cleanup EXIT
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# start NAME CMD...: runs CMD in the background with its output in $WORK/NAME.log
+start() {
+  local name=$1; shift
+  "$@" > "$WORK/$name.log" 2>&1 &
+  PIDS+=("$!")
+  eval "PID_${name//-/_}=$!"
+}
+
+# same_summary A B: the two summary.json files agree in everything but wall_seconds.
+same_summary() {
+  diff <(grep -v wall_seconds "$1") <(grep -v wall_seconds "$2") > "$WORK/diff.txt" ||
+    { cat "$WORK/diff.txt" | head -40; fail "$1 and $2 differ"; }
+}
+
+json_get() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval('d'+sys.argv[2]))" "$@"; }
+
+# wait_for FILE PATTERN SECONDS
+wait_for() {
+  local deadline=$(( $(date +%s) + $3 ))
+  until grep -q "$2" "$1" 2>/dev/null; do
+    [ "$(date +%s)" -lt "$deadline" ] || fail "timed out waiting for '$2' in $1"
+    sleep 0.1
+  done
+}
