@@ -17,6 +17,8 @@ check() {
 }
 check via2 "$SRC/configs/via2_budget20.txtpb"
 check five "$SRC/configs/five_link_pi.txtpb" --set 'total_rollouts: 300'
+# The same with the shipped XML profiles in force.
+FASTRTPS_DEFAULT_PROFILES_FILE="$SRC/deploy/fastdds-profiles.xml" check xml "$SRC/configs/via1_budget10.txtpb"
 q=$(json_get "$WORK/five-run3/summary.json" "['queries']['max']")
 python3 -c "import sys; sys.exit(0 if float('$q') > 10 else 1)" || fail "only $q queries: need > 10"
-echo "equivalence: 4 passed, 0 failed"
+echo "equivalence: 6 passed, 0 failed"
