@@ -15,3 +15,9 @@ arl_warnings(five_link_bench)
 add_executable(gp_compare gp_compare.cc)
 target_link_libraries(gp_compare PRIVATE arl_reward_model)
 arl_warnings(gp_compare)
+
+# Dispatch cost per rollout vs a raw Fast DDS round trip (starts arl-sim-worker).
+add_executable(dds_dispatch_bench dds_dispatch_bench.cc)
+target_link_libraries(dds_dispatch_bench PRIVATE arl_policy_service)
+arl_warnings(dds_dispatch_bench)
+add_dependencies(dds_dispatch_bench arl-sim-worker)

@@ -14,6 +14,7 @@ packages=(
   libcli11-dev                               # command-line parsing
   nlohmann-json3-dev                         # summary.json
   clang-format
+  bc python3                                 # benchmark scripts
 )
 
 SUDO=""

@@ -32,7 +32,10 @@ add_executable(arl-reward reward_model/service/reward_service.cc reward_model/se
 target_link_libraries(arl-reward PRIVATE arl_service)
 arl_warnings(arl-reward)
 
-add_executable(arl-policy policy_search/service/dispatcher.cc
-               policy_search/service/policy_service.cc policy_search/service/policy_main.cc)
-target_link_libraries(arl-policy PRIVATE arl_service)
+add_library(arl_policy_service STATIC policy_search/service/dispatcher.cc
+            policy_search/service/policy_service.cc)
+target_link_libraries(arl_policy_service PUBLIC arl_service)
+arl_warnings(arl_policy_service)
+add_executable(arl-policy policy_search/service/policy_main.cc)
+target_link_libraries(arl-policy PRIVATE arl_policy_service)
 arl_warnings(arl-policy)
