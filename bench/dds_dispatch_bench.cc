@@ -12,9 +12,9 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <filesystem>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <random>
 #include <string>
@@ -94,8 +94,8 @@ Stats stats(std::vector<double> us) {
 
 std::string json(const char* name, const Stats& s) {
   return std::string("\"") + name + "\": {\"median_us\": " + std::to_string(s.median_us) +
-         ", \"p99_us\": " + std::to_string(s.p99_us) + ", \"mean_us\": " +
-         std::to_string(s.mean_us) + "}";
+         ", \"p99_us\": " + std::to_string(s.p99_us) +
+         ", \"mean_us\": " + std::to_string(s.mean_us) + "}";
 }
 
 }  // namespace
@@ -129,9 +129,11 @@ int main(int argc, char** argv) {
       bool got = false;
       while (!got) {
         waiter.wait(1s);
-        for (const auto& s : in.take()) got = got || (s.valid() && s.data.episode_id() == q.episode_id());
+        for (const auto& s : in.take())
+          got = got || (s.valid() && s.data.episode_id() == q.episode_id());
       }
-      if (i >= 50) raw.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+      if (i >= 50)
+        raw.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     }
     stop(child);
   }

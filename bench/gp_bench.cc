@@ -74,7 +74,11 @@ void BM_GpAddRating(benchmark::State& state) {
 }
 BENCHMARK(BM_GpAddRating)
     ->ArgName("n")
-    ->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->Arg(800)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 
@@ -125,7 +129,11 @@ void BM_GpRefactorise(benchmark::State& state) {
 }
 BENCHMARK(BM_GpRefactorise)
     ->ArgName("n")
-    ->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->Arg(800)
     ->Unit(benchmark::kMicrosecond);
 
 void BM_GpPredict800(benchmark::State& state) {
@@ -140,7 +148,11 @@ void BM_GpPredict800(benchmark::State& state) {
 }
 BENCHMARK(BM_GpPredict800)
     ->ArgName("n")
-    ->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->Arg(800)
     ->Unit(benchmark::kMicrosecond);
 
 void BM_GpLmlGradient(benchmark::State& state) {
@@ -158,7 +170,11 @@ void BM_GpLmlGradient(benchmark::State& state) {
 }
 BENCHMARK(BM_GpLmlGradient)
     ->ArgName("n")
-    ->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(800)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->Arg(800)
     ->Unit(benchmark::kMillisecond);
 
 // The same at a short length scale (0.02, inside the fit's box [0.01, 100], where random restarts
@@ -180,7 +196,8 @@ void BM_GpLmlGradientShortLength(benchmark::State& state) {
 }
 BENCHMARK(BM_GpLmlGradientShortLength)
     ->ArgName("n")
-    ->Arg(200)->Arg(400)
+    ->Arg(200)
+    ->Arg(400)
     ->Unit(benchmark::kMillisecond);
 
 constexpr int kRestarts = 4;  // + the start from the current theta = 5 L-BFGS runs
@@ -226,9 +243,7 @@ void BM_GpFitPredict800(benchmark::State& state) {
 }
 
 // A fit at n = 800 takes seconds: one iteration per repetition there.
-void fitArgs(benchmark::internal::Benchmark* b) {
-  b->ArgName("n")->Unit(benchmark::kMillisecond);
-}
+void fitArgs(benchmark::internal::Benchmark* b) { b->ArgName("n")->Unit(benchmark::kMillisecond); }
 BENCHMARK(BM_GpFit)->Apply(fitArgs)->Arg(50)->Arg(100)->Arg(200)->Arg(400);
 BENCHMARK(BM_GpFit)->Apply(fitArgs)->Arg(800)->Iterations(1);
 BENCHMARK(BM_GpFitPredict800)->Apply(fitArgs)->Arg(50)->Arg(100)->Arg(200)->Arg(400);

@@ -48,7 +48,8 @@ std::vector<std::vector<double>> readCsv(const std::string& path) {
     while (std::getline(ss, cell, ',')) {
       std::size_t used = 0;
       row.push_back(std::stod(cell, &used));
-      if (used == 0) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": bad number");
+      if (used == 0)
+        throw std::runtime_error(path + ":" + std::to_string(line_no) + ": bad number");
     }
     if (!rows.empty() && row.size() != rows.front().size()) {
       throw std::runtime_error(path + ":" + std::to_string(line_no) + ": wrong column count");
@@ -97,20 +98,34 @@ int run(int argc, char** argv) {
     const auto eq = arg.find('=');
     const std::string key = arg.substr(0, eq);
     const std::string value = eq == std::string::npos ? "" : arg.substr(eq + 1);
-    if (key == "--train") train_path = value;
-    else if (key == "--test") test_path = value;
-    else if (key == "--predictions") predictions_path = value;
-    else if (key == "--eval-theta") eval_theta = value;
-    else if (key == "--restarts") restarts = std::stoi(value);
-    else if (key == "--repeats") repeats = std::max(1, std::stoi(value));
-    else if (key == "--seed") seed = std::stoull(value);
-    else if (key == "--min-signal-std") bounds.min_signal_std = std::stod(value);
-    else if (key == "--max-signal-std") bounds.max_signal_std = std::stod(value);
-    else if (key == "--min-length-scale") bounds.min_length_scale = std::stod(value);
-    else if (key == "--max-length-scale") bounds.max_length_scale = std::stod(value);
-    else if (key == "--min-noise-std") bounds.min_noise_std = std::stod(value);
-    else if (key == "--max-noise-std") bounds.max_noise_std = std::stod(value);
-    else throw std::invalid_argument("unknown argument " + arg);
+    if (key == "--train")
+      train_path = value;
+    else if (key == "--test")
+      test_path = value;
+    else if (key == "--predictions")
+      predictions_path = value;
+    else if (key == "--eval-theta")
+      eval_theta = value;
+    else if (key == "--restarts")
+      restarts = std::stoi(value);
+    else if (key == "--repeats")
+      repeats = std::max(1, std::stoi(value));
+    else if (key == "--seed")
+      seed = std::stoull(value);
+    else if (key == "--min-signal-std")
+      bounds.min_signal_std = std::stod(value);
+    else if (key == "--max-signal-std")
+      bounds.max_signal_std = std::stod(value);
+    else if (key == "--min-length-scale")
+      bounds.min_length_scale = std::stod(value);
+    else if (key == "--max-length-scale")
+      bounds.max_length_scale = std::stod(value);
+    else if (key == "--min-noise-std")
+      bounds.min_noise_std = std::stod(value);
+    else if (key == "--max-noise-std")
+      bounds.max_noise_std = std::stod(value);
+    else
+      throw std::invalid_argument("unknown argument " + arg);
   }
   if (train_path.empty()) throw std::invalid_argument("--train=FILE is required");
 

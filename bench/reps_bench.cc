@@ -33,8 +33,8 @@ void runUpdate(benchmark::State& state, bool diagonal, bool bounded_step) {
   RepsOptions options;
   options.diagonal_covariance = diagonal;
   options.bounded_step = bounded_step;
-  const Reps base(GaussianPolicy(Eigen::VectorXd::Zero(kDim), Eigen::MatrixXd::Identity(kDim, kDim)),
-                  options);
+  const Reps base(
+      GaussianPolicy(Eigen::VectorXd::Zero(kDim), Eigen::MatrixXd::Identity(kDim, kDim)), options);
   const std::vector<Sample> samples = makeSamples(n, 7);
   UpdateReport report;
   for (auto _ : state) {
@@ -89,7 +89,10 @@ void BM_KlDivergenceNonContextual(benchmark::State& state) {
 }
 BENCHMARK(BM_KlDivergenceNonContextual)
     ->ArgName("N")
-    ->Arg(1)->Arg(30)->Arg(100)->Arg(800)
+    ->Arg(1)
+    ->Arg(30)
+    ->Arg(100)
+    ->Arg(800)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -89,6 +89,14 @@ double FiveLinkTask::reward(const Eigen::Vector2d& end_effector) const {
   return 1000.0 - 100.0 * (end_effector - options_.target).norm();
 }
 
+std::optional<double> FiveLinkTask::groundTruth(const Outcome& outcome) const {
+  if (outcome.size() != options_.links) {
+    throw std::invalid_argument("five_link: an outcome has " + std::to_string(options_.links) +
+                                " joint angles, got " + std::to_string(outcome.size()));
+  }
+  return reward(endEffector(outcome));
+}
+
 Rollout FiveLinkTask::execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
                               std::uint64_t /*seed: the simulation is noise-free*/) const {
   if (context.size() != 0) throw std::invalid_argument("five_link: the task takes no context");
@@ -147,7 +155,9 @@ Rollout FiveLinkTask::execute(const Eigen::VectorXd& omega, const Eigen::VectorX
     sense(s);
     if (s == via_step) {
       out.outcome = q;
-      out.ground_truth = reward(ee_log.row(s).transpose());
+      // The kinematics of the measured joint angles, so that the truth is a function of the
+      // outcome (it agrees with ODE's body positions to the joints' constraint error).
+      out.ground_truth = reward(endEffector(q));
     }
     if (s == steps) break;
     for (int i = 0; i < n; ++i) {

@@ -36,6 +36,8 @@ class FiveLinkTask final : public Task {
   int outcomeDim() const override { return options_.links; }
   Rollout execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
                   std::uint64_t seed) const override;
+  // R = 1000 - 100 |FK(q(t_v)) - p_g| of the measured joint angles at t_v (the outcome).
+  std::optional<double> groundTruth(const Outcome& outcome) const override;
 
   const FiveLinkOptions& options() const { return options_; }
   // Planar forward kinematics of the end effector for relative joint angles q.

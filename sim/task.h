@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -37,6 +38,13 @@ class Task {
   // Deterministic in (omega, context, seed). Throws std::invalid_argument on a wrong size.
   virtual Rollout execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
                           std::uint64_t seed) const = 0;
+  // The ground truth as a function of the outcome alone, where the task's reward is one
+  // (execute() then reports exactly this value): the programmed expert and the evaluation of
+  // a policy then need the outcome, not a re-run. Nothing for tasks whose reward is not.
+  virtual std::optional<double> groundTruth(const Outcome& outcome) const {
+    (void)outcome;
+    return std::nullopt;
+  }
 };
 
 // Frames of a display trajectory: how many rows to keep from a densely sampled one.

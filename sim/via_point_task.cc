@@ -40,6 +40,22 @@ int ViaPointTask::outcomeDim() const {
   return options_.outcome == ViaPointOutcome::kDistance ? k : 2 * k;
 }
 
+std::optional<double> ViaPointTask::groundTruth(const Outcome& outcome) const {
+  if (outcome.size() != outcomeDim()) {
+    throw std::invalid_argument("via_point: an outcome has " + std::to_string(outcomeDim()) +
+                                " values, got " + std::to_string(outcome.size()));
+  }
+  double reward = 1000.0;
+  for (std::size_t k = 0; k < options_.points.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    const double distance = options_.outcome == ViaPointOutcome::kDistance
+                                ? outcome[i]
+                                : (outcome.segment<2>(2 * i) - options_.points[k]).norm();
+    reward -= 100.0 * distance;
+  }
+  return reward;
+}
+
 Rollout ViaPointTask::execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
                               std::uint64_t /*seed: deterministic*/) const {
   if (context.size() != 0) throw std::invalid_argument("via_point: the task takes no context");
@@ -48,12 +64,10 @@ Rollout ViaPointTask::execute(const Eigen::VectorXd& omega, const Eigen::VectorX
   const int steps = static_cast<int>(path.position.rows()) - 1;
   Rollout out;
   out.outcome.resize(outcomeDim());
-  out.ground_truth = 1000.0;
   for (std::size_t k = 0; k < options_.points.size(); ++k) {
     const int s = static_cast<int>(std::lround(options_.times[k] / options_.time_step));
     const Eigen::Vector2d p = path.position.row(std::min(s, steps)).transpose();
     const double distance = (p - options_.points[k]).norm();
-    out.ground_truth -= 100.0 * distance;
     const auto i = static_cast<Eigen::Index>(k);
     if (options_.outcome == ViaPointOutcome::kDistance) {
       out.outcome[i] = distance;
@@ -61,6 +75,7 @@ Rollout ViaPointTask::execute(const Eigen::VectorXd& omega, const Eigen::VectorX
       out.outcome.segment<2>(2 * i) = p;
     }
   }
+  out.ground_truth = *groundTruth(out.outcome);
   out.trajectory.duration = options_.duration;
   const int frames = std::min(kDisplayFrames, steps + 1);
   out.trajectory.joint_angles.resize(frames, 2);

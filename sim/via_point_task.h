@@ -34,6 +34,8 @@ class ViaPointTask final : public Task {
   int outcomeDim() const override;
   Rollout execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
                   std::uint64_t seed) const override;
+  // 1000 - 100 sum of the distances (given, or from the positions at the via times).
+  std::optional<double> groundTruth(const Outcome& outcome) const override;
   const ViaPointOptions& options() const { return options_; }
 
  private:

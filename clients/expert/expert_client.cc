@@ -25,7 +25,7 @@ void ExpertClient::run(const RatingPolicy& rate) {
   waiter.attach(queries_.raw());
   waiter.attach(acks_.raw());
   while (!shutdownRequested()) {
-    waiter.wait(200ms);
+    waiter.wait(50ms);
     for (const auto& q : queries_.take()) {
       if (!q.valid()) continue;  // disposed: answered already
       const arl::dds::RewardQuery& query = q.data;
@@ -59,8 +59,12 @@ RatingPolicy programmedRatings(double noise_std, std::uint64_t experiment_seed) 
     if (it == tasks->end()) {
       it = tasks->emplace(q.task_config(), makeTask(parseTaskConfig(q.task_config()))).first;
     }
-    // "Demonstrate the corresponding trajectory": the same omega and seed give the same rollout.
-    const Rollout r = it->second->execute(fromWire(q.omega()), Eigen::VectorXd(0), q.seed());
+    // The truth follows from the outcome where the task allows; otherwise "demonstrate the
+    // corresponding trajectory": the same omega and seed give the same rollout.
+    const Task& task = *it->second;
+    const std::optional<double> truth = task.groundTruth(fromWire(q.outcome()));
+    if (truth) return expert.rate(q.episode_id(), *truth);
+    const Rollout r = task.execute(fromWire(q.omega()), Eigen::VectorXd(0), q.seed());
     return expert.rate(q.episode_id(), r.ground_truth);
   };
 }

@@ -270,6 +270,7 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
 
   AcquisitionOptions& a = o.acquisition;
   a.lambda = q.lambda();
+  a.predictive_threshold = q.predictive_threshold();
   a.budget = static_cast<int>(q.budget());
   a.sparse = q.sparse();
   a.max_per_iteration = static_cast<int>(q.max_per_iteration());

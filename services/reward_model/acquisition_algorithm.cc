@@ -100,8 +100,10 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
       ++stops_.rated_argmax;
       break;
     }
-    const double ratio =
-        std::sqrt(posterior.variance[nominee]) / model_.hyperparameters().noise_std;
+    const double beta = model_.hyperparameters().noiseVariance();
+    const double variance =
+        posterior.variance[nominee] + (options_.predictive_threshold ? beta : 0.0);
+    const double ratio = std::sqrt(variance / beta);
     if (!warm_start && !(ratio > options_.lambda)) {  // explained by the noise
       ++stops_.threshold;
       break;

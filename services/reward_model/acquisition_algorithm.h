@@ -22,7 +22,10 @@ enum class IncumbentRule {
 };
 
 struct AcquisitionOptions {
-  double lambda = 1.0;        // query only when sigma(o+) / sqrt(beta) > lambda
+  double lambda = 1.0;  // query only when sigma(o+) / sqrt(beta) > lambda
+  // false: sigma is the latent std (DESIGN §4). true: the predictive std of a rating,
+  // sqrt(sigma^2 + beta), a reading of the paper under which lambda <= 1 always queries.
+  bool predictive_threshold = false;
   int budget = 0;             // total queries over the experiment; 0 = unlimited
   bool sparse = true;         // false: the "standard" algorithm, argmax over unrated only
   int max_per_iteration = 0;  // 0 = unlimited
@@ -41,7 +44,7 @@ struct Query {
   int iteration = 0;
   Outcome outcome;
   double rating = 0.0;
-  double sigma_ratio = 0.0;  // sigma(o+) / sqrt(beta) when it was asked
+  double sigma_ratio = 0.0;  // sigma(o+) / sqrt(beta) when it was asked (as thresholded)
 };
 
 // Why the query loop ended, counted over all iterations.

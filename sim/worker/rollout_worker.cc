@@ -69,7 +69,7 @@ void RolloutWorker::run() {
       announce();  // a heartbeat: the policy service re-assigns the work of a silent worker
       last_announce = Clock::now();
     }
-    waiter.wait(100ms);
+    waiter.wait(50ms);
     for (const auto& r : requests_.take()) {
       if (!r.valid() || r.data.worker_id() != worker_id_) continue;
       if (!experiment_id_.empty() && r.data.experiment_id() != experiment_id_) continue;

@@ -16,8 +16,8 @@ TEST(QosProfilesTest, XmlProfilesMatchTheCompiledPresets) {
   Participant p(150, "qos-profiles-test");
   fd::Publisher* pub = p.get()->create_publisher(fd::PUBLISHER_QOS_DEFAULT);
   fd::Subscriber* sub = p.get()->create_subscriber(fd::SUBSCRIBER_QOS_DEFAULT);
-  for (TopicClass c : {TopicClass::kWork, TopicClass::kQuery, TopicClass::kState,
-                       TopicClass::kWorker}) {
+  for (TopicClass c :
+       {TopicClass::kWork, TopicClass::kQuery, TopicClass::kState, TopicClass::kWorker}) {
     SCOPED_TRACE(profileName(c));
     fd::DataWriterQos w;
     ASSERT_EQ(pub->get_datawriter_qos_from_profile(profileName(c), w), ReturnCode_t::RETCODE_OK);

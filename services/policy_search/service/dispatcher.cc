@@ -113,7 +113,7 @@ bool Dispatcher::assign(const Episode& e, int attempts) {
 std::map<std::uint64_t, arl::dds::RolloutResult> Dispatcher::run(
     const std::vector<Episode>& episodes) {
   std::map<std::uint64_t, const Episode*> by_id;
-  std::vector<std::uint64_t> queue;  // waiting for a worker, in episode order
+  std::vector<std::uint64_t> queue;  // waiting for a worker, in the order given
   for (const Episode& e : episodes) {
     by_id[e.id] = &e;
     queue.push_back(e.id);
@@ -132,7 +132,8 @@ std::map<std::uint64_t, arl::dds::RolloutResult> Dispatcher::run(
       if (w != workers_.end()) w->second.outstanding.erase(id);
       assigned_.erase(a);
     }
-    if (std::find(queue.begin(), queue.end(), id) == queue.end()) queue.push_back(id);
+    // Re-assigned work goes first: it is the oldest.
+    if (std::find(queue.begin(), queue.end(), id) == queue.end()) queue.insert(queue.begin(), id);
     ++reassignments_;
   };
 
@@ -152,7 +153,6 @@ std::map<std::uint64_t, arl::dds::RolloutResult> Dispatcher::run(
         requeue(id);
       }
     }
-    std::sort(queue.begin(), queue.end());
     for (auto it = queue.begin(); it != queue.end();) {
       if (assign(*by_id.at(*it), attempts[*it])) {
         it = queue.erase(it);
@@ -179,7 +179,7 @@ std::map<std::uint64_t, arl::dds::RolloutResult> Dispatcher::run(
                                    std::to_string(attempts[id]) + " times: " + r.data.error());
         }
         std::cerr << "[arl-policy] " << r.data.error() << "; retrying\n";
-        queue.push_back(id);
+        queue.insert(queue.begin(), id);
         continue;
       }
       queue.erase(std::remove(queue.begin(), queue.end(), id), queue.end());

@@ -33,8 +33,8 @@ class Dispatcher {
   Dispatcher(dds::Participant& participant, std::string experiment_id, std::string task_config,
              DispatchOptions options);
 
-  // Runs the episodes and returns their results by episode id. Blocks until every episode has
-  // a result (throws if shutdown is requested or a rollout keeps failing).
+  // Runs the episodes (sent in the order given) and returns their results by episode id. Blocks
+  // until every episode has a result (throws on shutdown or a rollout that keeps failing).
   std::map<std::uint64_t, arl::dds::RolloutResult> run(const std::vector<Episode>& episodes);
   // Waits until at least `count` workers are alive.
   bool waitForWorkers(int count, std::chrono::milliseconds timeout);

@@ -16,6 +16,9 @@ namespace arl {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
+// Episode ids of evaluation rollouts: the top bit set, the iteration below it.
+constexpr std::uint64_t kEvaluationEpisode = std::uint64_t{1} << 63;
+
 PolicyService::PolicyService(dds::Participant& participant, std::string experiment_id,
                              const pb::ExperimentConfig& config, PolicyServiceOptions options)
     : participant_(participant),
@@ -102,9 +105,33 @@ SeedRun PolicyService::run() {
   std::map<std::uint64_t, arl::dds::RolloutResult> window_results;
   const bool tty = options_.progress && isatty(fileno(stderr));
 
+  // The policy after iteration k is scored by a rollout of its mean, dispatched together with
+  // iteration k+1's episodes so that a spare worker runs it (where the task's truth is a
+  // function of the outcome; otherwise it runs here).
+  const bool remote_evaluation = task->groundTruth(Outcome::Zero(task->outcomeDim())).has_value();
+  auto evaluationEpisode = [&](int iteration) {
+    Episode e;
+    e.id = kEvaluationEpisode | static_cast<std::uint64_t>(iteration);
+    e.iteration = iteration;
+    e.context = Eigen::VectorXd(0);
+    e.omega = search.learner().policy().meanFor(e.context);
+    return e;
+  };
+  auto score = [&](const std::map<std::uint64_t, arl::dds::RolloutResult>& results, int iteration) {
+    const auto r = results.find(kEvaluationEpisode | static_cast<std::uint64_t>(iteration));
+    if (r == results.end()) return;
+    result.iterations.at(static_cast<std::size_t>(iteration)).true_reward =
+        *task->groundTruth(fromWire(r->second.outcome()));
+  };
+
   for (int it = 0; it < iterations; ++it) {
     const std::vector<Episode> episodes = search.sampleIteration();
-    std::map<std::uint64_t, arl::dds::RolloutResult> results = dispatcher_.run(episodes);
+    // The evaluation goes first, so that it overlaps the episodes on a second worker.
+    std::vector<Episode> batch;
+    if (remote_evaluation && it > 0) batch.push_back(evaluationEpisode(it - 1));
+    batch.insert(batch.end(), episodes.begin(), episodes.end());
+    std::map<std::uint64_t, arl::dds::RolloutResult> results = dispatcher_.run(batch);
+    score(results, it - 1);
     for (const Episode& e : episodes) {  // consumed in episode-id order
       const arl::dds::RolloutResult& r = results.at(e.id);
       if (static_cast<int>(r.outcome().size()) != task->outcomeDim()) {
@@ -112,8 +139,9 @@ SeedRun PolicyService::run() {
                                  std::to_string(r.outcome().size()) + " outcome values");
       }
       search.setOutcome(e.id, fromWire(r.outcome()));
-      run.simulation_seconds += r.simulation_seconds();
     }
+    for (const auto& [id, r] : results) run.simulation_seconds += r.simulation_seconds();
+    results.erase(kEvaluationEpisode | static_cast<std::uint64_t>(it - 1));
     window_results.insert(results.begin(), results.end());
     const std::vector<Episode> window = search.window();
     for (auto i = window_results.begin(); i != window_results.end();) {
@@ -152,7 +180,8 @@ SeedRun PolicyService::run() {
     record.update = search.update(rewards);
     record.rollouts = (it + 1) * per_iteration;
     record.queries = static_cast<int>(reply.ratings());
-    record.true_reward = evaluatePolicyMean(*task, search.learner().policy());
+    if (!remote_evaluation)
+      record.true_reward = evaluatePolicyMean(*task, search.learner().policy());
     result.iterations.push_back(record);
     result.final_hyperparameters.signal_std = reply.signal_std();
     result.final_hyperparameters.length_scales = fromWire(reply.length_scales());
@@ -162,10 +191,14 @@ SeedRun PolicyService::run() {
         static_cast<int>(reply.stops_budget()), static_cast<int>(reply.stops_exhausted())};
     publishStatus(it + 1, record.rollouts, record.queries, record.predicted_reward, false);
     if (tty) {
-      std::fprintf(stderr, "\r[arl] iteration %d/%d  rollouts %d  queries %d  true reward %.1f   ",
-                   it + 1, iterations, record.rollouts, record.queries, record.true_reward);
+      std::fprintf(stderr,
+                   "\r[arl] iteration %d/%d  rollouts %d  queries %d  predicted reward %.1f   ",
+                   it + 1, iterations, record.rollouts, record.queries, record.predicted_reward);
       std::fflush(stderr);
     }
+  }
+  if (remote_evaluation && iterations > 0) {
+    score(dispatcher_.run({evaluationEpisode(iterations - 1)}), iterations - 1);
   }
   if (tty) std::fprintf(stderr, "\n");
   result.final_true_reward =

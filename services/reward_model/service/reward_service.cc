@@ -38,7 +38,7 @@ void RewardService::run() {
   waiter.attach(ratings_.raw());
   publishModelStatus(0);
   while (!shutdownRequested()) {
-    waiter.wait(200ms);
+    waiter.wait(50ms);
     for (const auto& r : requests_.take()) {
       if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
       handleRequest(r.data);
