@@ -155,10 +155,8 @@ BENCHMARK(BM_GpPredict800)
     ->Arg(800)
     ->Unit(benchmark::kMicrosecond);
 
-void BM_GpLmlGradient(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const RewardModel model = makeModel(n, fixedTheta());
-  const Hyperparameters theta = fixedTheta();
+void lmlGradientLoop(benchmark::State& state, const RewardModel& model,
+                     const Hyperparameters& theta) {
   Eigen::VectorXd gradient;
   double lml = 0.0;
   for (auto _ : state) {
@@ -167,6 +165,11 @@ void BM_GpLmlGradient(benchmark::State& state) {
     benchmark::DoNotOptimize(gradient.data());
   }
   state.counters["lml"] = lml;
+}
+
+void BM_GpLmlGradient(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  lmlGradientLoop(state, makeModel(n, fixedTheta()), fixedTheta());
 }
 BENCHMARK(BM_GpLmlGradient)
     ->ArgName("n")
@@ -182,17 +185,9 @@ BENCHMARK(BM_GpLmlGradient)
 // Cholesky and product operation far slower than at the fitted theta.
 void BM_GpLmlGradientShortLength(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  const RewardModel model = makeModel(n, fixedTheta());
   Hyperparameters theta = fixedTheta();
   theta.length_scales[0] = 0.02;
-  Eigen::VectorXd gradient;
-  double lml = 0.0;
-  for (auto _ : state) {
-    lml = model.logMarginalLikelihood(theta, &gradient);
-    benchmark::DoNotOptimize(lml);
-    benchmark::DoNotOptimize(gradient.data());
-  }
-  state.counters["lml"] = lml;
+  lmlGradientLoop(state, makeModel(n, fixedTheta()), theta);
 }
 BENCHMARK(BM_GpLmlGradientShortLength)
     ->ArgName("n")

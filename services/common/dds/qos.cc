@@ -46,25 +46,28 @@ std::string profileName(TopicClass c) {
   return "arl_work";
 }
 
+namespace {
+
+// What writers and readers of a class share: they must agree for the endpoints to match.
+template <class Qos>
+void classQos(Qos& q, TopicClass c) {
+  if (c == TopicClass::kWork) {
+    workQos(q);
+    return;
+  }
+  stateQos(q, 1);
+  if (c == TopicClass::kWorker) {
+    q.liveliness().kind = fd::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = {2, 0};
+  }
+}
+
+}  // namespace
+
 fd::DataWriterQos writerQos(TopicClass c) {
   fd::DataWriterQos q;
-  switch (c) {
-    case TopicClass::kWork:
-      workQos(q);
-      break;
-    case TopicClass::kQuery:
-      stateQos(q, 1);
-      break;
-    case TopicClass::kState:
-      stateQos(q, 1);
-      break;
-    case TopicClass::kWorker:
-      stateQos(q, 1);
-      q.liveliness().kind = fd::AUTOMATIC_LIVELINESS_QOS;
-      q.liveliness().lease_duration = {2, 0};
-      q.liveliness().announcement_period = {0, 500000000};
-      break;
-  }
+  classQos(q, c);
+  if (c == TopicClass::kWorker) q.liveliness().announcement_period = {0, 500000000};
   // Loss recovery is paced by the heartbeat: 3 s by default, far too slow for a rollout.
   q.reliable_writer_qos().times.heartbeatPeriod = {0, 100000000};
   q.reliability().max_blocking_time = {5, 0};
@@ -73,22 +76,7 @@ fd::DataWriterQos writerQos(TopicClass c) {
 
 fd::DataReaderQos readerQos(TopicClass c) {
   fd::DataReaderQos q;
-  switch (c) {
-    case TopicClass::kWork:
-      workQos(q);
-      break;
-    case TopicClass::kQuery:
-      stateQos(q, 1);
-      break;
-    case TopicClass::kState:
-      stateQos(q, 1);
-      break;
-    case TopicClass::kWorker:
-      stateQos(q, 1);
-      q.liveliness().kind = fd::AUTOMATIC_LIVELINESS_QOS;
-      q.liveliness().lease_duration = {2, 0};
-      break;
-  }
+  classQos(q, c);
   return q;
 }
 
