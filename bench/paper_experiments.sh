@@ -20,6 +20,9 @@ done
   "$out/five_link_lambda_1_0=lambda 1" "$out/five_link_lambda_1_3=lambda 1.3" \
   "$out/five_link_lambda_1_5=lambda 1.5" "$out/five_link_lambda_2_0=lambda 2" \
   "$out/five_link_lambda_10=lambda 10"
+"$arl" plot --out "$out/fig5_lambda_predictive.svg" --title "Five-link: lambda on sqrt(sigma^2 + beta) (PI)" \
+  "$out/five_link_lambda_predictive_1_3=lambda 1.3" "$out/five_link_lambda_predictive_1_5=lambda 1.5" \
+  "$out/five_link_lambda_predictive_2_0=lambda 2"
 "$arl" plot --out "$out/fig6_sparse.svg" --title "Five-link via point: sparse vs standard acquisition" \
   "$out/five_link_pi=sparse (ours)" "$out/five_link_standard=standard"
 python3 bench/results_table.py "$out" > "$out/table.md"

@@ -243,7 +243,10 @@ double RewardModel::logMarginalLikelihood(const Hyperparameters& theta,
   Eigen::MatrixXd linv = Eigen::MatrixXd::Identity(n, n);
   chol.triangularView<Eigen::Lower>().solveInPlace(linv);
   Eigen::MatrixXd w = alpha * alpha.transpose();
-  w.noalias() -= linv.transpose() * linv;
+  // K^-1 = L^-T L^-1 as a symmetric rank-n update: half the flops of the general product.
+  Eigen::MatrixXd kinv = Eigen::MatrixXd::Zero(n, n);
+  kinv.selfadjointView<Eigen::Lower>().rankUpdate(linv.transpose());
+  w -= kinv.selfadjointView<Eigen::Lower>();
 
   Eigen::VectorXd& g = *gradient;
   const Eigen::MatrixXd wk = w.cwiseProduct(kf);
