@@ -7,6 +7,9 @@ WORK=$(mktemp -d "${TMPDIR:-/tmp}/arl-it.XXXXXX")
 # A domain per test run, so tests running at once (or a developer's services) don't mix.
 DOMAIN=$(( (RANDOM % 200) + 20 ))
 PIDS=()
+# Shared-memory segments of processes killed earlier (kill -9 is part of these tests) can stall a
+# new participant's discovery; Fast DDS's own tool removes the ones no live process holds.
+command -v fastdds > /dev/null && fastdds shm clean > /dev/null 2>&1 || true
 
 cleanup() {
   for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill "$p" 2>/dev/null || true; done
