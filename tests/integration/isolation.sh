@@ -26,4 +26,19 @@ done
 start expert "$BIN/arl-expert" programmed --domain $DOMAIN --experiment $E "$A"
 wait "$PID_policy" || { cat "$WORK/policy.log"; fail "late-expert experiment"; }
 same_summary "$WORK/a-inproc/summary.json" "$WORK/late/summary.json"
-echo "isolation: 2 passed, 0 failed"
+
+# Ctrl-C on `arl run` stops every process it started, and says so. (A background job of a
+# script starts with SIGINT ignored; arl installs its own handler.)
+start runc "$BIN/arl" run "$SRC/configs/five_link_pi.txtpb" --domain $DOMAIN --experiment ctrl-c \
+  --workers 2 --out "$WORK/ctrlc" --no-progress
+deadline=$(( $(date +%s) + 60 ))
+until "$BIN/arl" status --domain $DOMAIN --wait 0.3 | grep "experiment ctrl-c" | grep -qE "iteration ([2-9]|[1-9][0-9])"; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "the ctrl-c experiment did not get going"
+done
+kill -INT "$PID_runc"
+code=0; wait "$PID_runc" || code=$?
+[ "$code" = 130 ] || { cat "$WORK/runc.log"; fail "arl run exited $code after SIGINT, not 130"; }
+grep -q "interrupted" "$WORK/runc.log" || fail "no word of the interruption"
+sleep 0.5
+if pgrep -f "experiment ctrl-c" > /dev/null; then pgrep -af "experiment ctrl-c"; fail "processes left behind"; fi
+echo "isolation: 3 passed, 0 failed"
