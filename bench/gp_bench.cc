@@ -55,6 +55,12 @@ void setFitCounters(benchmark::State& state, const RewardModel& model,
   state.counters["noise"] = model.hyperparameters().noise_std;
 }
 
+// n = 50, 100, 200, 400, 800 ratings.
+void allSizes(benchmark::internal::Benchmark* b) {
+  b->ArgName("n");
+  for (int n : {50, 100, 200, 400, 800}) b->Arg(n);
+}
+
 void BM_GpAddRating(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const RewardModel base = makeModel(n, fixedTheta());
@@ -72,15 +78,7 @@ void BM_GpAddRating(benchmark::State& state) {
   }
   state.counters["n"] = n;
 }
-BENCHMARK(BM_GpAddRating)
-    ->ArgName("n")
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Arg(400)
-    ->Arg(800)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GpAddRating)->Apply(allSizes)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 // What addRating's O(n^2) is made of, on a Cholesky factor of the model's size n:
 //   part 0: chol_.conservativeResize(n + 1, n + 1), a reallocation and copy of the whole factor
@@ -127,14 +125,7 @@ void BM_GpRefactorise(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_GpRefactorise)
-    ->ArgName("n")
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Arg(400)
-    ->Arg(800)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GpRefactorise)->Apply(allSizes)->Unit(benchmark::kMicrosecond);
 
 void BM_GpPredict800(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -146,14 +137,7 @@ void BM_GpPredict800(benchmark::State& state) {
     benchmark::DoNotOptimize(p.variance.data());
   }
 }
-BENCHMARK(BM_GpPredict800)
-    ->ArgName("n")
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Arg(400)
-    ->Arg(800)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GpPredict800)->Apply(allSizes)->Unit(benchmark::kMicrosecond);
 
 void lmlGradientLoop(benchmark::State& state, const RewardModel& model,
                      const Hyperparameters& theta) {
@@ -171,14 +155,7 @@ void BM_GpLmlGradient(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   lmlGradientLoop(state, makeModel(n, fixedTheta()), fixedTheta());
 }
-BENCHMARK(BM_GpLmlGradient)
-    ->ArgName("n")
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Arg(400)
-    ->Arg(800)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GpLmlGradient)->Apply(allSizes)->Unit(benchmark::kMillisecond);
 
 // The same at a short length scale (0.02, inside the fit's box [0.01, 100], where random restarts
 // land): most of K underflows, and the entries that end up subnormal make every kernel,

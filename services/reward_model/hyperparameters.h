@@ -12,6 +12,11 @@ struct Hyperparameters {
   Eigen::VectorXd length_scales;  // theta1: one entry (isotropic, the paper) or one per dimension
   double noise_std = 1.0;         // sqrt(beta)
 
+  // theta with one length scale for every outcome dimension (the paper's kernel).
+  static Hyperparameters isotropic(double signal_std, double length_scale, double noise_std) {
+    return Hyperparameters{signal_std, Eigen::VectorXd::Constant(1, length_scale), noise_std};
+  }
+
   double noiseVariance() const { return noise_std * noise_std; }
   bool isotropic() const { return length_scales.size() == 1; }
   // Throws std::invalid_argument naming the offending value.

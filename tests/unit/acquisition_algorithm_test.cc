@@ -17,11 +17,7 @@ namespace arl {
 namespace {
 
 Hyperparameters theta(double signal, double length, double noise) {
-  Hyperparameters h;
-  h.signal_std = signal;
-  h.length_scales = Eigen::VectorXd::Constant(1, length);
-  h.noise_std = noise;
-  return h;
+  return Hyperparameters::isotropic(signal, length, noise);
 }
 
 AcquisitionOptions fixedHyperparameters() {

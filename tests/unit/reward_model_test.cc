@@ -18,11 +18,7 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586;
 
 Hyperparameters isotropic(double signal, double length, double noise) {
-  Hyperparameters h;
-  h.signal_std = signal;
-  h.length_scales = Eigen::VectorXd::Constant(1, length);
-  h.noise_std = noise;
-  return h;
+  return Hyperparameters::isotropic(signal, length, noise);
 }
 
 // k(a, b) written out from the paper's formula, with one length scale per dimension.
