@@ -16,7 +16,7 @@ check() {
   done
 }
 check via2 "$SRC/configs/via2_budget20.txtpb"
-check five "$SRC/configs/five_link_pi.txtpb" --set 'total_rollouts: 300'
+check five "$SRC/configs/five_link_pi.txtpb" --set 'total_rollouts: 400'
 # The same with the shipped XML profiles in force.
 FASTRTPS_DEFAULT_PROFILES_FILE="$SRC/deploy/fastdds-profiles.xml" check xml "$SRC/configs/via1_budget10.txtpb"
 q=$(json_get "$WORK/five-run3/summary.json" "['queries']['max']")
