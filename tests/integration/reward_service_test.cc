@@ -168,6 +168,20 @@ TEST_F(RewardServiceTest, AcknowledgesEveryVerdictAndRepliesIdempotently) {
   EXPECT_EQ(again.front().ratings(), ratings_after);
   EXPECT_TRUE(takeValid(queries, 500ms).empty());
 
+  // The same iteration for other episodes is not a retry: an error, and the stored reply kept.
+  arl::dds::RewardRequest clash = request(0, 4, {0.2, 0.1, 0.3});
+  clash.episode_ids()[0] = 999;
+  ASSERT_TRUE(requests.write(clash));
+  const auto clashed = takeValid(replies, 10s);
+  ASSERT_EQ(clashed.size(), 1u);
+  EXPECT_NE(clashed.front().error().find("already answered"), std::string::npos)
+      << clashed.front().error();
+  EXPECT_TRUE(clashed.front().mean().empty());
+  ASSERT_TRUE(requests.write(request(0, 5, {0.5, 0.4, 0.3})));
+  const auto kept = takeValid(replies, 10s);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept.front().mean(), reply.front().mean());
+
   // A request that does not fit the task is answered with an error naming the problem.
   arl::dds::RewardRequest bad = request(1, 3, {0.5});
   bad.outcome_dim(3);

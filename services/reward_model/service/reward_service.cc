@@ -50,9 +50,19 @@ void RewardService::run() {
 void RewardService::handleRequest(const arl::dds::RewardRequest& request) {
   const auto done = answered_.find(request.iteration());
   if (done != answered_.end()) {
-    // A retry (or a duplicate delivery): the same reply, and no second round of queries.
-    arl::dds::RewardReply reply = done->second;
+    arl::dds::RewardReply reply = done->second.reply;
     reply.request_id(request.request_id());
+    if (done->second.episode_ids != request.episode_ids()) {
+      // Not a retry: another run on this experiment id (a restarted or second arl-policy).
+      // Answering it from the store would hand it another run's rewards.
+      reply.mean({});
+      reply.stddev({});
+      reply.error("iteration " + std::to_string(request.iteration()) + " of experiment '" +
+                  experiment_id_ +
+                  "' was already answered for other episodes: is a second arl-policy running "
+                  "on this experiment id, or was it restarted? Use a new --experiment id.");
+    }
+    // A retry (or a duplicate delivery): the same reply, and no second round of queries.
     replies_.write(reply);
     return;
   }
@@ -102,7 +112,7 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request) {
     reply.error(e.what());
     std::cerr << "[arl-reward] " << e.what() << "\n";
   }
-  answered_[request.iteration()] = reply;
+  answered_[request.iteration()] = Answered{request.episode_ids(), reply};
   replies_.write(reply);
   publishModelStatus(0);
 }

@@ -58,9 +58,13 @@ class RewardService {
   dds::Writer<arl::dds::RatingAck> acks_;
   dds::Writer<arl::dds::ModelStatus> status_;
 
-  std::map<std::uint64_t, Episode> episodes_;                // every episode seen, by id
-  std::map<std::uint64_t, double> vanilla_ratings_;          // VANILLA: the rating of each episode
-  std::map<std::uint32_t, arl::dds::RewardReply> answered_;  // by iteration
+  std::map<std::uint64_t, Episode> episodes_;        // every episode seen, by id
+  std::map<std::uint64_t, double> vanilla_ratings_;  // VANILLA: the rating of each episode
+  struct Answered {
+    std::vector<std::uint64_t> episode_ids;  // what was asked, to tell a retry from a clash
+    arl::dds::RewardReply reply;
+  };
+  std::map<std::uint32_t, Answered> answered_;  // by iteration
   std::map<std::uint64_t, std::uint64_t> query_of_episode_;
   std::set<std::uint64_t> rated_queries_;
   std::uint64_t next_query_id_ = 1;
