@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `arl run` with 1 and 3 workers gives the summary.json and CSV of the in-process runner,
-# on the via-point task and on the ODE five-link task (more than 10 episodes and queries, so
+# on the via-point task, on the ODE five-link task and in vanilla mode (more than 10 episodes and queries, so
 # the keyed topics run past Fast DDS's default of 10 instances).
 source "$(dirname "$0")/lib.sh" "$@"
 check() {
@@ -17,8 +17,10 @@ check() {
 }
 check via2 "$SRC/configs/via2_budget20.txtpb"
 check five "$SRC/configs/five_link_pi.txtpb" --set 'total_rollouts: 400'
+# Vanilla RL over DDS: the expert rates every rollout (100 queries, each its own instance).
+check vanilla "$SRC/configs/five_link_vanilla.txtpb" --set 'total_rollouts: 100'
 # The same with the shipped XML profiles in force.
 FASTRTPS_DEFAULT_PROFILES_FILE="$SRC/deploy/fastdds-profiles.xml" check xml "$SRC/configs/via1_budget10.txtpb"
 q=$(json_get "$WORK/five-run3/summary.json" "['queries']['max']")
 python3 -c "import sys; sys.exit(0 if float('$q') > 10 else 1)" || fail "only $q queries: need > 10"
-echo "equivalence: 6 passed, 0 failed"
+echo "equivalence: 8 passed, 0 failed"
