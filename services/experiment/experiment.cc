@@ -102,6 +102,7 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
     if (options.vanilla) {
       for (const Episode& e : episodes) {
         ratings[e.id] = rate(e, rollouts.at(e.id));
+        result.queries.push_back(Query{e.id, it, rollouts.at(e.id).outcome, ratings[e.id], 0.0});
         ++queries;
       }
       for (const Episode& e : window) rewards.push_back(ratings.at(e.id));

@@ -122,7 +122,12 @@ TEST(ExperimentTest, VanillaRatesEveryRollout) {
   ASSERT_EQ(run.result.iterations.size(), 10u);
   EXPECT_EQ(run.ratings, 100);
   EXPECT_EQ(run.result.iterations.back().queries, 100);
-  EXPECT_TRUE(run.result.queries.empty());  // no reward-model queries
+  // Every rating is logged, once, in episode order (the same log as the distributed run's).
+  ASSERT_EQ(run.result.queries.size(), 100u);
+  for (std::size_t i = 0; i < run.result.queries.size(); ++i) {
+    EXPECT_EQ(run.result.queries[i].episode_id, i);
+    EXPECT_EQ(run.result.queries[i].iteration, static_cast<int>(i / 10));
+  }
 }
 
 TEST(ExperimentTest, InitialPolicyIsSeededGaussian) {
