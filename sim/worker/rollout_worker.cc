@@ -74,6 +74,7 @@ void RolloutWorker::run() {
       if (!r.valid() || r.data.worker_id() != worker_id_) continue;
       if (!experiment_id_.empty() && r.data.experiment_id() != experiment_id_) continue;
       ++outstanding_;
+      const auto t0 = Clock::now();
       const arl::dds::RolloutResult result = execute(r.data);
       --outstanding_;
       ++executed_;
@@ -81,6 +82,7 @@ void RolloutWorker::run() {
         std::cerr << "[" << worker_id_ << "] could not send the result of episode "
                   << result.episode_id() << "\n";
       }
+      busy_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count();
       if (Clock::now() - last_announce > 500ms) {
         announce();
         last_announce = Clock::now();

@@ -19,6 +19,7 @@ class RolloutWorker {
   RolloutWorker(dds::Participant& participant, std::string worker_id, std::string experiment_id);
   void run();  // until shutdownRequested()
   int executed() const { return executed_; }
+  double busySeconds() const { return busy_seconds_; }
 
  private:
   void announce();
@@ -33,6 +34,7 @@ class RolloutWorker {
   std::map<std::string, std::unique_ptr<Task>> tasks_;  // by task_config text
   int outstanding_ = 0;
   int executed_ = 0;
+  double busy_seconds_ = 0.0;  // executing requests, conversions and replies included
 };
 
 }  // namespace arl

@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
     arl::dds::Participant participant(domain, "arl-sim-worker/" + worker_id, 2.0);
     arl::RolloutWorker worker(participant, worker_id, experiment);
     worker.run();
-    std::cout << worker_id << ": executed " << worker.executed() << " rollouts\n";
+    std::cout << worker_id << ": executed " << worker.executed() << " rollouts, busy "
+              << worker.busySeconds() << " s\n";
   } catch (const std::exception& e) {
     std::cerr << "arl-sim-worker: error: " << e.what() << "\n";
     return 2;
