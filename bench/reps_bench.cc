@@ -56,6 +56,7 @@ void runUpdate(benchmark::State& state, bool diagonal, bool bounded_step) {
 void BM_RepsUpdateDiag(benchmark::State& state) { runUpdate(state, true, false); }
 void BM_RepsUpdateFull(benchmark::State& state) { runUpdate(state, false, false); }
 void BM_RepsUpdateFullBounded(benchmark::State& state) { runUpdate(state, false, true); }
+void BM_RepsUpdateDiagBounded(benchmark::State& state) { runUpdate(state, true, true); }
 
 void sampleCounts(benchmark::internal::Benchmark* b) {
   b->ArgName("N")->Unit(benchmark::kMicrosecond);
@@ -65,10 +66,11 @@ BENCHMARK(BM_RepsUpdateDiag)->Apply(sampleCounts);
 BENCHMARK(BM_RepsUpdateFull)->Apply(sampleCounts);
 // With bounded_step the full-covariance fit is bisected toward the old policy (40 KL evaluations).
 BENCHMARK(BM_RepsUpdateFullBounded)->Apply(sampleCounts);
+// Diagonal policies (the default) take klDivergence's O(d) path.
+BENCHMARK(BM_RepsUpdateDiagBounded)->Apply(sampleCounts);
 
-// klDivergence between two full 100-dim Gaussians, with the `contexts` argument shaped as
-// Reps::update passes it for a non-contextual policy (features.transpose(), 0 x N) and, at N = 1,
-// as gaussian_policy.h documents it (0 x 1). The result is the same; the cost is not.
+// klDivergence between two full 100-dim Gaussians for N identical (empty) contexts: Reps::update
+// now passes one (0 x 1) for a non-contextual policy; N > 1 shows what that saves.
 void BM_KlDivergenceNonContextual(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   std::mt19937_64 rng(11);

@@ -1,5 +1,6 @@
 #include "services/policy_search/gaussian_policy.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -53,10 +54,50 @@ Eigen::VectorXd GaussianPolicy::sample(const Eigen::VectorXd& context, std::mt19
   return meanFor(context) + chol_.triangularView<Eigen::Lower>() * z;
 }
 
+namespace {
+
+bool isDiagonal(const Eigen::MatrixXd& m) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j) {
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      if (i != j && m(i, j) != 0.0) return false;
+    }
+  }
+  return true;
+}
+
+// The mean of a function of the mean difference q - p over the contexts.
+template <class F>
+double averageOverContexts(const GaussianPolicy& p, const GaussianPolicy& q,
+                           const Eigen::MatrixXd& contexts, F f) {
+  const Eigen::Index m = std::max<Eigen::Index>(contexts.cols(), 1);
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::VectorXd s =
+        contexts.cols() == 0 ? Eigen::VectorXd(0) : Eigen::VectorXd(contexts.col(j));
+    sum += f(q.meanFor(s) - p.meanFor(s));
+  }
+  return sum / static_cast<double>(m);
+}
+
+}  // namespace
+
 double klDivergence(const GaussianPolicy& p, const GaussianPolicy& q,
                     const Eigen::MatrixXd& contexts) {
   if (p.dim() != q.dim()) throw std::invalid_argument("klDivergence: dimensions differ");
   const Eigen::Index d = p.dim();
+  if (isDiagonal(p.covariance()) && isDiagonal(q.covariance())) {
+    // O(d) for the diagonal policies REPS fits by default (the bounded step calls this often).
+    const Eigen::ArrayXd vp = p.covariance().diagonal().array();
+    const Eigen::ArrayXd vq = q.covariance().diagonal().array();
+    if ((vp <= 0.0).any() || (vq <= 0.0).any()) {
+      throw std::invalid_argument("klDivergence: covariance is not positive definite");
+    }
+    const double base = (vp / vq).sum() - static_cast<double>(d) + vq.log().sum() - vp.log().sum();
+    const double mahalanobis = averageOverContexts(
+        p, q, contexts,
+        [&](const Eigen::VectorXd& diff) { return (diff.array().square() / vq).sum(); });
+    return 0.5 * (base + mahalanobis);
+  }
   const Eigen::LLT<Eigen::MatrixXd> lq(q.covariance());
   const Eigen::LLT<Eigen::MatrixXd> lp(p.covariance());
   if (lq.info() != Eigen::Success || lp.info() != Eigen::Success) {
@@ -67,15 +108,9 @@ double klDivergence(const GaussianPolicy& p, const GaussianPolicy& q,
   const double logdet_q = 2.0 * lq.matrixLLT().diagonal().array().log().sum();
   const double logdet_p = 2.0 * lp.matrixLLT().diagonal().array().log().sum();
   const double base = solved.trace() - static_cast<double>(d) + logdet_q - logdet_p;
-  const Eigen::Index m = std::max<Eigen::Index>(contexts.cols(), 1);
-  double mahalanobis = 0.0;
-  for (Eigen::Index j = 0; j < m; ++j) {
-    const Eigen::VectorXd s =
-        contexts.cols() == 0 ? Eigen::VectorXd(0) : Eigen::VectorXd(contexts.col(j));
-    const Eigen::VectorXd diff = q.meanFor(s) - p.meanFor(s);
-    mahalanobis += diff.dot(lq.solve(diff));
-  }
-  return 0.5 * (base + mahalanobis / static_cast<double>(m));
+  const double mahalanobis = averageOverContexts(
+      p, q, contexts, [&](const Eigen::VectorXd& diff) { return diff.dot(lq.solve(diff)); });
+  return 0.5 * (base + mahalanobis);
 }
 
 }  // namespace arl
