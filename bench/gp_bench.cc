@@ -175,25 +175,9 @@ BENCHMARK(BM_GpLmlGradientShortLength)
 constexpr int kRestarts = 4;  // + the start from the current theta = 5 L-BFGS runs
 constexpr std::uint64_t kFitSeed = 1;
 
-void BM_GpFit(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const RewardModel base = makeModel(n, fitStart());
-  RewardModel::FitResult fit;
-  RewardModel fitted = base;
-  for (auto _ : state) {
-    state.PauseTiming();
-    RewardModel model = base;
-    state.ResumeTiming();
-    fit = model.fitHyperparameters(fitBounds(), kRestarts, kFitSeed);
-    benchmark::DoNotOptimize(fit);
-    state.PauseTiming();
-    fitted = std::move(model);
-    state.ResumeTiming();
-  }
-  setFitCounters(state, fitted, fit);
-}
-
-void BM_GpFitPredict800(benchmark::State& state) {
+// Hyperparameter fit (5 L-BFGS starts) from a fresh copy of the n-rating model each iteration,
+// optionally followed by predicting 800 candidates (the scikit-learn comparison's unit of work).
+void fitLoop(benchmark::State& state, bool predict) {
   const int n = static_cast<int>(state.range(0));
   const RewardModel base = makeModel(n, fitStart());
   const Eigen::MatrixXd candidates = makeSyntheticData(kCandidates, kCandidateSeed).outcomes;
@@ -204,15 +188,21 @@ void BM_GpFitPredict800(benchmark::State& state) {
     RewardModel model = base;
     state.ResumeTiming();
     fit = model.fitHyperparameters(fitBounds(), kRestarts, kFitSeed);
-    Prediction p = model.predict(candidates);
-    benchmark::DoNotOptimize(p.mean.data());
-    benchmark::DoNotOptimize(p.variance.data());
+    benchmark::DoNotOptimize(fit);
+    if (predict) {
+      Prediction p = model.predict(candidates);
+      benchmark::DoNotOptimize(p.mean.data());
+      benchmark::DoNotOptimize(p.variance.data());
+    }
     state.PauseTiming();
     fitted = std::move(model);
     state.ResumeTiming();
   }
   setFitCounters(state, fitted, fit);
 }
+
+void BM_GpFit(benchmark::State& state) { fitLoop(state, false); }
+void BM_GpFitPredict800(benchmark::State& state) { fitLoop(state, true); }
 
 // A fit at n = 800 takes seconds: one iteration per repetition there.
 void fitArgs(benchmark::internal::Benchmark* b) { b->ArgName("n")->Unit(benchmark::kMillisecond); }
