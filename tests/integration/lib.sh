@@ -20,7 +20,17 @@ cleanup() {
 }
 trap cleanup EXIT
 
-fail() { echo "FAIL: $*" >&2; exit 1; }
+# fail MESSAGE: reports, with the last lines of every process's log, so a failure on a CI machine
+# can be diagnosed from its output alone.
+fail() {
+  echo "FAIL: $*" >&2
+  for log in "$WORK"/*.log; do
+    [ -e "$log" ] || continue
+    echo "--- $(basename "$log") (last 15 lines)" >&2
+    tail -n 15 "$log" >&2
+  done
+  exit 1
+}
 
 # start NAME CMD...: runs CMD in the background with its output in $WORK/NAME.log
 start() {

@@ -15,7 +15,8 @@ start policy "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CFG" --set "$L
   --out "$WORK/killed" --min-workers 3 --no-progress
 # Kill once the experiment is well under way (iteration 5 of 60 done).
 deadline=$(( $(date +%s) + 60 ))
-until "$BIN/arl" status --domain $DOMAIN --wait 0.3 | grep "experiment $E" | grep -qE "iteration ([5-9]|[1-9][0-9])"; do
+until "$BIN/arl" status --domain $DOMAIN --wait 0.3 > "$WORK/status.log" 2>&1 &&
+  grep "experiment $E" "$WORK/status.log" | grep -qE "iteration ([5-9]|[1-9][0-9])"; do
   [ "$(date +%s)" -lt "$deadline" ] || fail "the experiment did not get going"
 done
 kill -0 "$PID_policy" 2>/dev/null || fail "the experiment ended before the kill"
@@ -35,7 +36,8 @@ start j1 "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w1 --experiment $
 start policy2 "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CFG" --out "$WORK/joined" \
   --no-progress --set "$LONG"
 deadline=$(( $(date +%s) + 60 ))
-until "$BIN/arl" status --domain $DOMAIN --wait 0.3 | grep "experiment $E" | grep -qE "iteration ([2-9]|[1-9][0-9])"; do
+until "$BIN/arl" status --domain $DOMAIN --wait 0.3 > "$WORK/status.log" 2>&1 &&
+  grep "experiment $E" "$WORK/status.log" | grep -qE "iteration ([2-9]|[1-9][0-9])"; do
   [ "$(date +%s)" -lt "$deadline" ] || fail "the second experiment did not get going"
 done
 start j2 "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w2 --experiment $E
