@@ -24,7 +24,10 @@
           <max_samples_per_instance>4</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>2000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="arl_work">
       <qos>
@@ -39,6 +42,7 @@
           <max_samples_per_instance>4</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
+      <times><initialAcknackDelay><sec>0</sec><nanosec>2000000</nanosec></initialAcknackDelay></times>
     </data_reader>
 
     <data_writer profile_name="arl_query">
@@ -54,7 +58,10 @@
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>2000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="arl_query">
       <qos>
@@ -69,6 +76,7 @@
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
+      <times><initialAcknackDelay><sec>0</sec><nanosec>2000000</nanosec></initialAcknackDelay></times>
     </data_reader>
 
     <data_writer profile_name="arl_state">
@@ -84,7 +92,10 @@
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>2000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="arl_state">
       <qos>
@@ -99,6 +110,7 @@
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
+      <times><initialAcknackDelay><sec>0</sec><nanosec>2000000</nanosec></initialAcknackDelay></times>
     </data_reader>
 
     <data_writer profile_name="arl_worker">
@@ -119,7 +131,10 @@
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
-      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>2000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="arl_worker">
       <qos>
@@ -138,6 +153,7 @@
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
+      <times><initialAcknackDelay><sec>0</sec><nanosec>2000000</nanosec></initialAcknackDelay></times>
     </data_reader>
   </profiles>
 </dds>

@@ -32,6 +32,8 @@ TEST(QosProfilesTest, XmlProfilesMatchTheCompiledPresets) {
     EXPECT_EQ(w.liveliness().lease_duration, wc.liveliness().lease_duration);
     EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod,
               wc.reliable_writer_qos().times.heartbeatPeriod);
+    EXPECT_EQ(w.reliable_writer_qos().times.initialHeartbeatDelay,
+              wc.reliable_writer_qos().times.initialHeartbeatDelay);
     fd::DataReaderQos r;
     ASSERT_EQ(sub->get_datareader_qos_from_profile(profileName(c), r), ReturnCode_t::RETCODE_OK);
     const fd::DataReaderQos rc = readerQos(c);
@@ -39,6 +41,8 @@ TEST(QosProfilesTest, XmlProfilesMatchTheCompiledPresets) {
     EXPECT_EQ(r.durability().kind, rc.durability().kind);
     EXPECT_EQ(r.history().kind, rc.history().kind);
     EXPECT_EQ(r.resource_limits().max_instances, rc.resource_limits().max_instances);
+    EXPECT_EQ(r.reliable_reader_qos().times.initialAcknackDelay,
+              rc.reliable_reader_qos().times.initialAcknackDelay);
   }
   p.get()->delete_publisher(pub);
   p.get()->delete_subscriber(sub);

@@ -1,5 +1,13 @@
 #include "services/common/dds/qos.h"
 
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
 namespace arl::dds {
 namespace fd = eprosima::fastdds::dds;
 namespace {
@@ -70,6 +78,9 @@ fd::DataWriterQos writerQos(TopicClass c) {
   if (c == TopicClass::kWorker) q.liveliness().announcement_period = {0, 500000000};
   // Loss recovery is paced by the heartbeat: 3 s by default, far too slow for a rollout.
   q.reliable_writer_qos().times.heartbeatPeriod = {0, 100000000};
+  // A newly matched reader gets the history (a worker's announcement, a pending query) after
+  // the first heartbeat / acknack exchange: 12 ms and 70 ms by default, 2 ms here.
+  q.reliable_writer_qos().times.initialHeartbeatDelay = {0, 2000000};
   q.reliability().max_blocking_time = {5, 0};
   return q;
 }
@@ -77,12 +88,41 @@ fd::DataWriterQos writerQos(TopicClass c) {
 fd::DataReaderQos readerQos(TopicClass c) {
   fd::DataReaderQos q;
   classQos(q, c);
+  q.reliable_reader_qos().times.initialAcknackDelay = {0, 2000000};
   return q;
 }
 
+Transport transportFromName(const std::string& name) {
+  if (name.empty() || name == "UDPv4") return Transport::kUdp;
+  if (name == "DEFAULT") return Transport::kUdpAndShm;
+  if (name == "SHM") return Transport::kShm;
+  throw std::invalid_argument("FASTDDS_BUILTIN_TRANSPORTS='" + name +
+                              "': ARL understands UDPv4 (its default), DEFAULT (UDPv4 + shared "
+                              "memory) and SHM");
+}
+
 fd::DomainParticipantQos participantQos(const std::string& name, double lease_seconds) {
-  fd::DomainParticipantQos q;
+  // The factory's default carries the XML default participant profile, if one was loaded.
+  fd::DomainParticipantQos q =
+      fd::DomainParticipantFactory::get_instance()->get_default_participant_qos();
   q.name(name);
+  // A profile that chose its own transports wins; otherwise the environment decides. UDP is the
+  // default because a process killed while it held a Fast DDS 2.9 shared-memory port can stall
+  // the discovery of participants started after it (eProsima/Fast-DDS#1144, #2003).
+  if (q.transport().use_builtin_transports && q.transport().user_transports.empty()) {
+    const char* env = std::getenv("FASTDDS_BUILTIN_TRANSPORTS");
+    const Transport t = transportFromName(env ? env : "");
+    if (t != Transport::kUdpAndShm) {
+      q.transport().use_builtin_transports = false;
+      if (t == Transport::kUdp) {
+        q.transport().user_transports.push_back(
+            std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+      } else {
+        q.transport().user_transports.push_back(
+            std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+      }
+    }
+  }
   const auto whole = static_cast<int32_t>(lease_seconds);
   const auto nanos = static_cast<uint32_t>((lease_seconds - whole) * 1e9);
   q.wire_protocol().builtin.discovery_config.leaseDuration = {whole, nanos};
@@ -90,6 +130,10 @@ fd::DomainParticipantQos participantQos(const std::string& name, double lease_se
   const auto aw = static_cast<int32_t>(announce);
   q.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = {
       aw, static_cast<uint32_t>((announce - aw) * 1e9)};
+  // Processes of one experiment start within milliseconds of each other: announce every 20 ms
+  // at first (Fast DDS: 5 x 100 ms), so that they find each other in tens of milliseconds.
+  q.wire_protocol().builtin.discovery_config.initial_announcements.count = 10;
+  q.wire_protocol().builtin.discovery_config.initial_announcements.period = {0, 20000000};
   return q;
 }
 

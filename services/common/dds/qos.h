@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
@@ -25,7 +26,15 @@ std::string profileName(TopicClass c);
 eprosima::fastdds::dds::DataWriterQos writerQos(TopicClass c);
 eprosima::fastdds::dds::DataReaderQos readerQos(TopicClass c);
 
-// Participant QoS: a short lease so a killed process is noticed within seconds, not 20 s.
+// The transports a participant uses, named as Fast DDS >= 2.12's FASTDDS_BUILTIN_TRANSPORTS
+// (which 2.9 itself ignores, so ARL reads it): "UDPv4" (also when unset), "DEFAULT" (UDPv4 and
+// shared memory) or "SHM". Throws std::invalid_argument naming the accepted values.
+enum class Transport { kUdp, kUdpAndShm, kShm };
+Transport transportFromName(const std::string& name);
+
+// Participant QoS: the factory default (an XML default profile applies), a short lease so a
+// killed process is noticed within seconds, not 20 s, and the transports above unless the XML
+// profile chose its own.
 eprosima::fastdds::dds::DomainParticipantQos participantQos(const std::string& name,
                                                             double lease_seconds);
 
