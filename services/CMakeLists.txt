@@ -10,7 +10,8 @@ target_link_libraries(arl_config PUBLIC arl_proto arl_experiment arl_sim)
 arl_warnings(arl_config)
 
 # arl_dds: DDS participant, QoS presets and typed endpoints (the service shells' plumbing).
-add_library(arl_dds STATIC common/dds/participant.cc common/dds/qos.cc common/convert.cc
+add_library(arl_dds STATIC common/dds/participant.cc common/dds/qos.cc
+            common/dds/worker_filter.cc common/convert.cc
             common/shutdown.cc)
 target_include_directories(arl_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_dds PUBLIC arl_idl arl_sim fastrtps)

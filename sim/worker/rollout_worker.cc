@@ -5,6 +5,7 @@
 
 #include "services/common/config.h"
 #include "services/common/convert.h"
+#include "services/common/dds/worker_filter.h"
 #include "services/common/shutdown.h"
 
 namespace arl {
@@ -18,7 +19,8 @@ RolloutWorker::RolloutWorker(dds::Participant& participant, std::string worker_i
       experiment_id_(std::move(experiment_id)),
       status_(participant, topics::kWorkerStatus, dds::TopicClass::kWorker),
       requests_(participant, topics::kRolloutRequest, dds::TopicClass::kWork,
-                "arl/rollout_request/" + worker_id_, "worker_id = %0", {"'" + worker_id_ + "'"}),
+                "arl/rollout_request/" + worker_id_, dds::kWorkerFilterExpression,
+                {"'" + worker_id_ + "'"}, dds::kWorkerFilterClass),
       results_(participant, topics::kRolloutResult, dds::TopicClass::kWork) {}
 
 void RolloutWorker::announce() {
@@ -69,7 +71,7 @@ void RolloutWorker::run() {
       announce();  // a heartbeat: the policy service re-assigns the work of a silent worker
       last_announce = Clock::now();
     }
-    waiter.wait(50ms);
+    waiter.wait(20ms);
     for (const auto& r : requests_.take()) {
       if (!r.valid() || r.data.worker_id() != worker_id_) continue;
       if (!experiment_id_.empty() && r.data.experiment_id() != experiment_id_) continue;

@@ -19,3 +19,8 @@ target_link_libraries(qos_profiles_test PRIVATE arl_dds GTest::gtest_main)
 target_compile_definitions(qos_profiles_test PRIVATE ARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 arl_warnings(qos_profiles_test)
 gtest_discover_tests(qos_profiles_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+
+add_executable(dds_plumbing_test dds_plumbing_test.cc)
+target_link_libraries(dds_plumbing_test PRIVATE arl_dds GTest::gtest_main)
+arl_warnings(dds_plumbing_test)
+gtest_discover_tests(dds_plumbing_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)

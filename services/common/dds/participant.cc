@@ -1,11 +1,17 @@
 #include "services/common/dds/participant.h"
 
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
 #include <stdexcept>
 #include <thread>
+
+#include <fastdds/dds/log/Log.hpp>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "arlTypeObject.h"
+#include "services/common/dds/worker_filter.h"
 
 namespace arl::dds {
 
@@ -19,6 +25,9 @@ Participant::Participant(int domain, const std::string& name, double lease_secon
     throw std::runtime_error("DDS: cannot create participant '" + name + "' on domain " +
                              std::to_string(domain));
   }
+  // Every participant knows the worker filter: writers then filter before sending.
+  static WorkerFilterFactory worker_filter;  // outlives every participant
+  participant_->register_content_filter_factory(kWorkerFilterClass, &worker_filter);
   publisher_ = participant_->create_publisher(fd::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fd::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) {
@@ -40,9 +49,10 @@ fd::Topic* Participant::createTopic(const std::string& name, const std::string& 
 
 fd::ContentFilteredTopic* Participant::filteredTopic(fd::Topic* related, const std::string& name,
                                                      const std::string& expression,
-                                                     const std::vector<std::string>& parameters) {
-  fd::ContentFilteredTopic* t =
-      participant_->create_contentfilteredtopic(name, related, expression, parameters);
+                                                     const std::vector<std::string>& parameters,
+                                                     const char* filter_class) {
+  fd::ContentFilteredTopic* t = participant_->create_contentfilteredtopic(name, related, expression,
+                                                                          parameters, filter_class);
   if (!t) {
     throw std::runtime_error("DDS: cannot create content filter '" + expression + "' on '" +
                              related->get_name() + "'");
@@ -65,6 +75,14 @@ fd::DataReader* Participant::createReader(fd::TopicDescription* topic, TopicClas
   fd::DataReader* r = subscriber_->create_datareader(topic, qos);
   if (!r) throw std::runtime_error("DDS: cannot create reader on '" + topic->get_name() + "'");
   return r;
+}
+
+void exitProcess(int code) {
+  eprosima::fastdds::dds::Log::Flush();
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  std::_Exit(code);
 }
 
 bool waitForReaders(fd::DataWriter* writer, int count, std::chrono::milliseconds timeout) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
@@ -42,9 +43,11 @@ class Participant {
     if (!participant_->find_type(type.get_type_name())) type.register_type(participant_);
     return topics_[name] = createTopic(name, type.get_type_name());
   }
+  // filter_class: a registered filter (FASTDDS_SQLFILTER_NAME, or kWorkerFilterClass).
   fd::ContentFilteredTopic* filteredTopic(fd::Topic* related, const std::string& name,
                                           const std::string& expression,
-                                          const std::vector<std::string>& parameters);
+                                          const std::vector<std::string>& parameters,
+                                          const char* filter_class);
   fd::DataWriter* createWriter(fd::Topic* topic, TopicClass c);
   fd::DataReader* createReader(fd::TopicDescription* topic, TopicClass c);
 
@@ -60,6 +63,11 @@ class Participant {
   fd::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fd::Topic*> topics_;
 };
+
+// Ends the process with `code` once every Participant has been deleted. Fast DDS 2.9's factory
+// destructor, run at exit, sleeps 100 ms with nothing left to tear down; a distributed run pays
+// that once per process on its critical path, so DDS executables leave through here.
+[[noreturn]] void exitProcess(int code);
 
 // Waits until `writer` is matched with at least `count` readers (samples written before
 // discovery completes are lost). Returns false on time-out.
@@ -107,18 +115,21 @@ class Reader {
  public:
   Reader(Participant& p, const std::string& topic, TopicClass c)
       : reader_(p.createReader(p.topic<T>(topic), c)) {}
-  // A reader that only receives samples matching `expression` (DDSSQL, e.g. "worker_id = %0").
+  // A reader that only receives samples matching `expression` of `filter_class` (DDSSQL by
+  // default, e.g. "worker_id = %0").
   Reader(Participant& p, const std::string& topic, TopicClass c, const std::string& filter_name,
-         const std::string& expression, const std::vector<std::string>& parameters)
+         const std::string& expression, const std::vector<std::string>& parameters,
+         const char* filter_class = FASTDDS_SQLFILTER_NAME)
       : reader_(p.createReader(
-            p.filteredTopic(p.topic<T>(topic), filter_name, expression, parameters), c)) {}
+            p.filteredTopic(p.topic<T>(topic), filter_name, expression, parameters, filter_class),
+            c)) {}
 
   // Every available sample, valid or an instance-state change, in reception order.
   std::vector<Received<T>> take() {
     std::vector<Received<T>> out;
     Received<T> r;
     while (reader_->take_next_sample(&r.data, &r.info) == ReturnCode_t::RETCODE_OK) {
-      out.push_back(r);
+      out.push_back(std::move(r));
       r = Received<T>();
     }
     return out;

@@ -1,0 +1,146 @@
+// The DDS plumbing under every service, with real participants: the worker content filter
+// (each worker receives exactly the requests assigned to it, on every transport choice) and the
+// transport selection of FASTDDS_BUILTIN_TRANSPORTS.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <gtest/gtest.h>
+
+#include "services/common/dds/participant.h"
+#include "services/common/dds/topics.h"
+#include "services/common/dds/worker_filter.h"
+
+namespace arl::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+eprosima::fastrtps::rtps::SerializedPayload_t serialize(const arl::dds::RolloutRequest& r) {
+  arl::dds::RolloutRequestPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(
+      type.getSerializedSizeProvider(const_cast<arl::dds::RolloutRequest*>(&r))());
+  EXPECT_TRUE(type.serialize(const_cast<arl::dds::RolloutRequest*>(&r), &payload));
+  return payload;
+}
+
+TEST(WorkerFilterTest, ReadsTheWorkerIdOfASerializedRequest) {
+  arl::dds::RolloutRequest r;
+  r.experiment_id("an-experiment");
+  r.episode_id(123456789);
+  r.worker_id("lab-pc-3.w2");
+  r.task_config("five_link { }");
+  r.omega(std::vector<double>(100, 0.5));
+  EXPECT_EQ(rolloutRequestWorkerId(serialize(r)), "lab-pc-3.w2");
+}
+
+TEST(WorkerFilterTest, AMalformedPayloadMatchesNoWorker) {
+  arl::dds::RolloutRequest r;
+  r.experiment_id("an-experiment");
+  r.worker_id("w1");
+  eprosima::fastrtps::rtps::SerializedPayload_t payload = serialize(r);
+  payload.length = 10;  // cut inside the experiment id
+  EXPECT_EQ(rolloutRequestWorkerId(payload), "");
+  eprosima::fastrtps::rtps::SerializedPayload_t empty;
+  EXPECT_EQ(rolloutRequestWorkerId(empty), "");
+}
+
+TEST(TransportTest, NamesAsFastDds212AndAClearErrorOtherwise) {
+  EXPECT_EQ(transportFromName(""), Transport::kUdp);
+  EXPECT_EQ(transportFromName("UDPv4"), Transport::kUdp);
+  EXPECT_EQ(transportFromName("DEFAULT"), Transport::kUdpAndShm);
+  EXPECT_EQ(transportFromName("SHM"), Transport::kShm);
+  try {
+    transportFromName("udp");
+    FAIL() << "accepted 'udp'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("FASTDDS_BUILTIN_TRANSPORTS='udp'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("UDPv4"), std::string::npos);
+  }
+}
+
+TEST(TransportTest, TheEnvironmentChoosesTheParticipantsTransports) {
+  ::setenv("FASTDDS_BUILTIN_TRANSPORTS", "SHM", 1);
+  const auto shm = participantQos("t", 3.0).transport();
+  ::setenv("FASTDDS_BUILTIN_TRANSPORTS", "DEFAULT", 1);
+  const auto both = participantQos("t", 3.0).transport();
+  ::unsetenv("FASTDDS_BUILTIN_TRANSPORTS");
+  const auto udp = participantQos("t", 3.0).transport();
+  EXPECT_FALSE(udp.use_builtin_transports);
+  ASSERT_EQ(udp.user_transports.size(), 1u);
+  EXPECT_NE(dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
+                udp.user_transports[0].get()),
+            nullptr);
+  EXPECT_FALSE(shm.use_builtin_transports);
+  ASSERT_EQ(shm.user_transports.size(), 1u);
+  EXPECT_EQ(dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
+                shm.user_transports[0].get()),
+            nullptr);
+  EXPECT_TRUE(both.use_builtin_transports);
+  EXPECT_TRUE(both.user_transports.empty());
+}
+
+// Two workers' filtered readers and one writer: each worker gets exactly its own episodes.
+void expectEachWorkerGetsItsOwn(const char* transport) {
+  SCOPED_TRACE(transport);
+  // The services are separate processes: take the transport, not the in-process shortcut.
+  eprosima::fastrtps::LibrarySettingsAttributes library;
+  library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  ::setenv("FASTDDS_BUILTIN_TRANSPORTS", transport, 1);
+  const int domain = 160 + static_cast<int>(getpid() % 40);
+  Participant policy(domain, "filter-test-policy");
+  Participant worker(domain, "filter-test-workers");
+  ::unsetenv("FASTDDS_BUILTIN_TRANSPORTS");
+  Writer<arl::dds::RolloutRequest> requests(policy, topics::kRolloutRequest, TopicClass::kWork);
+  std::vector<std::unique_ptr<Reader<arl::dds::RolloutRequest>>> readers;
+  for (const std::string id : {"w-a", "w-b"}) {
+    readers.push_back(std::make_unique<Reader<arl::dds::RolloutRequest>>(
+        worker, topics::kRolloutRequest, TopicClass::kWork, "arl/rollout_request/" + id,
+        kWorkerFilterExpression, std::vector<std::string>{"'" + id + "'"}, kWorkerFilterClass));
+  }
+  ASSERT_TRUE(requests.waitForReaders(2, 10s));
+  for (std::uint64_t e = 0; e < 30; ++e) {
+    arl::dds::RolloutRequest r;
+    r.experiment_id("filter-test");
+    r.episode_id(e);
+    r.worker_id(e % 3 == 0 ? "w-a" : "w-b");
+    r.omega(std::vector<double>(100, static_cast<double>(e)));
+    ASSERT_TRUE(requests.write(r));
+  }
+  std::vector<std::set<std::uint64_t>> got(2);
+  const auto deadline = Clock::now() + 10s;
+  while (got[0].size() + got[1].size() < 30 && Clock::now() < deadline) {
+    for (std::size_t w = 0; w < 2; ++w) {
+      readers[w]->wait(20ms);
+      for (const auto& s : readers[w]->take()) {
+        if (!s.valid()) continue;
+        EXPECT_EQ(s.data.worker_id(), w == 0 ? "w-a" : "w-b") << "episode " << s.data.episode_id();
+        EXPECT_TRUE(got[w].insert(s.data.episode_id()).second) << "twice: " << s.data.episode_id();
+        EXPECT_EQ(s.data.omega().at(99), static_cast<double>(s.data.episode_id()));
+      }
+    }
+  }
+  EXPECT_EQ(got[0].size(), 10u);
+  EXPECT_EQ(got[1].size(), 20u);
+}
+
+TEST(WorkerFilterTest, EachWorkerReceivesExactlyItsEpisodesOverUdp) {
+  expectEachWorkerGetsItsOwn("UDPv4");
+}
+TEST(WorkerFilterTest, EachWorkerReceivesExactlyItsEpisodesOverUdpAndShm) {
+  expectEachWorkerGetsItsOwn("DEFAULT");
+}
+TEST(WorkerFilterTest, EachWorkerReceivesExactlyItsEpisodesOverShm) {
+  expectEachWorkerGetsItsOwn("SHM");
+}
+
+}  // namespace
+}  // namespace arl::dds
