@@ -7,6 +7,7 @@
 
 #include "clients/arl/experiment_command.h"
 #include "clients/arl/run_command.h"
+#include "services/common/dds/participant.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"ARL: active reward learning (Daniel et al., RSS 2014)"};
@@ -54,7 +55,7 @@ int main(int argc, char** argv) {
     if (*exp) return arl::runExperimentCommand(experiment);
     if (*plot) return arl::runPlotCommand(dirs, plot_out, title);
     if (*runc) return arl::runRunCommand(run);
-    if (*statusc) return arl::runStatusCommand(status_domain, status_wait);
+    if (*statusc) arl::dds::exitProcess(arl::runStatusCommand(status_domain, status_wait));
   } catch (const std::exception& e) {
     std::cerr << "arl: error: " << e.what() << "\n";
     return 2;

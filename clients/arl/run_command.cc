@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -52,8 +53,10 @@ class Child {
       return true;
     }
     int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+    rusage usage{};
+    if (wait4(pid_, &status, WNOHANG, &usage) == pid_) {
       code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      cpu_seconds_ = seconds(usage.ru_utime) + seconds(usage.ru_stime);
       pid_ = -1;
       *code = code_;
       return true;
@@ -67,7 +70,7 @@ class Child {
     int code = 0;
     if (exited(&code)) return;
     terminate();
-    for (int i = 0; i < 100 && !exited(&code); ++i) std::this_thread::sleep_for(50ms);
+    for (int i = 0; i < 1000 && !exited(&code); ++i) std::this_thread::sleep_for(5ms);
     if (!exited(&code)) {
       kill(pid_, SIGKILL);
       waitpid(pid_, nullptr, 0);
@@ -75,11 +78,17 @@ class Child {
     }
   }
   const std::string& name() const { return name_; }
+  // CPU time (user + system) of the process, once it has exited.
+  double cpuSeconds() const { return cpu_seconds_; }
 
  private:
+  static double seconds(const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  }
   std::string name_;
   pid_t pid_ = -1;
   int code_ = 0;
+  double cpu_seconds_ = 0.0;
 };
 
 }  // namespace
@@ -138,10 +147,15 @@ int runRunCommand(const RunCommand& command) {
         return 2;
       }
     }
-    std::this_thread::sleep_for(50ms);
+    std::this_thread::sleep_for(5ms);
   }
   for (auto& s : services) s->terminate();
   for (auto& s : services) s->stop();
+  // Where the CPU went: on a machine with few cores the services compete with the workers.
+  std::cerr << "[arl] CPU seconds: " << policy.name() << " " << std::fixed << std::setprecision(2)
+            << policy.cpuSeconds();
+  for (const auto& s : services) std::cerr << ", " << s->name() << " " << s->cpuSeconds();
+  std::cerr << "\n";
   return code;
 }
 

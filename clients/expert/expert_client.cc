@@ -25,7 +25,7 @@ void ExpertClient::run(const RatingPolicy& rate) {
   waiter.attach(queries_.raw());
   waiter.attach(acks_.raw());
   while (!shutdownRequested()) {
-    waiter.wait(50ms);
+    waiter.wait(20ms);
     for (const auto& q : queries_.take()) {
       if (!q.valid()) continue;  // disposed: answered already
       const arl::dds::RewardQuery& query = q.data;

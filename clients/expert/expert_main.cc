@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "clients/expert/expert_client.h"
+#include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
 
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
     client.run(arl::programmedRatings(config.expert().noise_std(), config.seed()));
   } catch (const std::exception& e) {
     std::cerr << "arl-expert: error: " << e.what() << "\n";
-    return 2;
+    arl::dds::exitProcess(2);
   }
-  return 0;
+  arl::dds::exitProcess(0);
 }

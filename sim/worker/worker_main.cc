@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
               << worker.busySeconds() << " s\n";
   } catch (const std::exception& e) {
     std::cerr << "arl-sim-worker: error: " << e.what() << "\n";
-    return 2;
+    arl::dds::exitProcess(2);
   }
-  return 0;
+  arl::dds::exitProcess(0);
 }

@@ -110,83 +110,132 @@ bool Dispatcher::assign(const Episode& e, int attempts) {
   return true;
 }
 
-std::map<std::uint64_t, arl::dds::RolloutResult> Dispatcher::run(
-    const std::vector<Episode>& episodes) {
-  std::map<std::uint64_t, const Episode*> by_id;
-  std::vector<std::uint64_t> queue;  // waiting for a worker, in the order given
+void Dispatcher::submit(const std::vector<Episode>& episodes) {
   for (const Episode& e : episodes) {
-    by_id[e.id] = &e;
-    queue.push_back(e.id);
+    if (pending_.count(e.id) || done_.count(e.id)) {
+      throw std::logic_error("episode " + std::to_string(e.id) + " submitted twice");
+    }
+    pending_.emplace(e.id, e);
+    queue_.push_back(e.id);
   }
-  std::map<std::uint64_t, int> attempts;
-  std::map<std::uint64_t, arl::dds::RolloutResult> done;
-  dds::DataWaiter waiter;
-  waiter.attach(results_.raw());
-  waiter.attach(workers_in_.raw());
+}
 
-  auto requeue = [&](std::uint64_t id) {
-    if (done.count(id) || !by_id.count(id)) return;
+void Dispatcher::requeue(std::uint64_t id) {
+  if (!pending_.count(id)) return;
+  auto a = assigned_.find(id);
+  if (a != assigned_.end()) {
+    auto w = workers_.find(a->second.worker);
+    if (w != workers_.end()) w->second.outstanding.erase(id);
+    assigned_.erase(a);
+  }
+  // Re-assigned work goes first: it is the oldest.
+  if (std::find(queue_.begin(), queue_.end(), id) == queue_.end()) {
+    queue_.insert(queue_.begin(), id);
+  }
+  ++reassignments_;
+}
+
+void Dispatcher::takeResults() {
+  for (auto& r : results_.take()) {
+    if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
+    const std::uint64_t id = r.data.episode_id();
+    auto sender = workers_.find(r.data.worker_id());
+    if (sender != workers_.end()) sender->second.outstanding.erase(id);
+    if (!pending_.count(id)) continue;  // a late duplicate: the first result won
     auto a = assigned_.find(id);
     if (a != assigned_.end()) {
       auto w = workers_.find(a->second.worker);
       if (w != workers_.end()) w->second.outstanding.erase(id);
       assigned_.erase(a);
     }
-    // Re-assigned work goes first: it is the oldest.
-    if (std::find(queue.begin(), queue.end(), id) == queue.end()) queue.insert(queue.begin(), id);
-    ++reassignments_;
-  };
+    if (!r.data.error().empty()) {
+      if (++attempts_[id] >= options_.max_attempts) {
+        throw std::runtime_error("episode " + std::to_string(id) + " failed " +
+                                 std::to_string(attempts_[id]) + " times: " + r.data.error());
+      }
+      std::cerr << "[arl-policy] " << r.data.error() << "; retrying\n";
+      if (std::find(queue_.begin(), queue_.end(), id) == queue_.end()) {
+        queue_.insert(queue_.begin(), id);
+      }
+      continue;
+    }
+    queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
+    pending_.erase(id);
+    attempts_.erase(id);
+    done_.emplace(id, std::move(r.data));
+  }
+}
 
-  while (done.size() < episodes.size()) {
-    if (shutdownRequested()) throw std::runtime_error("shut down during dispatch");
-    pollWorkers();
-    std::vector<std::uint64_t> orphans;
-    expireWorkers(&orphans);
-    for (std::uint64_t id : orphans) {
-      assigned_.erase(id);
-      requeue(id);
-    }
-    const auto now = Clock::now();
-    for (const auto& [id, a] : std::map<std::uint64_t, Assignment>(assigned_)) {
-      if (by_id.count(id) && now - a.sent > options_.rollout_timeout) {
-        std::cerr << "[arl-policy] episode " << id << " timed out on " << a.worker << "\n";
-        requeue(id);
-      }
-    }
-    for (auto it = queue.begin(); it != queue.end();) {
-      if (assign(*by_id.at(*it), attempts[*it])) {
-        it = queue.erase(it);
-      } else {
-        break;  // every live worker is full
-      }
-    }
-    waiter.wait(50ms);
-    for (const auto& r : results_.take()) {
-      if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
-      const std::uint64_t id = r.data.episode_id();
-      auto sender = workers_.find(r.data.worker_id());
-      if (sender != workers_.end()) sender->second.outstanding.erase(id);
-      if (done.count(id) || !by_id.count(id)) continue;  // a late duplicate: first one won
-      auto a = assigned_.find(id);
-      if (a != assigned_.end()) {
-        auto w = workers_.find(a->second.worker);
-        if (w != workers_.end()) w->second.outstanding.erase(id);
-        assigned_.erase(a);
-      }
-      if (!r.data.error().empty()) {
-        if (++attempts[id] >= options_.max_attempts) {
-          throw std::runtime_error("episode " + std::to_string(id) + " failed " +
-                                   std::to_string(attempts[id]) + " times: " + r.data.error());
-        }
-        std::cerr << "[arl-policy] " << r.data.error() << "; retrying\n";
-        queue.insert(queue.begin(), id);
-        continue;
-      }
-      queue.erase(std::remove(queue.begin(), queue.end(), id), queue.end());
-      done.emplace(id, r.data);
+void Dispatcher::sendQueued() {
+  for (auto it = queue_.begin(); it != queue_.end();) {
+    if (!assign(pending_.at(*it), attempts_[*it])) break;  // every live worker is full
+    it = queue_.erase(it);
+  }
+}
+
+void Dispatcher::pump() {
+  if (shutdownRequested()) throw std::runtime_error("shut down during dispatch");
+  pollWorkers();
+  // Results first: a result that arrived during a long wait elsewhere (a human rating) is not
+  // a time-out.
+  takeResults();
+  std::vector<std::uint64_t> orphans;
+  expireWorkers(&orphans);
+  for (std::uint64_t id : orphans) {
+    assigned_.erase(id);
+    requeue(id);
+  }
+  const auto now = Clock::now();
+  std::vector<std::uint64_t> late;
+  for (const auto& [id, a] : assigned_) {
+    if (pending_.count(id) && now - a.sent > options_.rollout_timeout) late.push_back(id);
+  }
+  for (std::uint64_t id : late) {
+    std::cerr << "[arl-policy] episode " << id << " timed out on " << assigned_.at(id).worker
+              << "\n";
+    requeue(id);
+  }
+  sendQueued();
+}
+
+std::map<std::uint64_t, arl::dds::RolloutResult> Dispatcher::collect(
+    const std::vector<std::uint64_t>& ids) {
+  for (std::uint64_t id : ids) {
+    if (!pending_.count(id) && !done_.count(id)) {
+      throw std::logic_error("episode " + std::to_string(id) + " was never submitted");
     }
   }
-  return done;
+  auto all_done = [&] {
+    return std::all_of(ids.begin(), ids.end(), [&](std::uint64_t id) { return done_.count(id); });
+  };
+  dds::DataWaiter waiter;
+  waiter.attach(results_.raw());
+  waiter.attach(workers_in_.raw());
+  pump();
+  while (!all_done()) {
+    waiter.wait(20ms);
+    pump();
+  }
+  std::map<std::uint64_t, arl::dds::RolloutResult> out;
+  for (std::uint64_t id : ids) {
+    auto it = done_.find(id);
+    out.emplace(id, std::move(it->second));
+    done_.erase(it);
+  }
+  return out;
+}
+
+bool Dispatcher::finished(std::uint64_t id) {
+  pump();
+  return done_.count(id) > 0;
+}
+
+std::map<std::uint64_t, arl::dds::RolloutResult> Dispatcher::run(
+    const std::vector<Episode>& episodes) {
+  submit(episodes);
+  std::vector<std::uint64_t> ids;
+  for (const Episode& e : episodes) ids.push_back(e.id);
+  return collect(ids);
 }
 
 }  // namespace arl

@@ -33,8 +33,17 @@ class Dispatcher {
   Dispatcher(dds::Participant& participant, std::string experiment_id, std::string task_config,
              DispatchOptions options);
 
-  // Runs the episodes (sent in the order given) and returns their results by episode id. Blocks
-  // until every episode has a result (throws on shutdown or a rollout that keeps failing).
+  // Queues episodes; they are sent in the order given, after anything queued before.
+  void submit(const std::vector<Episode>& episodes);
+  // Blocks until every episode in `ids` (all submitted) has a result and returns those results,
+  // while dispatching everything queued. Results of other episodes are kept for a later call,
+  // so work the caller need not wait for (an evaluation rollout) runs on a free worker
+  // meanwhile. Throws on shutdown or a rollout that keeps failing.
+  std::map<std::uint64_t, arl::dds::RolloutResult> collect(const std::vector<std::uint64_t>& ids);
+  // Whether a submitted episode has its result (collect returns it at once), after one
+  // round of dispatch without waiting.
+  bool finished(std::uint64_t id);
+  // submit, then collect them all.
   std::map<std::uint64_t, arl::dds::RolloutResult> run(const std::vector<Episode>& episodes);
   // Waits until at least `count` workers are alive.
   bool waitForWorkers(int count, std::chrono::milliseconds timeout);
@@ -58,6 +67,11 @@ class Dispatcher {
   void pollWorkers();
   void expireWorkers(std::vector<std::uint64_t>* orphans);
   bool assign(const Episode& episode, int attempts);
+  // One round of dispatch: results in, lost or late work re-queued, queued work sent.
+  void pump();
+  void takeResults();
+  void requeue(std::uint64_t id);
+  void sendQueued();
 
   std::string experiment_id_;
   std::string task_config_;
@@ -67,8 +81,11 @@ class Dispatcher {
   dds::Reader<arl::dds::RolloutResult> results_;
   std::map<std::string, Worker> workers_;
   std::map<std::uint64_t, Assignment> assigned_;
+  std::map<std::uint64_t, Episode> pending_;  // submitted, without a result yet
+  std::vector<std::uint64_t> queue_;          // pending and waiting for a worker, in order
+  std::map<std::uint64_t, int> attempts_;     // failed executions per pending episode
+  std::map<std::uint64_t, arl::dds::RolloutResult> done_;  // results not yet collected
   int reassignments_ = 0;
-  int iteration_ = 0;
 };
 
 }  // namespace arl

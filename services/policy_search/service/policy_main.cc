@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
 #include "services/policy_search/service/policy_service.h"
@@ -38,10 +39,12 @@ int main(int argc, char** argv) {
     std::cout << "experiment " << options.experiment << ": final true reward "
               << run.result.final_true_reward << ", "
               << (run.result.iterations.empty() ? 0 : run.result.iterations.back().queries)
-              << " queries, " << run.wall_seconds << " s\n";
+              << " queries, " << run.wall_seconds << " s (start-up " << service.time().startup
+              << " s, rollouts " << service.time().rollouts << " s, rewards "
+              << service.time().rewards << " s)\n";
   } catch (const std::exception& e) {
     std::cerr << "arl-policy: error: " << e.what() << "\n";
-    return 2;
+    arl::dds::exitProcess(2);
   }
-  return 0;
+  arl::dds::exitProcess(0);
 }

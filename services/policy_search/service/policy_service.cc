@@ -43,7 +43,7 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
     }
     const auto deadline = Clock::now() + options_.reward_timeout;
     while (Clock::now() < deadline && !shutdownRequested()) {
-      waiter.wait(100ms);
+      waiter.wait(20ms);
       for (const auto& r : reward_replies_.take()) {
         if (!r.valid() || r.data.experiment_id() != experiment_id_ ||
             r.data.iteration() != request.iteration()) {
@@ -98,6 +98,7 @@ SeedRun PolicyService::run() {
                              std::to_string(options_.startup_timeout.count() / 1000) + " s");
   }
 
+  time_.startup = std::chrono::duration<double>(Clock::now() - t0).count();
   SeedRun run;
   run.seed = config_.seed();
   ExperimentResult& result = run.result;
@@ -105,9 +106,9 @@ SeedRun PolicyService::run() {
   std::map<std::uint64_t, arl::dds::RolloutResult> window_results;
   const bool tty = options_.progress && isatty(fileno(stderr));
 
-  // The policy after iteration k is scored by a rollout of its mean, dispatched together with
-  // iteration k+1's episodes so that a spare worker runs it (where the task's truth is a
-  // function of the outcome; otherwise it runs here).
+  // The policy after iteration k is scored by a rollout of its mean, queued behind iteration
+  // k+1's episodes but not waited for: a worker runs it while this service waits for rewards
+  // (where the task's truth is a function of the outcome; otherwise it runs here).
   const bool remote_evaluation = task->groundTruth(Outcome::Zero(task->outcomeDim())).has_value();
   auto evaluationEpisode = [&](int iteration) {
     Episode e;
@@ -117,21 +118,35 @@ SeedRun PolicyService::run() {
     e.omega = search.learner().policy().meanFor(e.context);
     return e;
   };
-  auto score = [&](const std::map<std::uint64_t, arl::dds::RolloutResult>& results, int iteration) {
-    const auto r = results.find(kEvaluationEpisode | static_cast<std::uint64_t>(iteration));
-    if (r == results.end()) return;
-    result.iterations.at(static_cast<std::size_t>(iteration)).true_reward =
-        *task->groundTruth(fromWire(r->second.outcome()));
+  // Scores every evaluation rollout that has finished; `wait` blocks for all of them.
+  std::vector<int> unscored;
+  auto scoreEvaluations = [&](bool wait) {
+    for (auto it = unscored.begin(); it != unscored.end();) {
+      const std::uint64_t id = kEvaluationEpisode | static_cast<std::uint64_t>(*it);
+      if (!wait && !dispatcher_.finished(id)) {
+        ++it;
+        continue;
+      }
+      const arl::dds::RolloutResult r = dispatcher_.collect({id}).at(id);
+      run.simulation_seconds += r.simulation_seconds();
+      result.iterations.at(static_cast<std::size_t>(*it)).true_reward =
+          *task->groundTruth(fromWire(r.outcome()));
+      it = unscored.erase(it);
+    }
   };
 
   for (int it = 0; it < iterations; ++it) {
     const std::vector<Episode> episodes = search.sampleIteration();
-    // The evaluation goes first, so that it overlaps the episodes on a second worker.
-    std::vector<Episode> batch;
-    if (remote_evaluation && it > 0) batch.push_back(evaluationEpisode(it - 1));
-    batch.insert(batch.end(), episodes.begin(), episodes.end());
-    std::map<std::uint64_t, arl::dds::RolloutResult> results = dispatcher_.run(batch);
-    score(results, it - 1);
+    dispatcher_.submit(episodes);
+    if (remote_evaluation && it > 0) {
+      dispatcher_.submit({evaluationEpisode(it - 1)});
+      unscored.push_back(it - 1);
+    }
+    std::vector<std::uint64_t> ids;
+    for (const Episode& e : episodes) ids.push_back(e.id);
+    const auto dispatched = Clock::now();
+    std::map<std::uint64_t, arl::dds::RolloutResult> results = dispatcher_.collect(ids);
+    time_.rollouts += std::chrono::duration<double>(Clock::now() - dispatched).count();
     for (const Episode& e : episodes) {  // consumed in episode-id order
       const arl::dds::RolloutResult& r = results.at(e.id);
       if (static_cast<int>(r.outcome().size()) != task->outcomeDim()) {
@@ -141,8 +156,7 @@ SeedRun PolicyService::run() {
       search.setOutcome(e.id, fromWire(r.outcome()));
     }
     for (const auto& [id, r] : results) run.simulation_seconds += r.simulation_seconds();
-    results.erase(kEvaluationEpisode | static_cast<std::uint64_t>(it - 1));
-    window_results.insert(results.begin(), results.end());
+    for (auto& [id, r] : results) window_results.emplace(id, std::move(r));
     const std::vector<Episode> window = search.window();
     for (auto i = window_results.begin(); i != window_results.end();) {
       i = i->first < window.front().id ? window_results.erase(i) : std::next(i);
@@ -164,7 +178,9 @@ SeedRun PolicyService::run() {
                               e.omega.data() + e.omega.size());
       request.trajectories().push_back(r.trajectory());
     }
+    const auto requested = Clock::now();
     const arl::dds::RewardReply reply = requestRewards(request);
+    time_.rewards += std::chrono::duration<double>(Clock::now() - requested).count();
 
     IterationRecord record;
     record.iteration = it;
@@ -183,6 +199,7 @@ SeedRun PolicyService::run() {
     if (!remote_evaluation)
       record.true_reward = evaluatePolicyMean(*task, search.learner().policy());
     result.iterations.push_back(record);
+    scoreEvaluations(false);
     result.final_hyperparameters.signal_std = reply.signal_std();
     result.final_hyperparameters.length_scales = fromWire(reply.length_scales());
     result.final_hyperparameters.noise_std = reply.noise_std();
@@ -198,8 +215,10 @@ SeedRun PolicyService::run() {
     }
   }
   if (remote_evaluation && iterations > 0) {
-    score(dispatcher_.run({evaluationEpisode(iterations - 1)}), iterations - 1);
+    dispatcher_.submit({evaluationEpisode(iterations - 1)});
+    unscored.push_back(iterations - 1);
   }
+  scoreEvaluations(true);
   if (tty) std::fprintf(stderr, "\n");
   result.final_true_reward =
       result.iterations.empty() ? result.initial_true_reward : result.iterations.back().true_reward;

@@ -24,12 +24,20 @@ struct PolicyServiceOptions {
   DispatchOptions dispatch;
 };
 
+// Where an experiment's wall time went, as the policy service saw it.
+struct PolicyServiceTime {
+  double startup = 0.0;   // waiting for workers and the reward model
+  double rollouts = 0.0;  // from dispatching an iteration to its last result
+  double rewards = 0.0;   // from the reward request to its reply (queries to the expert included)
+};
+
 class PolicyService {
  public:
   PolicyService(dds::Participant& participant, std::string experiment_id,
                 const pb::ExperimentConfig& config, PolicyServiceOptions options);
   // Runs the experiment to the end; returns the run (what summary.json is made of).
   SeedRun run();
+  const PolicyServiceTime& time() const { return time_; }
 
  private:
   arl::dds::RewardReply requestRewards(const arl::dds::RewardRequest& request);
@@ -44,6 +52,7 @@ class PolicyService {
   dds::Reader<arl::dds::RewardReply> reward_replies_;
   dds::Writer<arl::dds::ExperimentStatus> status_;
   std::uint64_t next_request_id_ = 1;
+  PolicyServiceTime time_;
 };
 
 }  // namespace arl

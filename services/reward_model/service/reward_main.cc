@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "services/common/config.h"
+#include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
 #include "services/reward_model/service/reward_service.h"
@@ -21,7 +22,7 @@ int main(int argc, char** argv) {
     service.run();
   } catch (const std::exception& e) {
     std::cerr << "arl-reward: error: " << e.what() << "\n";
-    return 2;
+    arl::dds::exitProcess(2);
   }
-  return 0;
+  arl::dds::exitProcess(0);
 }

@@ -38,7 +38,7 @@ void RewardService::run() {
   waiter.attach(ratings_.raw());
   publishModelStatus(0);
   while (!shutdownRequested()) {
-    waiter.wait(50ms);
+    waiter.wait(20ms);
     for (const auto& r : requests_.take()) {
       if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
       handleRequest(r.data);
@@ -193,7 +193,7 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
       queries_.write(q);
       announced = std::chrono::steady_clock::now();
     }
-    waiter.wait(100ms);
+    waiter.wait(20ms);
   }
   throw std::runtime_error("shut down while waiting for a rating");
 }
