@@ -19,6 +19,9 @@ for i in $(seq "$repeats"); do
 done
 a=$(med "${inproc[@]}"); b=$(med "${one[@]}"); c=$(med "${two[@]}")
 echo "config $cfg, median of $repeats"
+echo "samples (s): in-process ${inproc[*]}"
+echo "             1 worker   ${one[*]}"
+echo "             2 workers  ${two[*]}"
 echo "arl experiment (in-process): $a s"
 echo "arl run --workers 1:         $b s   ratio to in-process $(echo "scale=3; $b / $a" | bc)"
 echo "arl run --workers 2:         $c s   speed-up over 1 worker $(echo "scale=3; $b / $c" | bc)"

@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -132,6 +133,7 @@ int runRunCommand(const RunCommand& command) {
   Child policy("arl-policy", policy_args);
 
   int code = 0;
+  std::set<std::string> gone;  // services already reported as exited
   while (!policy.exited(&code)) {
     if (shutdownRequested()) {
       std::cerr << "\n[arl] interrupted: stopping the experiment\n";
@@ -141,11 +143,16 @@ int runRunCommand(const RunCommand& command) {
     }
     for (auto& s : services) {
       int c = 0;
-      if (s->name() == "arl-reward" && s->exited(&c)) {
-        std::cerr << "[arl] arl-reward exited (" << c << "); stopping\n";
+      if (!s->exited(&c) || !gone.insert(s->name()).second) continue;
+      std::cerr << "[arl] " << s->name() << " exited early ("
+                << (c > 128 ? "signal " + std::to_string(c - 128) : "code " + std::to_string(c))
+                << ")";
+      if (s->name() == "arl-reward" || s->name() == "arl-expert") {
+        std::cerr << "; stopping\n";
         policy.stop();
         return 2;
       }
+      std::cerr << "; its rollouts go to the other workers\n";
     }
     std::this_thread::sleep_for(5ms);
   }

@@ -40,6 +40,12 @@ class Participant {
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
     fd::TypeSupport type(new typename PubSub<T>::type());
+    // No TypeObject / TypeInformation in discovery: Fast DDS 2.9 then builds remote types in
+    // TypeObjectFactory on its discovery thread, unsynchronised with this thread registering
+    // types, and a process starting among running peers crashed there (SIGSEGV in
+    // TypeIdentifier::_d). Endpoints match by type name, as in classic DDS.
+    type->auto_fill_type_object(false);
+    type->auto_fill_type_information(false);
     if (!participant_->find_type(type.get_type_name())) type.register_type(participant_);
     return topics_[name] = createTopic(name, type.get_type_name());
   }
@@ -115,11 +121,11 @@ class Reader {
  public:
   Reader(Participant& p, const std::string& topic, TopicClass c)
       : reader_(p.createReader(p.topic<T>(topic), c)) {}
-  // A reader that only receives samples matching `expression` of `filter_class` (DDSSQL by
-  // default, e.g. "worker_id = %0").
+  // A reader that only receives samples matching `expression` of the registered content filter
+  // `filter_class` (kWorkerFilterClass, or FASTDDS_SQLFILTER_NAME for DDSSQL).
   Reader(Participant& p, const std::string& topic, TopicClass c, const std::string& filter_name,
          const std::string& expression, const std::vector<std::string>& parameters,
-         const char* filter_class = FASTDDS_SQLFILTER_NAME)
+         const char* filter_class)
       : reader_(p.createReader(
             p.filteredTopic(p.topic<T>(topic), filter_name, expression, parameters, filter_class),
             c)) {}
