@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Two experiments on one domain stay apart; an expert that connects after the first query was
-# published still receives it (and every later one), and the run still equals the in-process one.
+# published still receives it (and every later one), and the run still equals the in-process one;
+# Ctrl-C on `arl run` stops everything; a worker of `arl run` that dies is reported and replaced.
 source "$(dirname "$0")/lib.sh" "$@"
 A="$SRC/configs/via1_budget10.txtpb"
 B="$SRC/configs/via2_budget20.txtpb"
@@ -41,4 +42,18 @@ code=0; wait "$PID_runc" || code=$?
 grep -q "interrupted" "$WORK/runc.log" || fail "no word of the interruption"
 sleep 0.5
 if pgrep -f "experiment ctrl-c" > /dev/null; then pgrep -af "experiment ctrl-c"; fail "processes left behind"; fi
-echo "isolation: 3 passed, 0 failed"
+# A worker of `arl run` that dies is reported, its rollouts go to the other, and the result
+# still equals the in-process one.
+start rund "$BIN/arl" run "$SRC/configs/five_link_pi.txtpb" --domain $DOMAIN --experiment crash \
+  --workers 2 --out "$WORK/crash" --no-progress
+deadline=$(( $(date +%s) + 60 ))
+until "$BIN/arl" status --domain $DOMAIN --wait 0.3 | grep "experiment crash" | grep -qE "iteration ([2-9]|[1-9][0-9])"; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "the crash experiment did not get going"
+done
+pkill -9 -f "worker-id crash-w2" || fail "no worker crash-w2 to kill"
+wait "$PID_rund" || { cat "$WORK/rund.log"; fail "arl run failed after losing a worker"; }
+grep -q "crash-w2 exited early (signal 9); its rollouts go to the other workers" "$WORK/rund.log" ||
+  { cat "$WORK/rund.log"; fail "the lost worker was not reported"; }
+"$BIN/arl" experiment "$SRC/configs/five_link_pi.txtpb" --out "$WORK/crash-inproc" --no-progress > /dev/null
+same_summary "$WORK/crash-inproc/summary.json" "$WORK/crash/summary.json"
+echo "isolation: 4 passed, 0 failed"
