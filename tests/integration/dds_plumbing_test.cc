@@ -1,17 +1,24 @@
 // The DDS plumbing under every service, with real participants: the worker content filter
 // (each worker receives exactly the requests assigned to it, on every transport choice) and the
-// transport selection of FASTDDS_BUILTIN_TRANSPORTS.
+// transport selection of FASTDDS_BUILTIN_TRANSPORTS, and that ARL endpoints announce no type in
+// discovery.
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <map>
+#include <mutex>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gtest/gtest.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
@@ -140,6 +147,67 @@ TEST(WorkerFilterTest, EachWorkerReceivesExactlyItsEpisodesOverUdpAndShm) {
 }
 TEST(WorkerFilterTest, EachWorkerReceivesExactlyItsEpisodesOverShm) {
   expectEachWorkerGetsItsOwn("SHM");
+}
+
+// Records, per topic, whether the writers it discovers announce their type (TypeObject,
+// TypeIdentifier or TypeInformation).
+class TypeAnnouncementObserver : public fd::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(fd::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) return;
+    const auto& w = info.info;
+    const bool typed = w.has_type() || w.has_type_id() ||
+                       (w.has_type_information() && w.type_information().assigned());
+    std::lock_guard<std::mutex> lock(mutex_);
+    typed_[w.topicName().to_string()] = typed;
+  }
+  // 0 not seen yet, 1 seen without type announcement, 2 seen with one.
+  int seen(const std::string& topic) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = typed_.find(topic);
+    return it == typed_.end() ? 0 : (it->second ? 2 : 1);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, bool> typed_;
+};
+
+// Fast DDS 2.9 builds announced types on its discovery thread without synchronising with a
+// thread registering types; a starting process crashed there. ARL writers announce no type.
+TEST(DiscoveryTest, ArlEndpointsAnnounceNoTypeWhileAPlainOneDoes) {
+  const int domain = 200 + static_cast<int>(getpid() % 30);
+  TypeAnnouncementObserver observer;
+  auto* factory = fd::DomainParticipantFactory::get_instance();
+  fd::DomainParticipant* watcher =
+      factory->create_participant(domain, participantQos("type-watcher", 3.0), &observer);
+  ASSERT_NE(watcher, nullptr);
+  {
+    Participant arl(domain, "type-sender");
+    Writer<arl::dds::RolloutRequest> ours(arl, topics::kRolloutRequest, TopicClass::kWork);
+    // The control: the same type registered the default way, on a topic of its own.
+    fd::TypeSupport plain(new arl::dds::ExperimentStatusPubSubType());
+    ASSERT_EQ(plain.register_type(arl.get()), ReturnCode_t::RETCODE_OK);
+    fd::Topic* topic =
+        arl.get()->create_topic("plain/status", plain.get_type_name(), fd::TOPIC_QOS_DEFAULT);
+    ASSERT_NE(topic, nullptr);
+    fd::Publisher* pub = arl.get()->create_publisher(fd::PUBLISHER_QOS_DEFAULT);
+    fd::DataWriter* control = pub->create_datawriter(topic, fd::DATAWRITER_QOS_DEFAULT);
+    ASSERT_NE(control, nullptr);
+    const auto deadline = Clock::now() + 10s;
+    while ((observer.seen(topics::kRolloutRequest) == 0 || observer.seen("plain/status") == 0) &&
+           Clock::now() < deadline) {
+      std::this_thread::sleep_for(10ms);
+    }
+    EXPECT_EQ(observer.seen("plain/status"), 2) << "the control writer announced no type";
+    EXPECT_EQ(observer.seen(topics::kRolloutRequest), 1) << "an ARL writer announced its type";
+    pub->delete_datawriter(control);
+    arl.get()->delete_publisher(pub);
+    arl.get()->delete_topic(topic);
+  }
+  watcher->delete_contained_entities();
+  factory->delete_participant(watcher);
 }
 
 }  // namespace
