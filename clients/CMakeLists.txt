@@ -16,6 +16,12 @@ arl_warnings(arl)
 # `arl run` starts the service executables that sit next to it.
 add_dependencies(arl arl-reward arl-policy arl-sim-worker arl-expert)
 
-add_executable(arl-expert expert/expert_client.cc expert/expert_main.cc)
-target_link_libraries(arl-expert PRIVATE arl_service arl_expert)
+# The DDS side of an expert: what every rating client (programmed, terminal, web) shares.
+add_library(arl_expert_client STATIC expert/expert_client.cc)
+target_include_directories(arl_expert_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_expert_client PUBLIC arl_service arl_expert)
+arl_warnings(arl_expert_client)
+
+add_executable(arl-expert expert/expert_main.cc)
+target_link_libraries(arl-expert PRIVATE arl_expert_client)
 arl_warnings(arl-expert)

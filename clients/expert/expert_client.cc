@@ -31,23 +31,41 @@ void ExpertClient::run(const RatingPolicy& rate) {
       const arl::dds::RewardQuery& query = q.data;
       if (!experiment_id_.empty() && query.experiment_id() != experiment_id_) continue;
       const auto key = std::make_pair(query.experiment_id(), query.query_id());
-      if (rated_.count(key)) continue;  // a re-announcement of a query this expert answered
-      const std::optional<double> r = rate(query);
-      if (!r) continue;
-      arl::dds::ExpertRating rating;
-      rating.experiment_id(query.experiment_id());
-      rating.query_id(query.query_id());
-      rating.expert_id(expert_id_);
-      rating.rating(*r);
-      if (ratings_.write(rating)) rated_.insert(key);
+      auto it = answers_.find(key);
+      if (it == answers_.end()) {
+        const std::optional<double> r = rate(query);
+        if (!r) continue;
+        Answer a;
+        a.rating.experiment_id(query.experiment_id());
+        a.rating.query_id(query.query_id());
+        a.rating.expert_id(expert_id_);
+        a.rating.rating(*r);
+        it = answers_.emplace(key, std::move(a)).first;
+      }
+      // A first announcement, or a re-announcement of a query whose rating was not yet
+      // acknowledged (lost before the reader matched): send it (again).
+      send(it->second);
     }
     for (const auto& a : acks_.take()) {
       if (!a.valid() || a.data.expert_id() != expert_id_) continue;
+      auto it = answers_.find(std::make_pair(a.data.experiment_id(), a.data.query_id()));
+      if (it != answers_.end()) {
+        if (it->second.acknowledged) continue;  // the answer to a re-sent copy
+        it->second.acknowledged = true;         // any verdict is final
+      }
       if (a.data.verdict() != arl::dds::RATING_ACCEPTED) {
         std::cerr << "[" << expert_id_ << "] rating of query " << a.data.query_id()
                   << " not kept: " << a.data.reason() << "\n";
       }
     }
+  }
+}
+
+void ExpertClient::send(Answer& a) {
+  if (a.acknowledged) return;
+  if (!ratings_.write(a.rating)) {
+    std::cerr << "[" << expert_id_ << "] could not send the rating of query " << a.rating.query_id()
+              << "; it goes again on the query's next announcement\n";
   }
 }
 

@@ -24,3 +24,8 @@ add_executable(dds_plumbing_test dds_plumbing_test.cc)
 target_link_libraries(dds_plumbing_test PRIVATE arl_dds GTest::gtest_main)
 arl_warnings(dds_plumbing_test)
 gtest_discover_tests(dds_plumbing_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
+
+add_executable(expert_client_test expert_client_test.cc)
+target_link_libraries(expert_client_test PRIVATE arl_expert_client GTest::gtest_main)
+arl_warnings(expert_client_test)
+gtest_discover_tests(expert_client_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)

@@ -147,6 +147,11 @@ class Reader {
   bool waitForWriters(int count, std::chrono::milliseconds timeout) {
     return dds::waitForWriters(reader_, count, timeout);
   }
+  int matched() const {
+    fd::SubscriptionMatchedStatus s;
+    reader_->get_subscription_matched_status(s);
+    return s.current_count;
+  }
   fd::DataReader* raw() const { return reader_; }
 
  private:

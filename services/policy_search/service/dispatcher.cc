@@ -83,8 +83,10 @@ bool Dispatcher::assign(const Episode& e, int attempts) {
   Worker* best = nullptr;
   std::string best_id;
   const auto now = Clock::now();
-  // With as many matched request readers as known workers, every worker can already hear us.
-  const bool all_matched = requests_.matched() >= static_cast<int>(workers_.size());
+  // With as many matched request readers and result writers as known workers, every worker
+  // can already hear us and be heard (a result written before its writer matches is lost).
+  const int known = static_cast<int>(workers_.size());
+  const bool all_matched = requests_.matched() >= known && results_.matched() >= known;
   for (auto& [id, w] : workers_) {
     if (static_cast<int>(w.outstanding.size()) >= options_.in_flight) continue;
     if (!all_matched && now - w.first_seen < options_.join_grace) continue;

@@ -22,8 +22,8 @@ struct DispatchOptions {
   std::chrono::milliseconds worker_lease{2500};      // silence after which a worker is lost
   std::chrono::milliseconds rollout_timeout{60000};  // a request unanswered this long is moved
   int in_flight = 2;                                 // requests queued per worker
-  // A worker gets work only once announced this long: by then its filtered request reader
-  // has matched (a request written before the match would be lost).
+  // A worker gets work only once announced this long: by then its filtered request reader and
+  // its result writer have matched (a request or result written before would be lost).
   std::chrono::milliseconds join_grace{600};
   int max_attempts = 3;  // a rollout failing this often fails the run
 };

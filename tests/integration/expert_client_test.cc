@@ -1,0 +1,98 @@
+// The expert client over real DDS, against this test as the reward service: a rating written
+// before the service's reader matched is lost, and the re-announced query brings the same rating
+// again without asking the expert twice; once acknowledged, a re-announcement sends nothing.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "clients/expert/expert_client.h"
+#include "services/common/dds/participant.h"
+#include "services/common/dds/topics.h"
+#include "services/common/shutdown.h"
+
+namespace arl {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+std::vector<arl::dds::ExpertRating> ratingsWithin(dds::Reader<arl::dds::ExpertRating>& reader,
+                                                  std::chrono::milliseconds within) {
+  std::vector<arl::dds::ExpertRating> out;
+  const auto deadline = Clock::now() + within;
+  while (Clock::now() < deadline && out.empty()) {
+    reader.wait(20ms);
+    for (const auto& r : reader.take()) {
+      if (r.valid()) out.push_back(r.data);
+    }
+  }
+  return out;
+}
+
+TEST(ExpertClientTest, ResendsAnUnacknowledgedRatingOnReannouncementAndStopsOnceAcknowledged) {
+  const int domain = 205 + static_cast<int>(getpid() % 25);
+  dds::Participant service(domain, "fake-reward-service");
+  dds::Writer<arl::dds::RewardQuery> queries(service, topics::kRewardQuery,
+                                             dds::TopicClass::kQuery);
+
+  dds::Participant expert_participant(domain, "expert-under-test");
+  ExpertClient expert(expert_participant, "expert-1", "ec-test");
+  std::atomic<int> asked{0};
+  std::thread runner([&] {
+    expert.run([&](const arl::dds::RewardQuery&) -> std::optional<double> {
+      ++asked;
+      return 42.0;
+    });
+  });
+  // Stops the client however the test ends (a failed ASSERT returns early).
+  struct Stop {
+    std::thread& t;
+    ~Stop() {
+      requestShutdown();
+      t.join();
+    }
+  } stop{runner};
+
+  arl::dds::RewardQuery q;
+  q.experiment_id("ec-test");
+  q.query_id(7);
+  q.episode_id(3);
+  ASSERT_TRUE(queries.waitForReaders(1, 10s));
+  ASSERT_TRUE(queries.write(q));
+  // The expert answers into the void: nobody reads ratings yet.
+  const auto deadline = Clock::now() + 10s;
+  while (asked.load() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  ASSERT_EQ(asked.load(), 1);
+
+  dds::Reader<arl::dds::ExpertRating> ratings(service, topics::kExpertRating,
+                                              dds::TopicClass::kWork);
+  ASSERT_TRUE(ratings.waitForWriters(1, 10s));
+  std::this_thread::sleep_for(200ms);  // let the expert's writer see the match as well
+  ASSERT_TRUE(queries.write(q));       // the service re-announces the pending query
+  const auto again = ratingsWithin(ratings, 5s);
+  ASSERT_EQ(again.size(), 1u) << "the lost rating was not sent again";
+  EXPECT_EQ(again[0].query_id(), 7u);
+  EXPECT_EQ(again[0].rating(), 42.0);
+  EXPECT_EQ(asked.load(), 1) << "the expert was asked twice";
+
+  dds::Writer<arl::dds::RatingAck> acks(service, topics::kRatingAck, dds::TopicClass::kWork);
+  ASSERT_TRUE(acks.waitForReaders(1, 10s));
+  arl::dds::RatingAck ack;
+  ack.experiment_id("ec-test");
+  ack.query_id(7);
+  ack.expert_id("expert-1");
+  ack.verdict(arl::dds::RATING_ACCEPTED);
+  ASSERT_TRUE(acks.write(ack));
+  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(queries.write(q));  // a late re-announcement of an answered query
+  EXPECT_TRUE(ratingsWithin(ratings, 700ms).empty()) << "an acknowledged rating was sent again";
+  EXPECT_EQ(asked.load(), 1);
+}
+
+}  // namespace
+}  // namespace arl
