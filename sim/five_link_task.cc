@@ -10,6 +10,8 @@
 namespace arl {
 namespace {
 
+constexpr double kPi = 3.141592653589793;
+
 // ODE needs one global initialisation per process and per-thread data on each thread using it.
 void ensureOde() {
   static std::once_flag once;
@@ -137,13 +139,20 @@ Rollout FiveLinkTask::execute(const Eigen::VectorXd& omega, const Eigen::VectorX
   }
 
   Eigen::VectorXd q(n);
+  // ODE reports hinge angles in [-pi, pi]: unwrap them against the previous reading, so that a
+  // joint turning past pi keeps a continuous angle (the servo and the outcome would jump 2 pi).
+  Eigen::VectorXd raw_previous = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd unwrapped = Eigen::VectorXd::Zero(n);
   Eigen::MatrixXd joint_log(steps + 1, n);
   Eigen::MatrixXd ee_log(steps + 1, 2);
   Rollout out;
   auto sense = [&](int s) {
     for (int i = 0; i < n; ++i) {
       // Hinge angles read zero in the configuration the joints were attached in: the start.
-      q[i] = options_.start[i] + dJointGetHingeAngle(hinges[static_cast<std::size_t>(i)]);
+      const double raw = dJointGetHingeAngle(hinges[static_cast<std::size_t>(i)]);
+      unwrapped[i] += std::remainder(raw - raw_previous[i], 2.0 * kPi);
+      raw_previous[i] = raw;
+      q[i] = options_.start[i] + unwrapped[i];
     }
     dVector3 tip;
     dBodyGetRelPointPos(bodies.back(), 0.5 * l, 0, 0, tip);
@@ -163,8 +172,12 @@ Rollout FiveLinkTask::execute(const Eigen::VectorXd& omega, const Eigen::VectorX
     for (int i = 0; i < n; ++i) {
       // PD servo on ODE's implicit hinge motor: velocity command q'_d + kp (q_d - q), reached
       // within the torque limit. An explicit torque PD on these light links needs damping
-      // gains that are unstable at a 1 ms step; the motor's damping is implicit.
-      const double command = desired.velocity(s, i) + options_.kp * (desired.position(s, i) - q[i]);
+      // gains that are unstable at a 1 ms step; the motor's damping is implicit. The
+      // feed-forward is the velocity over the coming step, q'_d(s + 1): the DMP's semi-implicit
+      // Euler moves q_d by exactly dt q'_d(s + 1), so the arm then lands on q_d(s + 1) instead
+      // of lagging it by dt^2 q''_d per step.
+      const double command =
+          desired.velocity(s + 1, i) + options_.kp * (desired.position(s, i) - q[i]);
       dJointSetHingeParam(hinges[static_cast<std::size_t>(i)], dParamVel, command);
     }
     dWorldStep(sim.world(), dt);

@@ -22,10 +22,14 @@ struct FiveLinkOptions {
   double time_step = 0.001;  // s
   int basis_functions = 20;  // per joint
   // PD servo: ODE's hinge motor drives each joint at q'_d + kp (q_d - q) within max_torque.
-  double kp = 50.0;            // 1/s
-  double max_torque = 1000.0;  // N m
-  Eigen::VectorXd start;       // joint angles; empty = all zero
-  Eigen::VectorXd goal;        // DMP goal; empty = start
+  double kp = 50.0;  // 1/s
+  // High enough that the servo tracks the DMP at the configs' exploration: at an initial std of
+  // 1.5 the DMP asks the base joint for up to ~460 rad/s^2 at t = 0, against ~42 kg m^2 of arm
+  // (~20 kN m). The old 1000 N m saturated from t = 0 (worst-joint error 0.55 rad on average at
+  // t_v); a lab modelling its own motors sets its limit here (docs/DESIGN.md).
+  double max_torque = 1e5;  // N m
+  Eigen::VectorXd start;    // joint angles; empty = all zero
+  Eigen::VectorXd goal;     // DMP goal; empty = start
 };
 
 class FiveLinkTask final : public Task {

@@ -35,6 +35,9 @@ class Task {
   virtual int outcomeDim() const = 0;    // dim(o)
   virtual int contextDim() const { return 0; }
   virtual bool hasGroundTruth() const { return true; }
+  // The span of the ratings an expert gives on this task (the hand-coded rewards of five-link
+  // and via points run up to 1000): the unit of every reward-valued constant of the recipe.
+  virtual double ratingScale() const { return 1000.0; }
   // Deterministic in (omega, context, seed). Throws std::invalid_argument on a wrong size.
   virtual Rollout execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
                           std::uint64_t seed) const = 0;

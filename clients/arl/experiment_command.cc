@@ -56,7 +56,15 @@ SeedRun runSeed(const pb::ExperimentConfig& config, const std::function<void(int
 
 int runExperimentCommand(const ExperimentCommand& command) {
   const pb::ExperimentConfig base = loadConfig(command.config, command.sets);
-  if (command.seeds < 1) throw ConfigError("--seeds must be >= 1");
+  if (command.seeds < 1) {
+    throw ConfigError("--seeds must be at least 1, got " + std::to_string(command.seeds));
+  }
+  if (command.jobs < 0) {
+    throw ConfigError("--jobs must be at least 1 (or 0: one per core), got " +
+                      std::to_string(command.jobs));
+  }
+  // Before any rollout: a run that cannot write its results should not spend its time first.
+  prepareOutputDirectory(command.out);
   const int n = command.seeds;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::min(n, command.jobs > 0 ? command.jobs : cores);

@@ -17,12 +17,11 @@ int main(int argc, char** argv) {
   CLI::App* exp = app.add_subcommand("experiment", "Run an experiment in-process over seeds");
   exp->add_option("config", experiment.config,
                   "ExperimentConfig in protobuf text format (default: built-in defaults)");
-  exp->add_option("--seeds", experiment.seeds, "Run the config's seed and the N-1 after it")
-      ->check(CLI::PositiveNumber);
+  exp->add_option("--seeds", experiment.seeds, "Run the config's seed and the N-1 after it (>= 1)");
   exp->add_option("--out", experiment.out, "Output directory")->capture_default_str();
   exp->add_option("--set", experiment.sets,
                   "Text-format fragment merged over the config, e.g. 'acquisition: EI'");
-  exp->add_option("--jobs", experiment.jobs, "Seeds run at once (default: one per core)");
+  exp->add_option("--jobs", experiment.jobs, "Seeds run at once (0, the default: one per core)");
   exp->add_flag("!--no-progress", experiment.progress, "No progress line");
 
   arl::RunCommand run;

@@ -102,7 +102,43 @@ pb::ExperimentConfig loadConfig(const std::string& path,
   return config;
 }
 
+namespace {
+
+// Every floating-point field, set or defaulted, at any depth: a NaN compares false with every
+// bound below and would run silently; an Inf reaches ODE or NLopt and aborts there.
+void requireFinite(const google::protobuf::Message& m, const std::string& prefix) {
+  const google::protobuf::Descriptor* d = m.GetDescriptor();
+  const google::protobuf::Reflection* r = m.GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const google::protobuf::FieldDescriptor* f = d->field(i);
+    const std::string name = prefix + f->name();
+    using FD = google::protobuf::FieldDescriptor;
+    if (f->cpp_type() == FD::CPPTYPE_DOUBLE || f->cpp_type() == FD::CPPTYPE_FLOAT) {
+      auto value = [&](int k) {
+        if (f->cpp_type() == FD::CPPTYPE_FLOAT) {
+          return static_cast<double>(k < 0 ? r->GetFloat(m, f) : r->GetRepeatedFloat(m, f, k));
+        }
+        return k < 0 ? r->GetDouble(m, f) : r->GetRepeatedDouble(m, f, k);
+      };
+      if (f->is_repeated()) {
+        for (int k = 0; k < r->FieldSize(m, f); ++k) {
+          require(std::isfinite(value(k)), name + "[" + std::to_string(k) + "]",
+                  "must be a finite number, got " + std::to_string(value(k)));
+        }
+      } else {
+        require(std::isfinite(value(-1)), name,
+                "must be a finite number, got " + std::to_string(value(-1)));
+      }
+    } else if (f->cpp_type() == FD::CPPTYPE_MESSAGE && !f->is_repeated() && r->HasField(m, f)) {
+      requireFinite(r->GetMessage(m, f), name + ".");
+    }
+  }
+}
+
+}  // namespace
+
 void validateConfig(const pb::ExperimentConfig& c) {
+  requireFinite(c, "");
   require(c.total_rollouts() > 0, "total_rollouts", "must be > 0");
   const auto& ps = c.policy_search();
   require(ps.rollouts_per_iteration() >= 2, "policy_search.rollouts_per_iteration", "must be >= 2");
@@ -123,6 +159,10 @@ void validateConfig(const pb::ExperimentConfig& c) {
           "reward_model.min_length_scale", "must be > 0 and below max_length_scale");
   require(rm.min_signal_std() > 0.0 && rm.min_signal_std() < rm.max_signal_std(),
           "reward_model.min_signal_std", "must be > 0 and below max_signal_std");
+  require(rm.signal_log_sd() > 0.0, "reward_model.signal_log_sd", "must be > 0");
+  require(rm.length_log_sd() > 0.0, "reward_model.length_log_sd", "must be > 0");
+  require(rm.noise_log_sd() > 0.0, "reward_model.noise_log_sd", "must be > 0");
+  require(rm.rating_scale() >= 0.0, "reward_model.rating_scale", "must be >= 0 (0: the task's)");
   const auto& q = c.query();
   require(q.lambda() >= 0.0, "query.lambda", "must be >= 0");
   require(q.ucb_v() > 0.0, "query.ucb_v", "must be > 0");
@@ -134,6 +174,10 @@ void validateConfig(const pb::ExperimentConfig& c) {
   if (t.has_five_link()) {
     const auto& f = t.five_link();
     require(f.links() >= 1, "task.five_link.links", "must be >= 1");
+    require(f.link_length() > 0.0, "task.five_link.link_length", "must be > 0");
+    require(f.link_mass() > 0.0, "task.five_link.link_mass", "must be > 0");
+    require(f.kp() > 0.0, "task.five_link.kp", "must be > 0");
+    require(f.max_torque() > 0.0, "task.five_link.max_torque", "must be > 0");
     require(f.target_size() == 0 || f.target_size() == 2, "task.five_link.target",
             "needs exactly 2 values (x, y)");
     require(f.start_size() == 0 || f.start_size() == static_cast<int>(f.links()),
@@ -240,9 +284,12 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
   o.initial_mean_std = ps.initial_mean_std();
 
   const auto& rm = c.reward_model();
-  const int outcome_dim = makeTask(c.task())->outcomeDim();
-  o.hyperparameters.signal_std = rm.signal_std();
-  o.hyperparameters.noise_std = rm.noise_std();
+  const std::unique_ptr<Task> task = makeTask(c.task());
+  const int outcome_dim = task->outcomeDim();
+  // Reward-valued constants are given in units of the rating scale (arl.proto, RewardModelConfig).
+  const double scale = rm.rating_scale() > 0.0 ? rm.rating_scale() : task->ratingScale();
+  o.hyperparameters.signal_std = scale * rm.signal_std();
+  o.hyperparameters.noise_std = scale * rm.noise_std();
   o.hyperparameters.length_scales = Eigen::VectorXd::Constant(
       rm.per_dimension_length_scales() ? outcome_dim : 1, rm.length_scale());
   o.prior_mean = rm.prior_mean() == pb::DATA_MEAN ? PriorMean::kDataMean : PriorMean::kZero;
@@ -262,10 +309,10 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
       o.function.kind = AcquisitionKind::kPI;
       break;
   }
-  o.function.xi = q.xi();
+  o.function.xi = scale * q.xi();
   o.function.ucb_v = q.ucb_v();
   o.function.ucb_delta = q.ucb_delta();
-  o.function.hedge_eta = q.hedge_eta();
+  o.function.hedge_eta = q.hedge_eta() / scale;
   o.function.hedge_update_all = q.hedge_update_all();
 
   AcquisitionOptions& a = o.acquisition;
@@ -281,12 +328,30 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
   a.fit_hyperparameters = rm.fit_hyperparameters();
   a.fit_after_ratings = static_cast<int>(rm.fit_after_ratings());
   a.restarts = static_cast<int>(rm.restarts());
-  a.bounds.min_signal_std = rm.min_signal_std();
-  a.bounds.max_signal_std = rm.max_signal_std();
+  a.bounds.min_signal_std = scale * rm.min_signal_std();
+  a.bounds.max_signal_std = scale * rm.max_signal_std();
   a.bounds.min_length_scale = rm.min_length_scale();
   a.bounds.max_length_scale = rm.max_length_scale();
-  a.bounds.min_noise_std = rm.min_noise_std();
-  a.bounds.max_noise_std = rm.max_noise_std();
+  a.bounds.min_noise_std = scale * rm.min_noise_std();
+  a.bounds.max_noise_std = scale * rm.max_noise_std();
+  a.prior.enabled = rm.hyperprior();
+  a.prior.signal_std = o.hyperparameters.signal_std;
+  a.prior.signal_log_sd = rm.signal_log_sd();
+  a.prior.length_scale = rm.length_scale();
+  a.prior.length_log_sd = rm.length_log_sd();
+  a.prior.noise_std = o.hyperparameters.noise_std;
+  a.prior.noise_log_sd = rm.noise_log_sd();
+  switch (rm.outcome_scale()) {
+    case pb::OUTCOME_RANGE:
+      a.outcome_scaling = OutcomeScaling::kRange;
+      break;
+    case pb::OUTCOME_SPREAD:
+      a.outcome_scaling = OutcomeScaling::kSpread;
+      break;
+    default:
+      a.outcome_scaling = OutcomeScaling::kNone;
+      break;
+  }
   return o;
 }
 

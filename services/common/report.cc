@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <google/protobuf/text_format.h>
 
@@ -226,30 +228,76 @@ void writeCurvesSvg(const std::string& path, const std::string& title,
   out << s.str();
 }
 
+void prepareOutputDirectory(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create the output folder: " + ec.message());
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": exists and is not a folder");
+  // The only sure test of writability is to write: permissions, read-only mounts, quotas.
+  const std::string probe = dir + "/.arl-write-test";
+  {
+    std::ofstream out(probe);
+    if (!(out << "ok") || !(out.flush())) {
+      throw std::runtime_error(dir + ": the output folder is not writable");
+    }
+  }
+  fs::remove(probe, ec);
+}
+
 nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::ExperimentConfig& config,
                                       const std::vector<SeedRun>& runs, double wall_seconds,
                                       int jobs) {
-  std::filesystem::create_directories(dir);
-  double simulation = 0.0;
-  for (const SeedRun& r : runs) {
-    writeSeedCsv(dir + "/seed-" + std::to_string(r.seed) + ".csv", r);
-    writeQueriesCsv(dir + "/queries-" + std::to_string(r.seed) + ".csv", r);
-    simulation += r.simulation_seconds;
+  namespace fs = std::filesystem;
+  prepareOutputDirectory(dir);
+  // Every file is written under a temporary name first and renamed into place only once all of
+  // them are complete: a failed write leaves the previous set (or none), never half of each.
+  std::vector<std::pair<std::string, std::string>> staged;  // temporary, final
+  auto stage = [&](const std::string& name) {
+    staged.emplace_back(dir + "/." + name + ".partial", dir + "/" + name);
+    return staged.back().first;
+  };
+  nlohmann::json summary;
+  try {
+    double simulation = 0.0;
+    for (const SeedRun& r : runs) {
+      writeSeedCsv(stage("seed-" + std::to_string(r.seed) + ".csv"), r);
+      writeQueriesCsv(stage("queries-" + std::to_string(r.seed) + ".csv"), r);
+      simulation += r.simulation_seconds;
+    }
+    const std::string task = taskName(config);
+    const std::string acquisition = acquisitionName(config);
+    summary = summarize(task, acquisition, runs, wall_seconds);
+    writeJson(stage("timing.json"), {{"wall_seconds", wall_seconds},
+                                     {"simulation_seconds", simulation},
+                                     {"jobs", jobs},
+                                     {"wall_over_simulation_per_core",
+                                      wall_seconds * jobs / std::max(simulation, 1e-12)}});
+    writeCurvesSvg(stage("curves.svg"), task + ", " + std::to_string(runs.size()) + " seeds",
+                   {curveFromSummary(summary, acquisition)});
+    std::string text;
+    google::protobuf::TextFormat::PrintToString(config, &text);
+    {
+      std::ofstream out = openForWrite(stage("config.txt"));
+      if (!(out << text) || !out.flush())
+        throw std::runtime_error(dir + "/config.txt: write failed");
+    }
+    writeJson(stage("summary.json"), summary);  // last: its presence means a complete set
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& [temporary, final_name] : staged) fs::remove(temporary, ec);
+    throw;
   }
-  const std::string task = taskName(config);
-  const std::string acquisition = acquisitionName(config);
-  const nlohmann::json summary = summarize(task, acquisition, runs, wall_seconds);
-  writeJson(dir + "/summary.json", summary);
-  writeJson(dir + "/timing.json",
-            {{"wall_seconds", wall_seconds},
-             {"simulation_seconds", simulation},
-             {"jobs", jobs},
-             {"wall_over_simulation_per_core", wall_seconds * jobs / std::max(simulation, 1e-12)}});
-  writeCurvesSvg(dir + "/curves.svg", task + ", " + std::to_string(runs.size()) + " seeds",
-                 {curveFromSummary(summary, acquisition)});
-  std::string text;
-  google::protobuf::TextFormat::PrintToString(config, &text);
-  std::ofstream(dir + "/config.txt") << text;
+  for (const auto& [temporary, final_name] : staged) fs::rename(temporary, final_name);
+  // Per-seed files of an earlier run with more (or other) seeds would read as part of this one.
+  std::set<std::string> current;
+  for (const auto& [temporary, final_name] : staged) current.insert(final_name);
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const bool per_seed = (name.rfind("seed-", 0) == 0 || name.rfind("queries-", 0) == 0) &&
+                          e.path().extension() == ".csv";
+    if (per_seed && !current.count(e.path().string())) fs::remove(e.path());
+  }
   return summary;
 }
 

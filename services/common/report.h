@@ -40,8 +40,14 @@ void writeCurvesSvg(const std::string& path, const std::string& title,
                     const std::vector<Curve>& curves);
 void writeJson(const std::string& path, const nlohmann::json& value);
 
+// Creates `dir` if needed and checks that it can be written to, so that a run fails before its
+// first rollout, not after its last. Throws std::runtime_error naming the folder and the reason.
+void prepareOutputDirectory(const std::string& dir);
+
 // Everything an experiment directory holds: seed-K.csv and queries-K.csv per seed,
 // summary.json, timing.json, curves.svg and config.txt (the effective configuration).
+// Written atomically as a set (temporary names, renamed once all are complete; summary.json
+// last), and per-seed files of an earlier run that are not part of this one are removed.
 // Returns the summary.
 nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::ExperimentConfig& config,
                                       const std::vector<SeedRun>& runs, double wall_seconds,

@@ -143,6 +143,8 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
       result.iterations.empty() ? result.initial_true_reward : result.iterations.back().true_reward;
   result.final_hyperparameters = acquisition.model().hyperparameters();
   result.stops = acquisition.stops();
+  result.hyperparameter_fits = acquisition.fits();
+  result.not_positive_definite = acquisition.notPositiveDefinite();
   return result;
 }
 

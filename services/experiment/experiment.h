@@ -48,6 +48,8 @@ struct ExperimentResult {
   double final_true_reward = 0.0;
   Hyperparameters final_hyperparameters;
   StopCounts stops;
+  int hyperparameter_fits = 0;
+  int not_positive_definite = 0;  // fit evaluations at which K was not positive definite
 };
 
 // Executes one episode (the in-process runner calls the task; a service would dispatch it).

@@ -25,6 +25,9 @@ struct UpdateReport {
   double eta = 0.0;     // REPS temperature, in the units of the rewards
   int evaluations = 0;  // dual evaluations
   double effective_samples = 0.0;  // 1 / sum w_i^2
+  // Empty when the update succeeded. Otherwise why it did not (the optimiser of the REPS dual
+  // failed, say): the policy is then left exactly as it was.
+  std::string failure;
 };
 
 class PolicyLearner {

@@ -116,10 +116,13 @@ UpdateReport Reps::update(const std::vector<Sample>& samples) {
 
   // The weights are invariant to shifting and scaling R (eta scales along), so the dual is
   // solved on rewards in [-1, 0], where eta's scale is known.
+  // Halves first: finite rewards near +-DBL_MAX must not overflow into an infinite range (halving
+  // is exact, so the values are those of (R - max) / (max - min)).
   const double rmax = rewards.maxCoeff();
-  const double range = rmax - rewards.minCoeff();
-  const double scale = range > 0.0 ? range : 1.0;
-  const Eigen::VectorXd normalised = (rewards.array() - rmax) / scale;
+  const double half_range = 0.5 * rmax - 0.5 * rewards.minCoeff();
+  const double half_scale = half_range > 0.0 ? half_range : 0.5;
+  const double scale = 2.0 * half_scale;  // for reporting eta in the rewards' units
+  const Eigen::VectorXd normalised = (0.5 * rewards.array() - 0.5 * rmax) / half_scale;
 
   DualProblem problem{&normalised, &features, options_.epsilon, 0};
   std::vector<double> x(static_cast<std::size_t>(1 + c), 0.0);
@@ -135,16 +138,31 @@ UpdateReport Reps::update(const std::vector<Sample>& samples) {
   opt.set_xtol_rel(1e-10);
   opt.set_maxeval(1000);
   double value = 0.0;
+  UpdateReport report;
   try {
     opt.optimize(x, value);
   } catch (const nlopt::roundoff_limited&) {
     // Converged to within round-off: x holds the last point, which is what we want.
+  } catch (const std::exception& e) {
+    // Any other failure (NLopt's generic failure, invalid arguments, a forced stop, no memory):
+    // x is not a solution of the dual, so no step is taken from it.
+    report.failure = std::string("REPS: the dual optimisation failed (") + e.what() +
+                     "); the policy is unchanged";
+    report.evaluations = problem.evaluations;
+    report.step = 0.0;
+    return report;
   }
   const double eta = std::exp(x[0]);
   const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(x.data() + 1, c);
   weights_ = softmaxWeights(eta, v, normalised, features);
+  if (!weights_.allFinite() || !std::isfinite(eta)) {
+    report.failure = "REPS: the dual's solution is not finite (eta " + std::to_string(eta) +
+                     "); the policy is unchanged";
+    report.evaluations = problem.evaluations;
+    report.step = 0.0;
+    return report;
+  }
 
-  UpdateReport report;
   report.eta = eta * scale;
   report.evaluations = problem.evaluations;
   report.effective_samples = 1.0 / weights_.squaredNorm();

@@ -66,10 +66,29 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
                                   std::to_string(d) + " finite values");
     }
   }
+  if (!scale_fixed_ && !outcomes.empty()) {
+    scale_fixed_ = true;
+    if (options_.outcome_scaling != OutcomeScaling::kNone) {
+      Eigen::MatrixXd batch(d, static_cast<Eigen::Index>(outcomes.size()));
+      for (std::size_t i = 0; i < outcomes.size(); ++i) {
+        batch.col(static_cast<Eigen::Index>(i)) = outcomes[i];
+      }
+      double scale = 0.0;
+      if (options_.outcome_scaling == OutcomeScaling::kRange) {
+        const Eigen::VectorXd range = batch.rowwise().maxCoeff() - batch.rowwise().minCoeff();
+        scale = std::sqrt(range.squaredNorm() / static_cast<double>(range.size()));
+      } else {
+        const Eigen::MatrixXd centred = batch.colwise() - batch.rowwise().mean();
+        scale = std::sqrt(centred.squaredNorm() / static_cast<double>(centred.size()));
+      }
+      // One outcome, or all equal: nothing to scale by.
+      if (scale > 0.0 && std::isfinite(scale)) outcome_scale_ = scale;
+    }
+  }
   const Eigen::Index c0 = candidates_.cols();
   candidates_.conservativeResize(Eigen::NoChange, c0 + static_cast<Eigen::Index>(outcomes.size()));
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    candidates_.col(c0 + static_cast<Eigen::Index>(i)) = outcomes[i];
+    candidates_.col(c0 + static_cast<Eigen::Index>(i)) = outcomes[i] / outcome_scale_;
     candidate_ids_.push_back(episode_ids[i]);
     rated_.push_back(false);
   }
@@ -110,8 +129,9 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
     }
 
     const Outcome o = candidates_.col(nominee);
+    const Outcome shown = o * outcome_scale_;  // the outcome as the task reported it
     const std::uint64_t episode = candidate_ids_[static_cast<std::size_t>(nominee)];
-    const double rating = expert(episode, o);
+    const double rating = expert(episode, shown);
     if (!std::isfinite(rating)) {
       throw std::invalid_argument("AcquisitionAlgorithm: the expert's rating of episode " +
                                   std::to_string(episode) + " is not finite");
@@ -119,11 +139,15 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
     model_.addRating(o, rating);
     rated_[static_cast<std::size_t>(nominee)] = true;
     ++queries_;
-    asked.push_back(Query{episode, iteration, o, rating, ratio});
+    asked.push_back(Query{episode, iteration, shown, rating, ratio});
     if (options_.fit_hyperparameters && model_.size() >= options_.fit_after_ratings) {
-      model_.fitHyperparameters(options_.bounds, options_.restarts,
-                                seed_ + static_cast<std::uint64_t>(fits_++));
+      const RewardModel::FitResult fit =
+          model_.fitHyperparameters(options_.bounds, options_.restarts,
+                                    seed_ + static_cast<std::uint64_t>(fits_++), options_.prior);
+      not_positive_definite_ += fit.not_positive_definite;
     }
+    // Portfolios learn from the posterior that includes the new rating (Hoffman et al.).
+    if (!warm_start) function_->observe(model_.predict(candidates_));
   }
   return asked;
 }

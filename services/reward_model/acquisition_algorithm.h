@@ -21,6 +21,12 @@ enum class IncumbentRule {
   kBestMean,    // f(o*) = max posterior mean over the rated outcomes (robust to a lucky rating)
 };
 
+enum class OutcomeScaling {
+  kNone,    // the task's units (the paper)
+  kRange,   // RMS over dimensions of each dimension's range (max - min)
+  kSpread,  // RMS deviation from the mean over all dimensions
+};
+
 struct AcquisitionOptions {
   double lambda = 1.0;  // query only when sigma(o+) / sqrt(beta) > lambda
   // false: sigma is the latent std (DESIGN §4). true: the predictive std of a rating,
@@ -36,6 +42,11 @@ struct AcquisitionOptions {
   int fit_after_ratings = 1;  // keep the initial hyperparameters until n >= this
   int restarts = 3;
   HyperparameterBounds bounds;
+  HyperPrior prior;  // enabled: a MAP fit instead of maximum likelihood
+  // Divide every outcome by one scale taken from the first iteration's outcomes, so that the
+  // length scale (and its prior) is in units of the initial exploration on any task. One scale
+  // for all dimensions: the geometry of the outcome space (and the isotropic kernel) is kept.
+  OutcomeScaling outcome_scaling = OutcomeScaling::kNone;
 };
 
 // One question put to the expert and its answer.
@@ -68,8 +79,16 @@ class AcquisitionAlgorithm {
   std::vector<Query> update(int iteration, const std::vector<std::uint64_t>& episode_ids,
                             const std::vector<Outcome>& outcomes, const Expert& expert);
 
-  // mu(o), sigma(o) for outcomes as columns.
-  Prediction predict(const Eigen::MatrixXd& outcomes) const { return model_.predict(outcomes); }
+  // mu(o), sigma(o) for outcomes as columns (in the tasks' units; normalised here).
+  Prediction predict(const Eigen::MatrixXd& outcomes) const {
+    return model_.predict(outcomes / outcome_scale_);
+  }
+  // What outcomes are divided by before the GP sees them (1 until normalised).
+  double outcomeScale() const { return outcome_scale_; }
+  // Fits of the hyperparameters so far, and their evaluations at which K was not positive
+  // definite (the fit steers away from them; many would mean a badly scaled problem).
+  int fits() const { return fits_; }
+  int notPositiveDefinite() const { return not_positive_definite_; }
 
   const RewardModel& model() const { return model_; }
   const AcquisitionFunction& function() const { return *function_; }
@@ -92,6 +111,9 @@ class AcquisitionAlgorithm {
   int queries_ = 0;
   StopCounts stops_;
   int fits_ = 0;
+  int not_positive_definite_ = 0;
+  double outcome_scale_ = 1.0;
+  bool scale_fixed_ = false;
 };
 
 }  // namespace arl

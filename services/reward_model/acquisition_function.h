@@ -31,6 +31,11 @@ class AcquisitionFunction {
   // default is the argmax of utility(), first index on ties; portfolios override it.
   virtual Eigen::Index nominate(const Prediction& posterior, const AcquisitionContext& context,
                                 const std::vector<bool>& eligible);
+
+  // Called after the last nominee was rated and the model updated, with the posterior over the
+  // same candidates. Portfolios (GP-Hedge) credit their members here; a nomination that ended
+  // the loop without a query is never credited.
+  virtual void observe(const Prediction& updated) { (void)updated; }
 };
 
 // argmax over the eligible entries; -1 if there are none.

@@ -35,15 +35,23 @@ Eigen::Index GpHedge::nominate(const Prediction& posterior, const AcquisitionCon
   const Eigen::VectorXd p = probabilities();
   std::discrete_distribution<int> pick(p.data(), p.data() + p.size());
   last_ = pick(rng_);
-  Eigen::Index nominee = -1;
+  nominees_.assign(portfolio_.size(), -1);
   for (std::size_t j = 0; j < portfolio_.size(); ++j) {
     const auto member = static_cast<int>(j);
     if (update_ == HedgeUpdate::kSelected && member != last_) continue;
-    const Eigen::Index n = portfolio_[j]->nominate(posterior, context, eligible);
-    if (n >= 0) gains_[member] += posterior.mean[n];
-    if (member == last_) nominee = n;
+    nominees_[j] = portfolio_[j]->nominate(posterior, context, eligible);
   }
-  return nominee;
+  return nominees_[static_cast<std::size_t>(last_)];
+}
+
+void GpHedge::observe(const Prediction& updated) {
+  // g_j += mu_t(x_j): the mean at each member's nominee under the posterior that includes the
+  // rating just made (Hoffman et al. 2011, Algorithm 2).
+  for (std::size_t j = 0; j < nominees_.size(); ++j) {
+    const Eigen::Index n = nominees_[j];
+    if (n >= 0 && n < updated.mean.size()) gains_[static_cast<Eigen::Index>(j)] += updated.mean[n];
+  }
+  nominees_.clear();
 }
 
 }  // namespace arl

@@ -1,8 +1,9 @@
 // GP-Hedge (§III-D d, Hoffman et al.): a portfolio that picks member j with probability
-// p(j) = exp(eta g_j) / sum_i exp(eta g_i) and lets it nominate; gains grow by mu(o_j+), the
-// posterior mean at member j's nominee. Hoffman et al. update every member's gain with the mean
-// at its own nominee (the default here); the paper's text reads as updating only the selected
-// member, which with rewards on a +-1000 scale locks the portfolio onto its first pick.
+// p(j) = exp(eta g_j) / sum_i exp(eta g_i) and lets it nominate; once the selected nominee is
+// rated, gains grow by mu(o_j+), the updated posterior mean at member j's nominee. Hoffman et al.
+// update every member's gain with the mean at its own nominee (the default here); the paper's text
+// reads as updating only the selected member, which with rewards on a +-1000 scale locks the
+// portfolio onto its first pick.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +30,7 @@ class GpHedge final : public AcquisitionFunction {
                           const AcquisitionContext& context) const override;
   Eigen::Index nominate(const Prediction& posterior, const AcquisitionContext& context,
                         const std::vector<bool>& eligible) override;
+  void observe(const Prediction& updated) override;
 
   // p(j) for the current gains.
   Eigen::VectorXd probabilities() const;
@@ -42,6 +44,7 @@ class GpHedge final : public AcquisitionFunction {
   Eigen::VectorXd gains_;
   std::mt19937_64 rng_;
   int last_ = 0;
+  std::vector<Eigen::Index> nominees_;  // of the last nomination, until it is observed
 };
 
 }  // namespace arl

@@ -34,4 +34,26 @@ struct HyperparameterBounds {
   double max_noise_std = 1e4;
 };
 
+// A log-normal hyperprior on theta for a maximum-a-posteriori fit (a departure from the paper's
+// maximum likelihood, DESIGN §4): log theta ~ N(log median, log_sd^2) per parameter. With one or
+// two ratings the likelihood alone runs the length scale to a bound and the noise to zero or to
+// everything; the prior keeps the fit where a belief about the task and the rater puts it until
+// the data say otherwise. Medians are in the units the model sees (standardised rewards and
+// outcomes in the shipped recipe), so the same prior means the same thing on every task.
+struct HyperPrior {
+  bool enabled = false;
+  double signal_std = 1.0;  // median of theta0
+  double signal_log_sd = 1.0;
+  double length_scale = 1.0;  // median of every theta1 entry
+  double length_log_sd = 1.0;
+  double noise_std = 0.02;  // median of sqrt(beta)
+  double noise_log_sd = 0.5;
+
+  // log p(theta) up to a constant; with `gradient`, also d/d(log parameters), ordered as
+  // RewardModel::logMarginalLikelihood orders them. 0 (and a zero gradient) when disabled.
+  double logDensity(const Hyperparameters& theta, Eigen::VectorXd* gradient) const;
+  // Throws std::invalid_argument naming the offending value.
+  void validate() const;
+};
+
 }  // namespace arl

@@ -1,6 +1,7 @@
 #include "services/reward_model/kernel.h"
 
 #include <cmath>
+#include <limits>
 
 namespace arl {
 
@@ -26,9 +27,16 @@ Eigen::MatrixXd squaredExponential(const Eigen::MatrixXd& a, const Eigen::Matrix
 }
 
 Eigen::MatrixXd squaredExponentialFromDistances(const Eigen::MatrixXd& d2, double signal_std) {
-  // exp(-708) is the smallest normal double; 1400 leaves room for theta0^2 down to 1e-300.
+  // Entries that would be subnormal (below DBL_MIN) are set to zero: subnormal arithmetic is
+  // ~100x slower and the values are meaningless next to the diagonal. theta0^2 exp(-x / 2) <
+  // DBL_MIN exactly when x > 2 (log theta0^2 - log DBL_MIN), so the cutoff moves with theta0.
   const double s2 = signal_std * signal_std;
-  return d2.unaryExpr([s2](double x) { return x < 1400.0 ? s2 * std::exp(-0.5 * x) : 0.0; });
+  const double cutoff = 2.0 * (std::log(s2) - std::log(std::numeric_limits<double>::min()));
+  return d2.unaryExpr([s2, cutoff](double x) {
+    if (!(x < cutoff)) return 0.0;
+    const double k = s2 * std::exp(-0.5 * x);
+    return k >= std::numeric_limits<double>::min() ? k : 0.0;  // rounding at the cutoff
+  });
 }
 
 }  // namespace arl

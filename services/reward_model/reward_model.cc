@@ -64,7 +64,9 @@ Hyperparameters fromLog(const std::vector<double>& x) {
 
 struct FitContext {
   const RewardModel* model;
+  const HyperPrior* prior;
   int evaluations = 0;
+  int not_positive_definite = 0;
   double best_value = -std::numeric_limits<double>::infinity();
   std::vector<double> best_x;
 };
@@ -73,13 +75,20 @@ double fitObjective(const std::vector<double>& x, std::vector<double>& grad, voi
   auto* ctx = static_cast<FitContext*>(data);
   ++ctx->evaluations;
   Eigen::VectorXd g;
-  const double value = ctx->model->logMarginalLikelihood(fromLog(x), grad.empty() ? nullptr : &g);
-  if (!std::isfinite(value)) {
-    // Not positive definite even with jitter: a very poor point, steer away from it.
+  Eigen::VectorXd gp;
+  const Hyperparameters theta = fromLog(x);
+  const double lml = ctx->model->logMarginalLikelihood(theta, grad.empty() ? nullptr : &g);
+  if (!std::isfinite(lml)) {
+    // Not positive definite even with jitter: a very poor point, steer away from it. Counted,
+    // so that a fit that met many of them can be told from a clean one.
+    ++ctx->not_positive_definite;
     std::fill(grad.begin(), grad.end(), 0.0);
     return -1e300;
   }
-  for (std::size_t i = 0; i < grad.size(); ++i) grad[i] = g[static_cast<Eigen::Index>(i)];
+  const double value = lml + ctx->prior->logDensity(theta, grad.empty() ? nullptr : &gp);
+  for (std::size_t i = 0; i < grad.size(); ++i) {
+    grad[i] = g[static_cast<Eigen::Index>(i)] + gp[static_cast<Eigen::Index>(i)];
+  }
   if (value > ctx->best_value) {
     ctx->best_value = value;
     ctx->best_x = x;
@@ -264,8 +273,14 @@ double RewardModel::logMarginalLikelihood(const Hyperparameters& theta,
   return lml;
 }
 
+double RewardModel::logPosterior(const HyperPrior& prior) const {
+  return logMarginalLikelihood() + prior.logDensity(hyperparameters_, nullptr);
+}
+
 RewardModel::FitResult RewardModel::fitHyperparameters(const HyperparameterBounds& bounds,
-                                                       int restarts, std::uint64_t seed) {
+                                                       int restarts, std::uint64_t seed,
+                                                       const HyperPrior& prior) {
+  if (prior.enabled) prior.validate();
   FitResult result;
   if (ratings_.size() == 0) return result;
   const int np = parameterCount(hyperparameters_);
@@ -287,6 +302,7 @@ RewardModel::FitResult RewardModel::fitHyperparameters(const HyperparameterBound
 
   FitContext ctx;
   ctx.model = this;
+  ctx.prior = &prior;
   std::mt19937_64 rng(seed);
   for (int r = 0; r <= restarts; ++r) {
     std::vector<double> x = toLog(hyperparameters_);
@@ -317,11 +333,13 @@ RewardModel::FitResult RewardModel::fitHyperparameters(const HyperparameterBound
     }
   }
   result.evaluations = ctx.evaluations;
+  result.not_positive_definite = ctx.not_positive_definite;
   result.restarts = restarts;
-  if (!ctx.best_x.empty() && ctx.best_value > logMarginalLikelihood()) {
+  if (!ctx.best_x.empty() && ctx.best_value > logPosterior(prior)) {
     setHyperparameters(fromLog(ctx.best_x));
   }
   result.log_marginal_likelihood = logMarginalLikelihood();
+  result.log_posterior = logPosterior(prior);
   return result;
 }
 

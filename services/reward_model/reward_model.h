@@ -59,15 +59,21 @@ class RewardModel {
   // positive definite even with jitter.
   double logMarginalLikelihood(const Hyperparameters& theta, Eigen::VectorXd* gradient) const;
 
+  // log p(R | O, theta) + log p(theta) at the current theta (the MAP objective).
+  double logPosterior(const HyperPrior& prior) const;
+
   struct FitResult {
     double log_marginal_likelihood = 0.0;
+    double log_posterior = 0.0;  // the objective: likelihood plus log prior (if any)
     int evaluations = 0;
+    int not_positive_definite = 0;  // evaluations where K was not positive definite
     int restarts = 0;
   };
-  // Maximises the log marginal likelihood with NLopt L-BFGS in log space within `bounds`,
-  // from the current theta and `restarts` random starts drawn from `seed`. Keeps the best.
-  FitResult fitHyperparameters(const HyperparameterBounds& bounds, int restarts,
-                               std::uint64_t seed);
+  // Maximises the log marginal likelihood (plus log p(theta) if `prior` is enabled: a MAP fit)
+  // with NLopt L-BFGS in log space within `bounds`, from the current theta and `restarts`
+  // random starts drawn uniformly in the log box from `seed`. Keeps the best.
+  FitResult fitHyperparameters(const HyperparameterBounds& bounds, int restarts, std::uint64_t seed,
+                               const HyperPrior& prior = HyperPrior{});
 
  private:
   double priorMeanValue() const;

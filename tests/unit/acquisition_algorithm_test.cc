@@ -1,11 +1,14 @@
 // Tests the acquisition algorithm (Table I's query loop): stopping rules, lambda, budgets, experts.
 #include "services/reward_model/acquisition_algorithm.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -366,6 +369,160 @@ TEST(AcquisitionAlgorithmTest, FitsHyperparametersAfterQueries) {
   EXPECT_EQ(algo.model().size(), 12);
   EXPECT_GT(algo.model().hyperparameters().signal_std, 10.0)
       << algo.model().hyperparameters().toString();
+}
+
+// Records the context it is asked in and nominates a fixed candidate (or the last, if fewer).
+class SpyFunction final : public AcquisitionFunction {
+ public:
+  explicit SpyFunction(Eigen::Index pick, std::vector<double>* incumbents)
+      : pick_(pick), incumbents_(incumbents) {}
+  std::string name() const override { return "spy"; }
+  Eigen::VectorXd utility(const Prediction& posterior, const AcquisitionContext&) const override {
+    return Eigen::VectorXd::Zero(posterior.mean.size());
+  }
+  Eigen::Index nominate(const Prediction& posterior, const AcquisitionContext& context,
+                        const std::vector<bool>&) override {
+    incumbents_->push_back(context.incumbent);
+    return std::min<Eigen::Index>(pick_, posterior.mean.size() - 1);
+  }
+
+ private:
+  Eigen::Index pick_;
+  std::vector<double>* incumbents_;
+};
+
+// f(o*) as the loop hands it to the acquisition function: the best rating in D (the paper), or
+// the best posterior mean at a rated outcome. Three warm-start ratings {4, 9, 1} at o = 0, 0.5
+// and 3; the posterior mean at o = 0.5 is pulled below 9 by its neighbour rated 4.
+void checkIncumbent(IncumbentRule rule) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.initial_ratings = 3;
+  o.lambda = 0.0;
+  o.incumbent = rule;
+  std::vector<double> incumbents;
+  AcquisitionAlgorithm algo(RewardModel(1, theta(5.0, 1.0, 1.0)),
+                            std::make_unique<SpyFunction>(0, &incumbents), o, 1);
+  const std::map<double, double> rating = {{0.0, 4.0}, {0.5, 9.0}, {3.0, 1.0}};
+  const Expert expert = [&](std::uint64_t, const Outcome& x) { return rating.at(x[0]); };
+  // The warm start (largest variance first) rates all three; then the spy nominates o = 0,
+  // which is rated: the loop stops after one call to the spy.
+  algo.update(0, {1, 2, 3}, {scalar(0.0), scalar(0.5), scalar(3.0)}, expert);
+  ASSERT_EQ(algo.queries(), 3);
+  ASSERT_EQ(incumbents.size(), 1u);
+  const Prediction at_rated = algo.model().predict(algo.model().outcomes());
+  const double expected = rule == IncumbentRule::kBestRating ? 9.0 : at_rated.mean.maxCoeff();
+  EXPECT_DOUBLE_EQ(incumbents[0], expected);
+  if (rule == IncumbentRule::kBestMean) {
+    EXPECT_LT(incumbents[0], 8.9);  // not the best rating
+  }
+}
+
+TEST(AcquisitionAlgorithmTest, IncumbentIsTheBestRating) {
+  checkIncumbent(IncumbentRule::kBestRating);
+}
+TEST(AcquisitionAlgorithmTest, IncumbentIsTheBestMeanAtARatedOutcome) {
+  checkIncumbent(IncumbentRule::kBestMean);
+}
+
+// The warm start asks where the model knows least (largest variance), not where it expects most.
+TEST(AcquisitionAlgorithmTest, WarmStartAsksWhereTheVarianceIsLargest) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.initial_ratings = 2;
+  o.lambda = 1e9;  // no query beyond the warm start
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  // o = 0 is rated 10 first (all variances equal: the first index); then o = 0.2 has a large
+  // mean (near the rating) and a small variance, o = 4 a zero mean and the prior variance.
+  const Expert expert = [](std::uint64_t, const Outcome& x) { return x[0] == 0.0 ? 10.0 : 1.0; };
+  const std::vector<Query> asked =
+      algo.update(0, {10, 11, 12}, {scalar(0.0), scalar(0.2), scalar(4.0)}, expert);
+  ASSERT_EQ(asked.size(), 2u);
+  EXPECT_EQ(asked[0].episode_id, 10u);
+  EXPECT_EQ(asked[1].episode_id, 12u);
+}
+
+// predictive_threshold: the test is sqrt(sigma^2 + beta) / sqrt(beta) > lambda. With D empty,
+// sigma = theta0 = 0.1 = sqrt(beta): the latent ratio is 1, the predictive one sqrt(2).
+TEST(AcquisitionAlgorithmTest, PredictiveThresholdAddsTheNoiseToSigma) {
+  for (const bool predictive : {false, true}) {
+    AcquisitionOptions o = fixedHyperparameters();
+    o.lambda = 1.2;
+    o.predictive_threshold = predictive;
+    AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(0.1, 1.0, 0.1));
+    const std::vector<Query> asked =
+        algo.update(0, {1}, {scalar(0.0)}, [](std::uint64_t, const Outcome&) { return 1.0; });
+    if (predictive) {
+      ASSERT_EQ(asked.size(), 1u);
+      EXPECT_NEAR(asked[0].sigma_ratio, std::sqrt(2.0), 1e-12);
+    } else {
+      EXPECT_TRUE(asked.empty());
+      EXPECT_EQ(algo.stops().threshold, 1);
+    }
+  }
+}
+
+// Outcomes are divided by one scale from the first iteration: the RMS of the per-dimension
+// ranges (kRange) or the RMS deviation (kSpread). The expert and the records see the task's units.
+TEST(AcquisitionAlgorithmTest, OutcomeScalingUsesTheFirstIteration) {
+  const std::vector<Outcome> first = {Eigen::Vector2d(0.0, 10.0), Eigen::Vector2d(4.0, 16.0),
+                                      Eigen::Vector2d(2.0, 13.0)};
+  // Ranges 4 and 6: sqrt((16 + 36) / 2). Deviations from (2, 13): sqrt((4+4+0 + 9+9+0) / 6).
+  const double range = std::sqrt(26.0);
+  const double spread = std::sqrt(26.0 / 6.0);
+  for (const auto& [scaling, expected] :
+       {std::pair{OutcomeScaling::kNone, 1.0}, std::pair{OutcomeScaling::kRange, range},
+        std::pair{OutcomeScaling::kSpread, spread}}) {
+    AcquisitionOptions o = fixedHyperparameters();
+    o.outcome_scaling = scaling;
+    o.initial_ratings = 1;
+    AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1), 2);
+    std::vector<Outcome> shown;
+    const Expert expert = [&](std::uint64_t, const Outcome& x) {
+      shown.push_back(x);
+      return 1.0;
+    };
+    const std::vector<Query> asked = algo.update(0, {1, 2, 3}, first, expert);
+    EXPECT_DOUBLE_EQ(algo.outcomeScale(), expected);
+    ASSERT_FALSE(asked.empty());
+    // The expert saw, and the record keeps, the outcome as the task reported it.
+    EXPECT_EQ(shown[0], first[static_cast<std::size_t>(asked[0].episode_id - 1)]);
+    EXPECT_EQ(asked[0].outcome, shown[0]);
+    // The model holds it divided by the scale; predictions take the task's units.
+    EXPECT_TRUE(algo.model().outcomes().col(0).isApprox(shown[0] / expected));
+    Eigen::MatrixXd probe(2, 1);
+    probe.col(0) = shown[0];
+    EXPECT_DOUBLE_EQ(algo.predict(probe).mean[0], algo.model().predict(probe / expected).mean[0]);
+    // A later iteration does not move the scale.
+    algo.update(1, {4}, {Eigen::Vector2d(100.0, -50.0)}, expert);
+    EXPECT_DOUBLE_EQ(algo.outcomeScale(), expected);
+  }
+}
+
+// A MAP fit: with two ratings the likelihood alone runs the length scale or the noise to a
+// bound; the hyperprior keeps theta within a few prior standard deviations of its medians.
+TEST(AcquisitionAlgorithmTest, HyperpriorKeepsAnEarlyFitAwayFromTheBounds) {
+  AcquisitionOptions o;
+  o.initial_ratings = 2;
+  o.lambda = 1e9;
+  o.restarts = 3;
+  o.bounds = HyperparameterBounds{1e-3, 1e4, 1e-3, 1e3, 1e-3, 1e4};
+  // Two equal ratings: the likelihood grows without bound as the length scale does.
+  const Expert expert = [](std::uint64_t, const Outcome&) { return 800.0; };
+  const std::vector<Outcome> outcomes = {scalar(0.0), scalar(1.0)};
+  auto fitted = [&](bool prior) {
+    AcquisitionOptions p = o;
+    p.prior = HyperPrior{prior, 500.0, 1.0, 1.0, 1.0, 20.0, 0.5};
+    AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, p, theta(500.0, 1.0, 20.0));
+    algo.update(0, {1, 2}, outcomes, expert);
+    return algo.model().hyperparameters();
+  };
+  const Hyperparameters ml = fitted(false);
+  const Hyperparameters map = fitted(true);
+  // Maximum likelihood: the length scale runs to its bound (the trap of DESIGN §4).
+  EXPECT_GT(ml.length_scales[0], 100.0) << ml.toString();
+  EXPECT_GT(map.noise_std, 20.0 * std::exp(-3.0 * 0.5)) << map.toString();
+  EXPECT_LT(map.noise_std, 20.0 * std::exp(3.0 * 0.5)) << map.toString();
+  EXPECT_GT(map.length_scales[0], std::exp(-3.0)) << map.toString();
+  EXPECT_LT(map.length_scales[0], std::exp(3.0)) << map.toString();
 }
 
 }  // namespace

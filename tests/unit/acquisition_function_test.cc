@@ -199,6 +199,8 @@ TEST(GpHedgeTest, SelectedMemberGainsMuAtItsNominee) {
   const double eta = 0.05;
   auto hedge = hedgeOverFixed(3, eta, 42, HedgeUpdate::kSelected);
   const Prediction p = posterior({10.0, 20.0, -5.0}, {1.0, 1.0, 1.0});
+  // The posterior after the nominee was rated: the gain is the mean there, not before.
+  const Prediction updated = posterior({11.0, 23.0, -4.0}, {1.0, 1.0, 1.0});
   const AcquisitionContext c{0.0, 0, 1};
   const std::vector<bool> all(3, true);
   Eigen::VectorXd expected = Eigen::VectorXd::Zero(3);
@@ -212,7 +214,10 @@ TEST(GpHedgeTest, SelectedMemberGainsMuAtItsNominee) {
     ASSERT_LT(j, 3);
     ++selected[static_cast<std::size_t>(j)];
     EXPECT_EQ(nominee, j);  // member j nominates candidate j
-    expected[j] += p.mean[nominee];
+    // A nomination alone (one that ends the query loop) credits nothing.
+    for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(hedge->gains()[i], expected[i]) << "step " << step;
+    hedge->observe(updated);
+    expected[j] += updated.mean[nominee];
     for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(hedge->gains()[i], expected[i]) << "step " << step;
     // utility() is the utility of the member that nominated last.
     const Eigen::VectorXd u = hedge->utility(p, c);
@@ -228,11 +233,13 @@ TEST(GpHedgeTest, AllMembersGainMuAtTheirOwnNominees) {
   // its own nominee, whichever member was selected; the selected member's nominee is returned.
   const double eta = 0.05;
   auto hedge = hedgeOverFixed(3, eta, 42);
+  const Prediction before = posterior({1.0, 2.0, 3.0}, {1.0, 1.0, 1.0});
   const Prediction p = posterior({10.0, 20.0, -5.0}, {1.0, 1.0, 1.0});
   const AcquisitionContext c{0.0, 0, 1};
   for (int step = 1; step <= 20; ++step) {
-    const Eigen::Index nominee = hedge->nominate(p, c, {true, true, true});
+    const Eigen::Index nominee = hedge->nominate(before, c, {true, true, true});
     EXPECT_EQ(nominee, hedge->lastSelected());
+    hedge->observe(p);  // credited with the updated posterior's means
     EXPECT_DOUBLE_EQ(hedge->gains()[0], 10.0 * step);
     EXPECT_DOUBLE_EQ(hedge->gains()[1], 20.0 * step);
     EXPECT_DOUBLE_EQ(hedge->gains()[2], -5.0 * step);
@@ -246,10 +253,16 @@ TEST(GpHedgeTest, ProbabilitiesAreSoftmaxWithoutOverflow) {
   // Gains on the +-1000 reward scale: exp(eta g) overflows unless the softmax is shifted.
   const double eta = 1.0;
   auto hedge = hedgeOverFixed(2, eta, 5);
-  const Prediction p = posterior({1000.0, 999.0}, {1.0, 1.0});
+  // Gains 6000 apart, far beyond the 709 / eta at which an unshifted (or min-shifted) exp
+  // overflows.
+  const Prediction p = posterior({1000.0, -1000.0}, {1.0, 1.0});
   const AcquisitionContext c{0.0, 0, 1};
-  for (int i = 0; i < 3; ++i) hedge->nominate(p, c, {true, true});
+  for (int i = 0; i < 3; ++i) {
+    hedge->nominate(p, c, {true, true});
+    hedge->observe(p);
+  }
   const Eigen::VectorXd g = hedge->gains();
+  ASSERT_GT(g[0] - g[1], 5000.0);
   const Eigen::VectorXd prob = hedge->probabilities();
   ASSERT_TRUE(prob.allFinite());
   EXPECT_NEAR(prob.sum(), 1.0, 1e-12);
@@ -282,7 +295,10 @@ TEST(GpHedgeTest, SelectionFrequenciesFollowUnequalProbabilities) {
   auto hedge = hedgeOverFixed(3, eta, 99);
   const AcquisitionContext c{0.0, 0, 1};
   const Prediction build = posterior({1.0, 4.0, 0.0}, {1.0, 1.0, 1.0});
-  for (int i = 0; i < 10; ++i) hedge->nominate(build, c, {true, true, true});
+  for (int i = 0; i < 10; ++i) {
+    hedge->nominate(build, c, {true, true, true});
+    hedge->observe(build);
+  }
   const Eigen::VectorXd prob = hedge->probabilities();
   ASSERT_GT(prob.maxCoeff() - prob.minCoeff(), 0.05) << "gains too similar: " << hedge->gains();
   const Prediction frozen = posterior({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0});
@@ -370,11 +386,13 @@ TEST(MakeAcquisitionFunctionTest, BuildsEachKindWithItsOptions) {
   o.hedge_update_all = true;
   auto all = makeAcquisitionFunction(o, 3);
   all->nominate(three, c, {true, true, true});
+  all->observe(three);
   const Eigen::VectorXd g_all = dynamic_cast<GpHedge&>(*all).gains();
   EXPECT_EQ((g_all.array() != 0.0).count(), 3) << g_all.transpose();
   o.hedge_update_all = false;
   auto selected = makeAcquisitionFunction(o, 3);
   selected->nominate(three, c, {true, true, true});
+  selected->observe(three);
   const Eigen::VectorXd g_sel = dynamic_cast<GpHedge&>(*selected).gains();
   EXPECT_EQ((g_sel.array() != 0.0).count(), 1) << g_sel.transpose();
 

@@ -247,7 +247,8 @@ TEST(ConfigTest, ToExperimentOptionsCopiesEveryGroup) {
       "true\n"
       "  fit_hyperparameters: false fit_after_ratings: 4 restarts: 2 min_noise_std: 2\n"
       "  max_noise_std: 80 min_length_scale: 0.05 max_length_scale: 9 min_signal_std: 3\n"
-      "  max_signal_std: 900 prior_mean: DATA_MEAN }\n"
+      "  max_signal_std: 900 prior_mean: DATA_MEAN rating_scale: 1 hyperprior: false\n"
+      "  signal_log_sd: 0.7 length_log_sd: 0.8 noise_log_sd: 0.9 outcome_scale: OUTCOME_SPREAD }\n"
       "query { lambda: 1.5 budget: 9 sparse: false xi: 0.2 ucb_v: 2 ucb_delta: 0.3 hedge_eta: "
       "0.05\n"
       "  incumbent: BEST_MEAN initial_ratings: 2 max_per_iteration: 3 budget_iterations: 4 }\n",
@@ -290,6 +291,14 @@ TEST(ConfigTest, ToExperimentOptionsCopiesEveryGroup) {
   EXPECT_EQ(o.acquisition.bounds.max_length_scale, 9.0);
   EXPECT_EQ(o.acquisition.bounds.min_signal_std, 3.0);
   EXPECT_EQ(o.acquisition.bounds.max_signal_std, 900.0);
+  EXPECT_FALSE(o.acquisition.prior.enabled);
+  EXPECT_EQ(o.acquisition.prior.signal_std, 50.0);  // the prior's medians are the initial theta
+  EXPECT_EQ(o.acquisition.prior.length_scale, 0.3);
+  EXPECT_EQ(o.acquisition.prior.noise_std, 7.0);
+  EXPECT_EQ(o.acquisition.prior.signal_log_sd, 0.7);
+  EXPECT_EQ(o.acquisition.prior.length_log_sd, 0.8);
+  EXPECT_EQ(o.acquisition.prior.noise_log_sd, 0.9);
+  EXPECT_EQ(o.acquisition.outcome_scaling, OutcomeScaling::kSpread);
 
   EXPECT_EQ(taskName(c), "via_point_2_distance");
   EXPECT_EQ(acquisitionName(c), "HEDGE");
@@ -304,6 +313,60 @@ TEST(ConfigTest, ToExperimentOptionsCopiesEveryGroup) {
             AcquisitionKind::kUCB);
   EXPECT_EQ(toExperimentOptions(parseConfig("", "c")).function.kind, AcquisitionKind::kPI);
   EXPECT_EQ(taskName(parseConfig("", "c")), "five_link");
+}
+
+TEST(ConfigTest, RewardConstantsAreInUnitsOfTheRatingScale) {
+  // The default recipe on the five-link task: the task's scale is 1000.
+  const ExperimentOptions d = toExperimentOptions(parseConfig("", "c"));
+  EXPECT_DOUBLE_EQ(d.hyperparameters.signal_std, 500.0);
+  EXPECT_DOUBLE_EQ(d.hyperparameters.noise_std, 20.0);
+  EXPECT_DOUBLE_EQ(d.function.xi, 10.0);
+  EXPECT_DOUBLE_EQ(d.function.hedge_eta, 0.01);
+  EXPECT_DOUBLE_EQ(d.acquisition.bounds.max_noise_std, 1000.0);
+  EXPECT_DOUBLE_EQ(d.acquisition.bounds.min_signal_std, 1.0);
+  EXPECT_DOUBLE_EQ(d.hyperparameters.length_scales[0], 1.0);  // outcome units: not scaled
+  EXPECT_TRUE(d.acquisition.prior.enabled);
+  EXPECT_EQ(d.acquisition.outcome_scaling, OutcomeScaling::kRange);
+  EXPECT_DOUBLE_EQ(d.acquisition.prior.signal_std, 500.0);
+  EXPECT_DOUBLE_EQ(d.acquisition.prior.noise_std, 20.0);
+  // An explicit scale replaces the task's.
+  const ExperimentOptions s = toExperimentOptions(
+      parseConfig("reward_model { rating_scale: 2 signal_std: 3 noise_std: 0.25 }\n"
+                  "query { xi: 0.5 hedge_eta: 4 }",
+                  "c"));
+  EXPECT_DOUBLE_EQ(s.hyperparameters.signal_std, 6.0);
+  EXPECT_DOUBLE_EQ(s.hyperparameters.noise_std, 0.5);
+  EXPECT_DOUBLE_EQ(s.function.xi, 1.0);
+  EXPECT_DOUBLE_EQ(s.function.hedge_eta, 2.0);
+}
+
+TEST(ConfigTest, RejectsNonFiniteValuesInEveryNumericField) {
+  // A NaN fails every comparison, so range checks alone let it through; an Inf reaches ODE.
+  const char* fragments[] = {
+      "query { xi: nan }",
+      "query { lambda: inf }",
+      "task { five_link { link_length: inf } }",
+      "task { five_link { target: [1, nan] } }",
+      "task { via_point { points: [0.5, -inf] times: [0.5] } }",
+      "reward_model { signal_std: nan }",
+      "policy_search { epsilon: nan }",
+      "expert { noise_std: inf }",
+  };
+  for (const char* f : fragments) {
+    try {
+      loadConfig("", {f});
+      ADD_FAILURE() << "accepted " << f;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("finite"), std::string::npos) << f << ": " << e.what();
+    }
+  }
+  // The message names the field, with its path and index.
+  try {
+    loadConfig("", {"task { five_link { target: [1, nan] } }"});
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("task.five_link.target[1]"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -1,13 +1,107 @@
 // Tests the discrete DMP (Dmp): convergence to the goal, basis locality, linearity, validation.
 #include "sim/dmp.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 namespace arl {
 namespace {
+
+// An independent reference: the continuous DMP of Ijspeert et al. written out from the formulas
+// in sim/dmp.h (not with the Dmp class), integrated with classical RK4 at a fine step.
+//   tau z' = a_z (b_z (g - y) - z) + f(x),  tau y' = z,  tau x' = -a_x x,
+//   f(x) = a_z b_z x sum_i psi_i w_i / sum_i psi_i,  psi_i = exp(-h_i (x - c_i)^2),
+//   c_i = exp(-a_x i / (B - 1)),  h_i = -ln(overlap) / (c_{i+1} - c_i)^2,  h_{B-1} = h_{B-2}.
+struct ReferenceDmp {
+  double tau, a_z = 25.0, b_z = 6.25, a_x = 2.0, overlap = 0.5;
+  std::vector<double> c, h, w;
+  double g, y0;
+
+  double forcing(double x) const {
+    double num = 0.0, den = 0.0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const double psi = std::exp(-h[i] * (x - c[i]) * (x - c[i]));
+      num += psi * w[i];
+      den += psi;
+    }
+    return a_z * b_z * x * num / den;
+  }
+  // d/dt of (y, z, x).
+  std::array<double, 3> derivative(const std::array<double, 3>& s) const {
+    const double y = s[0], z = s[1], x = s[2];
+    return {z / tau, (a_z * (b_z * (g - y) - z) + forcing(x)) / tau, -a_x * x / tau};
+  }
+  // y at each of the times (ascending).
+  std::vector<double> positions(const std::vector<double>& times, double dt) const {
+    std::array<double, 3> s{y0, 0.0, 1.0};
+    std::vector<double> out;
+    double t = 0.0;
+    for (double target : times) {
+      while (t + 0.5 * dt < target) {
+        auto add = [](std::array<double, 3> a, const std::array<double, 3>& d, double k) {
+          for (int i = 0; i < 3; ++i) a[i] += k * d[i];
+          return a;
+        };
+        const auto k1 = derivative(s);
+        const auto k2 = derivative(add(s, k1, 0.5 * dt));
+        const auto k3 = derivative(add(s, k2, 0.5 * dt));
+        const auto k4 = derivative(add(s, k3, dt));
+        for (int i = 0; i < 3; ++i) s[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        t += dt;
+      }
+      out.push_back(s[0]);
+    }
+    return out;
+  }
+};
+
+ReferenceDmp reference(double tau, int basis, const std::vector<double>& w, double y0, double g) {
+  ReferenceDmp r;
+  r.tau = tau;
+  r.w = w;
+  r.y0 = y0;
+  r.g = g;
+  for (int i = 0; i < basis; ++i) r.c.push_back(std::exp(-r.a_x * i / (basis - 1.0)));
+  for (int i = 0; i + 1 < basis; ++i) {
+    r.h.push_back(-std::log(r.overlap) / ((r.c[i + 1] - r.c[i]) * (r.c[i + 1] - r.c[i])));
+  }
+  r.h.push_back(r.h.back());
+  return r;
+}
+
+// Against the independent reference at tau = 1 and tau = 2.5 (a DMP that ignored tau in the
+// phase or in the transformation system, dropped the phase factor of the forcing term or
+// flipped its sign would be off by far more than the tolerance).
+TEST(DmpTest, MatchesAnIndependentIntegrationAtSeveralDurations) {
+  for (const double tau : {1.0, 2.5}) {
+    const int basis = 6;
+    const std::vector<double> w = {0.8, -1.2, 0.5, 1.5, -0.7, 0.3};
+    const double y0 = 0.2, g = -0.4;
+    const Dmp dmp(1, DmpParameters{basis, tau});
+    const double dt = 1e-4;
+    const DmpTrajectory t =
+        dmp.integrate(Eigen::VectorXd::Constant(1, y0), Eigen::VectorXd::Constant(1, g),
+                      Eigen::Map<const Eigen::VectorXd>(w.data(), basis), dt);
+    const std::vector<double> times = {0.1 * tau, 0.25 * tau, 0.5 * tau, 0.75 * tau, tau};
+    const std::vector<double> expected = reference(tau, basis, w, y0, g).positions(times, 1e-5);
+    double span = 0.0;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      const Eigen::Index s = std::lround(times[k] / dt);
+      EXPECT_NEAR(t.position(s, 0), expected[k], 2e-3) << "tau " << tau << " t " << times[k];
+      span = std::max(span, std::abs(expected[k] - y0));
+    }
+    EXPECT_GT(span, 0.3) << "the forcing term moved the trajectory visibly";
+    // The reported velocity is dy/dt in seconds, not in phase time.
+    const Eigen::Index mid = std::lround(0.5 * tau / dt);
+    const double fd = (t.position(mid + 1, 0) - t.position(mid - 1, 0)) / (2.0 * dt);
+    EXPECT_NEAR(t.velocity(mid, 0), fd, 1e-2 * std::max(1.0, std::abs(fd)));
+  }
+}
 
 TEST(DmpTest, ZeroWeightsReachTheGoal) {
   // Without forcing, the critically damped system (omega_n = sqrt(25 * 6.25) = 12.5 / s) leaves

@@ -274,5 +274,84 @@ TEST(ReportTest, WriteSeedCsv) {
   EXPECT_EQ(lines[2], "1,40,3,700.25,690.25,0.5,1.5,2.5");
 }
 
+// A scratch folder removed at the end of the test.
+struct ScratchDir {
+  std::filesystem::path path;
+  explicit ScratchDir(const std::string& name)
+      : path(std::filesystem::temp_directory_path() /
+             ("arl_" + name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ReportTest, OutputFolderIsCheckedBeforeAnyWork) {
+  ScratchDir d("outcheck");
+  std::filesystem::create_directories(d.path);
+  const std::filesystem::path file = d.path / "a-file";
+  std::ofstream(file) << "x";
+  // A folder inside a regular file cannot be made; an existing file is not a folder.
+  try {
+    prepareOutputDirectory((file / "results").string());
+    ADD_FAILURE() << "accepted a folder inside a file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot create the output folder"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(prepareOutputDirectory(file.string()), std::runtime_error);
+  // A good folder is created, and nothing is left behind by the check.
+  const std::filesystem::path ok = d.path / "new" / "nested";
+  prepareOutputDirectory(ok.string());
+  EXPECT_TRUE(std::filesystem::is_directory(ok));
+  EXPECT_TRUE(std::filesystem::is_empty(ok));
+}
+
+TEST(ReportTest, OutputsAreReplacedAsASetAndStaleSeedsRemoved) {
+  ScratchDir d("atomic");
+  const pb::ExperimentConfig config = parseConfig("task { via_point {} }", "c");
+  const std::vector<SeedRun> three = {fakeRun(1, {record(0, 20, 1, 500.0)}),
+                                      fakeRun(2, {record(0, 20, 1, 600.0)}),
+                                      fakeRun(3, {record(0, 20, 1, 700.0)})};
+  writeExperimentOutputs(d.path.string(), config, three, 1.0, 1);
+  for (const char* f : {"seed-1.csv", "seed-3.csv", "queries-2.csv", "summary.json", "timing.json",
+                        "curves.svg", "config.txt"}) {
+    EXPECT_TRUE(std::filesystem::exists(d.path / f)) << f;
+  }
+  const std::string summary_three = slurp(d.path / "summary.json");
+
+  // A failure part-way (summary.json cannot be written) leaves the previous set untouched and
+  // no temporary file behind.
+  std::filesystem::create_directories(d.path / ".summary.json.partial");  // blocks that write
+  const std::vector<SeedRun> one = {fakeRun(1, {record(0, 20, 1, 900.0)})};
+  EXPECT_THROW(writeExperimentOutputs(d.path.string(), config, one, 1.0, 1), std::runtime_error);
+  EXPECT_EQ(slurp(d.path / "summary.json"), summary_three);
+  EXPECT_NE(slurp(d.path / "seed-1.csv").find(",500,"), std::string::npos);
+  for (const auto& e : std::filesystem::directory_iterator(d.path)) {
+    const std::string name = e.path().filename().string();
+    if (name != ".summary.json.partial") {
+      EXPECT_EQ(name.find(".partial"), std::string::npos) << name;
+    }
+  }
+  std::filesystem::remove(d.path / ".summary.json.partial");
+
+  // A run with fewer seeds replaces the set: the earlier run's seed-2 and seed-3 files go.
+  writeExperimentOutputs(d.path.string(), config, one, 1.0, 1);
+  EXPECT_NE(slurp(d.path / "seed-1.csv").find(",900,"), std::string::npos);
+  for (const char* f : {"seed-2.csv", "seed-3.csv", "queries-2.csv", "queries-3.csv"}) {
+    EXPECT_FALSE(std::filesystem::exists(d.path / f)) << f;
+  }
+  EXPECT_NE(slurp(d.path / "summary.json"), summary_three);
+}
+
 }  // namespace
 }  // namespace arl

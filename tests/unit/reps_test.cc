@@ -1,12 +1,15 @@
 // Tests REPS (dual, KL bounds, convergence), the Gaussian policy and its KL divergence.
 #include "services/policy_search/reps.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -205,6 +208,112 @@ TEST(RepsTest, EqualRewardsLeaveTheSamplesUniform) {
   const UpdateReport r = reps.update(s);
   EXPECT_NEAR(r.sample_kl, 0.0, 1e-12);
   for (int i = 0; i < 10; ++i) EXPECT_NEAR(reps.weights()[i], 0.1, 1e-12);
+}
+
+// The weighted maximum-likelihood covariance with the unbiased normaliser of weighted samples:
+// Sigma = sum_i w_i (omega_i - mu)(omega_i - mu)^T / (1 - sum_i w_i^2), checked against the
+// update's own weights (diagonal and full covariance).
+TEST(RepsTest, WeightedCovarianceUsesTheUnbiasedNormaliser) {
+  for (const bool diagonal : {true, false}) {
+    std::mt19937_64 rng(21);
+    RepsOptions o;
+    o.diagonal_covariance = diagonal;
+    o.min_std = 1e-9;
+    Reps reps(GaussianPolicy(Eigen::VectorXd::Zero(3), Eigen::MatrixXd::Identity(3, 3)), o);
+    const std::vector<Sample> s = sampleFrom(reps.policy(), 12, rng, [](const Eigen::VectorXd& w) {
+      return -(w - Eigen::Vector3d(1.0, -0.5, 0.2)).squaredNorm();
+    });
+    ASSERT_TRUE(reps.update(s).failure.empty());
+    const Eigen::VectorXd w = reps.weights();
+    Eigen::VectorXd mu = Eigen::VectorXd::Zero(3);
+    for (int i = 0; i < 12; ++i) mu += w[i] * s[static_cast<std::size_t>(i)].omega;
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(3, 3);
+    for (int i = 0; i < 12; ++i) {
+      const Eigen::VectorXd d = s[static_cast<std::size_t>(i)].omega - mu;
+      cov += w[i] * d * d.transpose();
+    }
+    cov /= 1.0 - w.squaredNorm();
+    if (diagonal) cov = Eigen::MatrixXd(cov.diagonal().asDiagonal());
+    EXPECT_LT((reps.policy().mean() - mu).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LT((reps.policy().covariance() - cov).cwiseAbs().maxCoeff(), 1e-10)
+        << "diagonal " << diagonal << "\n"
+        << reps.policy().covariance() << "\nvs\n"
+        << cov;
+    // The normaliser matters here: the weights are far from uniform.
+    EXPECT_GT(w.squaredNorm(), 1.5 / 12.0);
+  }
+}
+
+// Finite rewards near +-DBL_MAX: the range must not overflow (it would make the weights NaN).
+TEST(RepsTest, HugeFiniteRewardsStillUpdate) {
+  Reps reps(GaussianPolicy(Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Identity(1, 1)),
+            RepsOptions{});
+  const double big = std::numeric_limits<double>::max();
+  const std::vector<Sample> s = {
+      Sample{Eigen::VectorXd(0), Eigen::VectorXd::Constant(1, 1.0), big},
+      Sample{Eigen::VectorXd(0), Eigen::VectorXd::Constant(1, -1.0), -big},
+      Sample{Eigen::VectorXd(0), Eigen::VectorXd::Constant(1, 0.5), 0.0}};
+  const UpdateReport r = reps.update(s);
+  EXPECT_TRUE(r.failure.empty()) << r.failure;
+  EXPECT_TRUE(reps.weights().allFinite());
+  EXPECT_GT(reps.policy().mean()[0], 0.0);  // toward the best sample
+}
+
+// Any failure of the dual's optimiser (here NLopt's generic failure on an absurd bound) leaves the
+// policy exactly as it was and says why; it is not thrown into the iteration loop.
+TEST(RepsTest, AFailedDualLeavesThePolicyUnchangedAndSaysWhy) {
+  RepsOptions o;
+  o.epsilon = 1e300;
+  Reps reps(GaussianPolicy(Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Identity(1, 1)), o);
+  const GaussianPolicy before = reps.policy();
+  std::vector<Sample> s;
+  for (int i = 0; i < 5; ++i) {
+    s.push_back(
+        Sample{Eigen::VectorXd(0), Eigen::VectorXd::Constant(1, i), static_cast<double>(i)});
+  }
+  UpdateReport r;
+  ASSERT_NO_THROW(r = reps.update(s));
+  EXPECT_NE(r.failure.find("dual optimisation failed"), std::string::npos) << r.failure;
+  EXPECT_NE(r.failure.find("policy is unchanged"), std::string::npos) << r.failure;
+  EXPECT_EQ(reps.policy().mean(), before.mean());
+  EXPECT_EQ(reps.policy().covariance(), before.covariance());
+  EXPECT_EQ(r.step, 0.0);
+}
+
+// reuse_iterations = 2: each update sees the last two iterations' samples, oldest first, and the
+// window slides (the third iteration's window holds iterations 1 and 2).
+TEST(PolicySearchTest, ReuseIterationsWindowHoldsTheLastIterations) {
+  PolicySearchOptions ps;
+  ps.rollouts_per_iteration = 3;
+  ps.reuse_iterations = 2;
+  PolicySearch search(
+      std::make_unique<Reps>(
+          GaussianPolicy(Eigen::VectorXd::Zero(2), Eigen::MatrixXd::Identity(2, 2)), RepsOptions{}),
+      ps, 11);
+  std::vector<std::vector<std::uint64_t>> ids;
+  for (int it = 0; it < 3; ++it) {
+    const std::vector<Episode> episodes = search.sampleIteration();
+    ASSERT_EQ(episodes.size(), 3u);
+    ids.emplace_back();
+    for (const Episode& e : episodes) {
+      ids.back().push_back(e.id);
+      search.setOutcome(e.id, Eigen::VectorXd::Constant(1, e.omega[0]));
+    }
+    const std::vector<Episode> window = search.window();
+    std::vector<std::uint64_t> expected;
+    for (int k = std::max(0, it - 1); k <= it; ++k) {
+      expected.insert(expected.end(), ids[static_cast<std::size_t>(k)].begin(),
+                      ids[static_cast<std::size_t>(k)].end());
+    }
+    std::vector<std::uint64_t> got;
+    for (const Episode& e : window) got.push_back(e.id);
+    EXPECT_EQ(got, expected) << "iteration " << it;
+    ASSERT_EQ(search.windowOutcomes().size(), window.size());
+    std::vector<double> rewards;
+    for (const Episode& e : window) rewards.push_back(-e.omega.squaredNorm());
+    EXPECT_THROW(search.update(std::vector<double>(window.size() + 1, 0.0)), std::invalid_argument);
+    EXPECT_TRUE(search.update(rewards).failure.empty());
+  }
 }
 
 TEST(RepsTest, RejectsBadInput) {

@@ -138,6 +138,29 @@ TEST(RewardModelTest, EmptyModelPredictsPrior) {
   }
 }
 
+// No kernel entry is ever subnormal, whatever theta0 (subnormals cost ~100x in the factorisation);
+// entries above DBL_MIN keep their exact value.
+TEST(RewardModelTest, KernelEntriesAreNeverSubnormal) {
+  for (const double theta0 : {1e-150, 1e-5, 1e-2, 1.0, 1e3}) {
+    Eigen::MatrixXd d2(1, 4000);
+    for (int i = 0; i < d2.cols(); ++i) d2(0, i) = 0.5 * i;
+    const Eigen::MatrixXd k = squaredExponentialFromDistances(d2, theta0);
+    int zeros = 0;
+    for (int i = 0; i < k.cols(); ++i) {
+      ASSERT_NE(std::fpclassify(k(0, i)), FP_SUBNORMAL)
+          << "theta0 " << theta0 << " d2 " << d2(0, i);
+      const double exact = theta0 * theta0 * std::exp(-0.5 * d2(0, i));
+      if (exact >= std::numeric_limits<double>::min()) {
+        EXPECT_EQ(k(0, i), exact);
+      } else {
+        EXPECT_EQ(k(0, i), 0.0);
+        ++zeros;
+      }
+    }
+    EXPECT_GT(zeros, 0) << "the range reached the cutoff";
+  }
+}
+
 TEST(RewardModelTest, KernelMatchesFormula) {
   Hyperparameters h = isotropic(1.7, 1.0, 1.0);
   h.length_scales = Eigen::Vector3d(0.5, 2.0, 1.3);
@@ -338,6 +361,95 @@ TEST(RewardModelTest, FittedNoiseMatchesKnownNoise) {
   Eigen::VectorXd g;
   model.logMarginalLikelihood(h, &g);
   EXPECT_LT(g.cwiseAbs().maxCoeff(), 1e-2) << g.transpose();
+}
+
+// The fit's random restarts are drawn and can win: a sum of a fast sine and a slow trend has a
+// local optimum with a long length scale (the sine as noise) and a better one with a short
+// length scale (the sine as signal). L-BFGS from a long-length-scale start stays in the first.
+TEST(RewardModelTest, RandomRestartsFindABetterOptimumThanTheStart) {
+  auto data = [] {
+    RewardModel m(1, isotropic(1.0, 30.0, 3.0));
+    for (int i = 0; i < 60; ++i) {
+      const double x = 0.1 * i;
+      m.addRating(Eigen::VectorXd::Constant(1, x), 3.0 * std::sin(4.0 * x) + 0.5 * x);
+    }
+    return m;
+  };
+  const HyperparameterBounds bounds{1e-2, 1e2, 1e-2, 1e2, 1e-3, 1e2};
+  RewardModel single = data();
+  const RewardModel::FitResult one = single.fitHyperparameters(bounds, 0, 5);
+  RewardModel restarted = data();
+  const RewardModel::FitResult many = restarted.fitHyperparameters(bounds, 10, 5);
+  EXPECT_EQ(many.restarts, 10);
+  EXPECT_GT(many.evaluations, one.evaluations);
+  EXPECT_GT(many.log_marginal_likelihood, one.log_marginal_likelihood + 5.0)
+      << "single: " << single.hyperparameters().toString()
+      << " restarted: " << restarted.hyperparameters().toString();
+  EXPECT_LT(restarted.hyperparameters().length_scales[0], 1.0)
+      << restarted.hyperparameters().toString();
+}
+
+// The MAP objective adds log p(theta): its gradient is checked like the likelihood's, and
+// log p(theta) peaks at the medians.
+TEST(RewardModelTest, HyperpriorDensityAndGradient) {
+  const HyperPrior prior{true, 50.0, 0.7, 2.0, 1.1, 5.0, 0.4};
+  const Hyperparameters at_median = isotropic(50.0, 2.0, 5.0);
+  Eigen::VectorXd g;
+  EXPECT_DOUBLE_EQ(prior.logDensity(at_median, &g), 0.0);
+  EXPECT_EQ(g, Eigen::VectorXd::Zero(3));
+  Hyperparameters theta;
+  theta.signal_std = 80.0;
+  theta.length_scales = Eigen::Vector2d(0.5, 3.0);
+  theta.noise_std = 2.0;
+  const double value = prior.logDensity(theta, &g);
+  ASSERT_EQ(g.size(), 4);
+  const double z0 = std::log(80.0 / 50.0) / 0.7, z1 = std::log(0.5 / 2.0) / 1.1,
+               z2 = std::log(3.0 / 2.0) / 1.1, z3 = std::log(2.0 / 5.0) / 0.4;
+  EXPECT_NEAR(value, -0.5 * (z0 * z0 + z1 * z1 + z2 * z2 + z3 * z3), 1e-12);
+  // d/d(log x) by central differences in log space.
+  const double h = 1e-6;
+  for (int k = 0; k < 4; ++k) {
+    auto shifted = [&](double d) {
+      Hyperparameters t = theta;
+      if (k == 0) t.signal_std *= std::exp(d);
+      if (k == 1 || k == 2) t.length_scales[k - 1] *= std::exp(d);
+      if (k == 3) t.noise_std *= std::exp(d);
+      return prior.logDensity(t, nullptr);
+    };
+    EXPECT_NEAR(g[k], (shifted(h) - shifted(-h)) / (2.0 * h), 1e-6) << "parameter " << k;
+  }
+  HyperPrior off = prior;
+  off.enabled = false;
+  EXPECT_EQ(off.logDensity(theta, &g), 0.0);
+  EXPECT_THROW((HyperPrior{true, -1.0, 1.0, 1.0, 1.0, 1.0, 1.0}.validate()), std::invalid_argument);
+}
+
+// A MAP fit maximises likelihood plus prior: it beats the ML fit on that objective and lands
+// between the ML optimum and the prior's medians.
+TEST(RewardModelTest, MapFitMaximisesLikelihoodPlusPrior) {
+  auto data = [] {
+    RewardModel m(1, isotropic(1.0, 1.0, 0.5));
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> n(0.0, 0.3);
+    for (int i = 0; i < 8; ++i) {
+      const double x = 0.7 * i;
+      m.addRating(Eigen::VectorXd::Constant(1, x), std::sin(x) + n(rng));
+    }
+    return m;
+  };
+  const HyperPrior prior{true, 1.0, 0.5, 5.0, 0.3, 0.3, 0.5};
+  RewardModel ml = data();
+  ml.fitHyperparameters(HyperparameterBounds{}, 3, 1);
+  RewardModel map = data();
+  const RewardModel::FitResult fit = map.fitHyperparameters(HyperparameterBounds{}, 3, 1, prior);
+  EXPECT_NEAR(fit.log_posterior, map.logPosterior(prior), 1e-9);
+  EXPECT_GE(map.logPosterior(prior), ml.logPosterior(prior) - 1e-9);
+  EXPECT_GE(ml.logMarginalLikelihood(), map.logMarginalLikelihood() - 1e-9);
+  // The prior wants a length scale of 5 (tight); the data a short one: MAP sits in between.
+  const double l_ml = ml.hyperparameters().length_scales[0];
+  const double l_map = map.hyperparameters().length_scales[0];
+  EXPECT_GT(l_map, l_ml * 1.2) << "ML " << l_ml << " MAP " << l_map;
+  EXPECT_LT(l_map, 5.0);
 }
 
 TEST(RewardModelTest, FitRespectsBounds) {

@@ -1,5 +1,6 @@
 // Tests the tasks (FiveLinkTask in ODE, ViaPointTask): determinism, ground truth, kinematics,
 // threads.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -127,6 +128,74 @@ TEST(FiveLinkTaskTest, SimulationTracksTheDmpAndMatchesKinematics) {
   }
   // Ground truth is the reward of the tip at t_v, i.e. of the kinematics of the outcome.
   EXPECT_NEAR(r.ground_truth, task.reward(task.endEffector(r.outcome)), 0.1);
+}
+
+// Issue 7, part 1: the arm follows its DMP at the largest exploration the configs use (initial
+// std 1.5 on every weight), so that the outcome is the DMP's and not the motors' saturation. The
+// tolerance is tight: an outcome read one step late (|q'| dt, up to ~1e-2 rad) or a servo without
+// velocity feed-forward (|q'| / kp) fails it by orders of magnitude.
+TEST(FiveLinkTaskTest, TracksTheDmpAtTheConfigsExploration) {
+  const FiveLinkTask task{FiveLinkOptions{}};
+  const Dmp dmp(5, DmpParameters{20, 1.0});
+  double worst = 0.0;
+  double largest_angle = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    const Eigen::VectorXd omega = randomOmega(100, 1.5, 1000 + static_cast<std::uint64_t>(k));
+    const Rollout r = task.execute(omega, Eigen::VectorXd(0), 0);
+    const DmpTrajectory desired =
+        dmp.integrate(Eigen::VectorXd::Zero(5), Eigen::VectorXd::Zero(5), omega, 0.001);
+    worst =
+        std::max(worst, (r.outcome - desired.position.row(500).transpose()).cwiseAbs().maxCoeff());
+    // The whole display trajectory tracks too, not only the instant t_v.
+    for (Eigen::Index f = 0; f < r.trajectory.joint_angles.rows(); ++f) {
+      const Eigen::Index s = std::lround(static_cast<double>(f) * 1000.0 / 49.0);
+      EXPECT_LT((r.trajectory.joint_angles.row(f) - desired.position.row(s)).cwiseAbs().maxCoeff(),
+                1e-4)
+          << "omega " << k << " frame " << f;
+    }
+    largest_angle = std::max(largest_angle, desired.position.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-4) << "worst-joint error at t_v over 100 random omega";
+  EXPECT_GT(largest_angle, 1.0);  // the exploration really moved the joints
+}
+
+// A torque limit is a real limit: the old 1000 N m saturates the base joint at std 1.5.
+TEST(FiveLinkTaskTest, ATorqueLimitBelowTheDemandLosesTracking) {
+  FiveLinkOptions o;
+  o.max_torque = 1000.0;
+  const FiveLinkTask limited(o);
+  const FiveLinkTask strong{FiveLinkOptions{}};
+  const Eigen::VectorXd omega = randomOmega(100, 1.5, 1000);
+  const Dmp dmp(5, DmpParameters{20, 1.0});
+  const Eigen::VectorXd at_via =
+      dmp.integrate(Eigen::VectorXd::Zero(5), Eigen::VectorXd::Zero(5), omega, 0.001)
+          .position.row(500)
+          .transpose();
+  const double limited_error =
+      (limited.execute(omega, Eigen::VectorXd(0), 0).outcome - at_via).cwiseAbs().maxCoeff();
+  const double strong_error =
+      (strong.execute(omega, Eigen::VectorXd(0), 0).outcome - at_via).cwiseAbs().maxCoeff();
+  EXPECT_GT(limited_error, 100.0 * strong_error);
+  EXPECT_GT(limited_error, 1e-2);
+}
+
+// ODE reports hinge angles in [-pi, pi]; a joint driven past pi must keep a continuous angle.
+TEST(FiveLinkTaskTest, AJointPastPiDoesNotWrap) {
+  FiveLinkOptions o;
+  o.links = 2;
+  o.basis_functions = 2;
+  o.goal = Eigen::Vector2d(4.0, 0.0);  // the base joint turns to 4 rad (past pi), the elbow stays
+  const FiveLinkTask task(o);
+  const Rollout r = task.execute(Eigen::VectorXd::Zero(4), Eigen::VectorXd(0), 0);
+  const Dmp dmp(2, DmpParameters{2, 1.0});
+  const DmpTrajectory desired =
+      dmp.integrate(Eigen::Vector2d::Zero(), o.goal, Eigen::VectorXd::Zero(4), 0.001);
+  ASSERT_GT(desired.position.col(0).maxCoeff(), kPi + 0.5);
+  for (Eigen::Index f = 0; f < r.trajectory.joint_angles.rows(); ++f) {
+    const Eigen::Index s = std::lround(static_cast<double>(f) * 1000.0 / 49.0);
+    EXPECT_NEAR(r.trajectory.joint_angles(f, 0), desired.position(s, 0), 1e-4) << "frame " << f;
+  }
+  EXPECT_GT(r.trajectory.joint_angles(r.trajectory.joint_angles.rows() - 1, 0), kPi);
 }
 
 TEST(FiveLinkTaskTest, Deterministic) {

@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""Prints the held-out table of docs/RESULTS.md from bench/heldout.sh's output folder: each
+variant with the default recipe next to its vanilla run, and the floors of issue 7."""
+import json
+import pathlib
+import statistics
+import sys
+
+root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "results/heldout")
+
+
+def load(name):
+    path = root / name / "summary.json"
+    if not path.exists():
+        return None
+    s = json.loads(path.read_text())
+    finals = [p["final_reward"] for p in s["per_seed"]]
+    return {"mean": s["final_reward"]["mean"], "std": s["final_reward"]["std"],
+            "min": min(finals), "q_median": s["queries"]["median"], "seeds": s["seeds"]}
+
+
+names = sorted({p.parent.name.split(".")[0] for p in root.glob("*/summary.json")})
+five = [n for n in names if n.startswith("five_link")]
+via = [n for n in names if n.startswith("via")]
+
+if five:
+    print("| five-link variant | seeds | ARL-PI (mean ± std, worst seed) | queries median | vanilla | ARL − vanilla | floor: ≥ 970, within 15 of vanilla |")
+    print("|---|---|---|---|---|---|---|")
+    for n in five:
+        a, v = load(n), load(n + ".vanilla")
+        if not a or not v:
+            continue
+        ok = a["mean"] >= 970 and a["mean"] >= v["mean"] - 15
+        print(f"| {n} | {a['seeds']} | {a['mean']:.1f} ± {a['std']:.1f} (worst {a['min']:.1f}) | {a['q_median']:g} "
+              f"| {v['mean']:.1f} ± {v['std']:.1f} | {a['mean'] - v['mean']:+.1f} | {'met' if ok else 'NOT met'} |")
+    qs = [load(n)["q_median"] for n in five if load(n)]
+    print(f"\nMedian of the per-variant query medians: {statistics.median(qs):g} (floor ≤ 60).\n")
+
+if via:
+    print("| via-point variant | seeds | budget 5 (mean ± std, worst) | budget 10 (mean ± std, worst) | vanilla (mean ± std, worst) | floor: ≥ vanilla, no seed < 950 |")
+    print("|---|---|---|---|---|---|")
+    for n in via:
+        b5, b10, v = load(n + ".b5"), load(n + ".b10"), load(n + ".vanilla")
+        if not b5 or not b10 or not v:
+            continue
+        verdict = []
+        for label, r in (("b5", b5), ("b10", b10)):
+            ok = r["mean"] >= v["mean"] and r["min"] >= 950
+            verdict.append(f"{label} {'met' if ok else 'NOT met'}")
+        print(f"| {n} | {b5['seeds']} | {b5['mean']:.1f} ± {b5['std']:.1f} ({b5['min']:.1f}) "
+              f"| {b10['mean']:.1f} ± {b10['std']:.1f} ({b10['min']:.1f}) "
+              f"| {v['mean']:.1f} ± {v['std']:.1f} ({v['min']:.1f}) | {', '.join(verdict)} |")
