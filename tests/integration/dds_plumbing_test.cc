@@ -78,20 +78,28 @@ TEST(TransportTest, TheEnvironmentChoosesTheParticipantsTransports) {
   const auto shm = participantQos("t", 3.0).transport();
   ::setenv("FASTDDS_BUILTIN_TRANSPORTS", "DEFAULT", 1);
   const auto both = participantQos("t", 3.0).transport();
+  ::setenv("ARL_DDS_INTERFACES", "all", 1);
+  const auto both_everywhere = participantQos("t", 3.0).transport();
+  ::unsetenv("ARL_DDS_INTERFACES");
   ::unsetenv("FASTDDS_BUILTIN_TRANSPORTS");
   const auto udp = participantQos("t", 3.0).transport();
   EXPECT_FALSE(udp.use_builtin_transports);
   ASSERT_EQ(udp.user_transports.size(), 1u);
-  EXPECT_NE(dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
-                udp.user_transports[0].get()),
-            nullptr);
+  const auto* udp4 = dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
+      udp.user_transports[0].get());
+  ASSERT_NE(udp4, nullptr);
+  // Local stays local: without ARL_DDS_INTERFACES, UDP binds to loopback only.
+  EXPECT_EQ(udp4->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
   EXPECT_FALSE(shm.use_builtin_transports);
   ASSERT_EQ(shm.user_transports.size(), 1u);
   EXPECT_EQ(dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
                 shm.user_transports[0].get()),
             nullptr);
-  EXPECT_TRUE(both.use_builtin_transports);
-  EXPECT_TRUE(both.user_transports.empty());
+  // UDP on loopback plus shared memory; Fast DDS's own built-ins only on every interface.
+  EXPECT_FALSE(both.use_builtin_transports);
+  EXPECT_EQ(both.user_transports.size(), 2u);
+  EXPECT_TRUE(both_everywhere.use_builtin_transports);
+  EXPECT_TRUE(both_everywhere.user_transports.empty());
 }
 
 // Two workers' filtered readers and one writer: each worker gets exactly its own episodes.

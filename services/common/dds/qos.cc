@@ -8,6 +8,8 @@
 
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "services/common/dds/interfaces.h"
+
 namespace arl::dds {
 namespace fd = eprosima::fastdds::dds;
 namespace {
@@ -112,12 +114,17 @@ fd::DomainParticipantQos participantQos(const std::string& name, double lease_se
   if (q.transport().use_builtin_transports && q.transport().user_transports.empty()) {
     const char* env = std::getenv("FASTDDS_BUILTIN_TRANSPORTS");
     const Transport t = transportFromName(env ? env : "");
-    if (t != Transport::kUdpAndShm) {
+    // Loopback only unless ARL_DDS_INTERFACES names others (interfaces.h): local stays local.
+    const char* ifaces = std::getenv(kInterfacesVariable);
+    const std::vector<std::string> whitelist = interfaceWhitelist(ifaces ? ifaces : "");
+    if (t != Transport::kUdpAndShm || !whitelist.empty()) {
       q.transport().use_builtin_transports = false;
-      if (t == Transport::kUdp) {
-        q.transport().user_transports.push_back(
-            std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-      } else {
+      if (t != Transport::kShm) {
+        auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+        udp->interfaceWhiteList = whitelist;
+        q.transport().user_transports.push_back(udp);
+      }
+      if (t != Transport::kUdp) {
         q.transport().user_transports.push_back(
             std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
       }

@@ -34,7 +34,8 @@ Transport transportFromName(const std::string& name);
 
 // Participant QoS: the factory default (an XML default profile applies), a short lease so a
 // killed process is noticed within seconds, not 20 s, and the transports above unless the XML
-// profile chose its own.
+// profile chose its own. Their UDP binds to loopback only unless ARL_DDS_INTERFACES names other
+// interfaces (interfaces.h); throws std::invalid_argument for an unknown interface.
 eprosima::fastdds::dds::DomainParticipantQos participantQos(const std::string& name,
                                                             double lease_seconds);
 
