@@ -1,0 +1,64 @@
+# One ARL experiment across containers: a Fast DDS Discovery Server (Docker's bridge networks carry
+# no multicast), the reward service, the policy service, N rollout workers and the programmed
+# expert, each in its own container on one compose network. UDP only (no shared memory across
+# containers); the policy writes the experiment directory to the `outputs` volume.
+#   start:   ARL_EXPERIMENT=e1 docker-compose -f deploy/docker-compose.yml -p e1 up -d --scale worker=4
+#   collect: deploy/docker/collect.sh e1 results/e1   (waits for the policy, copies the outputs)
+#   stop:    docker-compose -f deploy/docker-compose.yml -p e1 down -v
+# Settings (environment): ARL_IMAGE, ARL_EXPERIMENT, ARL_CONFIG (a path inside the image, or under
+# /data), ARL_SET (one text-format fragment), ARL_MIN_WORKERS, ARL_DOMAIN, ARL_SUBNET. The image is
+# made by deploy/docker/build-image.sh. See docs/DEPLOY.md.
+version: "2.4"
+
+x-arl: &arl
+  image: ${ARL_IMAGE:-arl:latest}
+  networks: [arl]
+  environment:
+    # Every participant is a client of the Discovery Server (resolved by Docker's DNS).
+    ROS_DISCOVERY_SERVER: discovery:11811
+    # The container's interface on the compose network; loopback-only is the default elsewhere.
+    ARL_DDS_INTERFACES: eth0
+    FASTDDS_BUILTIN_TRANSPORTS: UDPv4
+  depends_on:
+    discovery: {condition: service_healthy}
+  stop_grace_period: 2s
+
+services:
+  discovery:
+    <<: *arl
+    environment: {}
+    depends_on: []
+    command: ["fast-discovery-server", "-i", "0", "-l", "0.0.0.0", "-p", "11811"]
+    stop_signal: SIGINT  # the server leaves on SIGINT; SIGTERM would wait for the kill
+
+  reward:
+    <<: *arl
+    command: ["arl-reward", "--domain", "${ARL_DOMAIN:-0}", "--experiment", "${ARL_EXPERIMENT:-arl}",
+              "${ARL_CONFIG:-/opt/arl/configs/five_link_pi.txtpb}", "--set", "${ARL_SET:-}"]
+
+  policy:
+    <<: *arl
+    command: ["arl-policy", "--domain", "${ARL_DOMAIN:-0}", "--experiment", "${ARL_EXPERIMENT:-arl}",
+              "${ARL_CONFIG:-/opt/arl/configs/five_link_pi.txtpb}", "--set", "${ARL_SET:-}",
+              "--out", "/data/${ARL_EXPERIMENT:-arl}", "--min-workers", "${ARL_MIN_WORKERS:-1}",
+              "--no-progress"]
+    volumes: ["outputs:/data"]
+
+  # Scalable: --scale worker=N. Each names itself sim-<container id>-<pid>.
+  worker:
+    <<: *arl
+    command: ["arl-sim-worker", "--domain", "${ARL_DOMAIN:-0}", "--experiment", "${ARL_EXPERIMENT:-arl}"]
+
+  expert:
+    <<: *arl
+    command: ["arl-expert", "programmed", "--domain", "${ARL_DOMAIN:-0}", "--experiment",
+              "${ARL_EXPERIMENT:-arl}", "${ARL_CONFIG:-/opt/arl/configs/five_link_pi.txtpb}",
+              "--set", "${ARL_SET:-}"]
+
+volumes:
+  outputs:
+
+networks:
+  arl:
+    ipam:
+      config: [{subnet: "${ARL_SUBNET:-10.78.0.0/24}"}]
