@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# The experiment with every service on its own "host": a network namespace per service, each with
+# an eth0 (one end of a veth pair) on a bridge in a switch namespace, own address 10.77.1.x,
+# multicast discovery as on a LAN. Checks:
+#   1. the result is the in-process one (summary.json, CSVs);
+#   2. the reward service's link cut (`ip link set down`) for 10 s mid-run: its participant's lease
+#      expires everywhere, the policy re-sends its reward request once the link is back, and the
+#      experiment ends with the same result;
+#   3. 20 ms delay and 2 % loss (tc netem) on every worker's link: the same result.
+source "$(dirname "$0")/../integration/lib.sh" "$@"
+source "$(dirname "$0")/netns_lib.sh"
+
+ns_add sw
+in_ns sw ip link add br0 type bridge mcast_snooping 0
+in_ns sw ip link set br0 up
+HOSTS=(reward policy expert w1 w2)
+i=0
+for h in "${HOSTS[@]}"; do
+  i=$((i + 1))
+  ns_add "$h"
+  a="arl$i$TAG"
+  b="arl${i}s$TAG"
+  "${ROOT[@]}" ip link add "$a" type veth peer name "$b" || fail "ip link add $a"
+  LINKS+=("$a")
+  "${ROOT[@]}" ip link set "$a" netns "arl-$h-$TAG"
+  "${ROOT[@]}" ip link set "$b" netns "$NS_sw"
+  in_ns "$h" ip link set "$a" name eth0
+  in_ns "$h" ip addr add "10.77.1.$i/24" dev eth0
+  in_ns "$h" ip link set eth0 up
+  in_ns sw ip link set "$b" master br0 up
+  eval "PORT_$h=$b"  # the switch port of host $h, for cutting its link
+done
+# Every service uses its host's eth0, as a deployment that names its interface does.
+export ARL_DDS_INTERFACES=eth0
+
+CONFIG="$SRC/configs/five_link_pi.txtpb"
+"$BIN/arl" experiment "$CONFIG" --out "$WORK/inproc" --no-progress > /dev/null || fail "in-process"
+
+# experiment NAME: starts the five services, one per namespace, as experiment NAME (through
+# `ip netns exec`, which execs: the recorded PID is the service's own).
+experiment() {
+  local e=$1
+  local common=(--domain "$DOMAIN" --experiment "$e" "$CONFIG")
+  start "$e-reward" "${ROOT[@]}" ip netns exec "$NS_reward" "$BIN/arl-reward" "${common[@]}"
+  start "$e-expert" "${ROOT[@]}" ip netns exec "$NS_expert" "$BIN/arl-expert" programmed "${common[@]}"
+  start "$e-w1" "${ROOT[@]}" ip netns exec "$NS_w1" "$BIN/arl-sim-worker" --domain "$DOMAIN" --experiment "$e" --worker-id "$e-w1"
+  start "$e-w2" "${ROOT[@]}" ip netns exec "$NS_w2" "$BIN/arl-sim-worker" --domain "$DOMAIN" --experiment "$e" --worker-id "$e-w2"
+  start "$e-policy" "${ROOT[@]}" ip netns exec "$NS_policy" "$BIN/arl-policy" "${common[@]}" --out "$WORK/$e" --min-workers 2 --no-progress
+}
+# finish NAME: waits for the policy of NAME, stops the other services, compares with in-process.
+finish() {
+  local e=$1 pid
+  pid=$(eval echo "\$PID_${e//-/_}_policy")
+  local deadline=$(( $(date +%s) + 240 ))
+  while kill -0 "$pid" 2>/dev/null; do
+    [ "$(date +%s)" -lt "$deadline" ] || fail "$e: the policy did not finish"
+    sleep 0.2
+  done
+  wait "$pid" || fail "$e: arl-policy failed"
+  for s in reward expert w1 w2; do kill "$(eval echo "\$PID_${e//-/_}_$s")" 2>/dev/null || true; done
+  same_summary "$WORK/inproc/summary.json" "$WORK/$e/summary.json"
+  cmp "$WORK/inproc/seed-1.csv" "$WORK/$e/seed-1.csv" || fail "$e: seed-1.csv differs"
+  cmp "$WORK/inproc/queries-1.csv" "$WORK/$e/queries-1.csv" || fail "$e: queries-1.csv differs"
+}
+# Mid-run: once worker 1 has executed rollouts for 0.2 s of CPU.
+wait_busy() {
+  local pid=$1 deadline=$(( $(date +%s) + 120 ))
+  until awk -v hz="$(getconf CLK_TCK)" '{exit (($14 + $15) / hz >= 0.2) ? 0 : 1}' "/proc/$pid/stat" 2>/dev/null; do
+    [ "$(date +%s)" -lt "$deadline" ] || fail "worker $pid never got busy"
+    kill -0 "$pid" 2>/dev/null || fail "worker $pid exited"
+    sleep 0.05
+  done
+}
+
+experiment plain
+finish plain
+echo "netns: 5 namespaces, result = in-process"
+
+experiment cut
+wait_busy "$PID_cut_w1"
+in_ns sw ip link set "$PORT_reward" down
+sleep 10
+kill -0 "$PID_cut_policy" 2>/dev/null || fail "cut: the policy finished while the reward service was cut off"
+in_ns sw ip link set "$PORT_reward" up
+finish cut
+echo "netns: the reward service's link down for 10 s mid-run, result = in-process"
+
+for h in w1 w2; do in_ns "$h" tc qdisc add dev eth0 root netem delay 20ms loss 2%; done
+experiment lossy
+finish lossy
+echo "netns: 20 ms delay and 2 % loss on the workers' links, result = in-process"
