@@ -5,8 +5,8 @@
 #   1. the result is the in-process one (summary.json, CSVs);
 #   2. the reward service's link cut (`ip link set down`) for 10 s mid-run: its participant's lease
 #      expires everywhere, the policy re-sends its reward request once the link is back, and the
-#      experiment ends with the same result;
-#   3. 20 ms delay and 2 % loss (tc netem) on every worker's link: the same result.
+#      experiment ends with the same result.
+# (tc netem loss/delay is not tested: this machine's kernel has no sch_netem.)
 source "$(dirname "$0")/../integration/lib.sh" "$@"
 source "$(dirname "$0")/netns_lib.sh"
 
@@ -84,8 +84,3 @@ kill -0 "$PID_cut_policy" 2>/dev/null || fail "cut: the policy finished while th
 in_ns sw ip link set "$PORT_reward" up
 finish cut
 echo "netns: the reward service's link down for 10 s mid-run, result = in-process"
-
-for h in w1 w2; do in_ns "$h" tc qdisc add dev eth0 root netem delay 20ms loss 2%; done
-experiment lossy
-finish lossy
-echo "netns: 20 ms delay and 2 % loss on the workers' links, result = in-process"
