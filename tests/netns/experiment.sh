@@ -10,26 +10,7 @@
 source "$(dirname "$0")/../integration/lib.sh" "$@"
 source "$(dirname "$0")/netns_lib.sh"
 
-ns_add sw
-in_ns sw ip link add br0 type bridge mcast_snooping 0
-in_ns sw ip link set br0 up
-HOSTS=(reward policy expert w1 w2)
-i=0
-for h in "${HOSTS[@]}"; do
-  i=$((i + 1))
-  ns_add "$h"
-  a="arl$i$TAG"
-  b="arl${i}s$TAG"
-  "${ROOT[@]}" ip link add "$a" type veth peer name "$b" || fail "ip link add $a"
-  LINKS+=("$a")
-  "${ROOT[@]}" ip link set "$a" netns "arl-$h-$TAG"
-  "${ROOT[@]}" ip link set "$b" netns "$NS_sw"
-  in_ns "$h" ip link set "$a" name eth0
-  in_ns "$h" ip addr add "10.77.1.$i/24" dev eth0
-  in_ns "$h" ip link set eth0 up
-  in_ns sw ip link set "$b" master br0 up
-  eval "PORT_$h=$b"  # the switch port of host $h, for cutting its link
-done
+make_lan reward policy expert w1 w2
 # Every service uses its host's eth0, as a deployment that names its interface does.
 export ARL_DDS_INTERFACES=eth0
 

@@ -33,3 +33,29 @@ ns_add() {
 }
 # in_ns NAME CMD...: runs CMD inside namespace arl-NAME-TAG.
 in_ns() { local n="arl-$1-$TAG"; shift; "${ROOT[@]}" ip netns exec "$n" "$@"; }
+
+# make_lan HOST...: a "switch" namespace with a bridge (no multicast snooping: a LAN without an
+# IGMP querier floods multicast) and, per HOST, a namespace arl-HOST-TAG whose eth0 is on it,
+# with address 10.77.1.i (i = position in the list). PORT_<host> is the host's switch port.
+make_lan() {
+  ns_add sw
+  in_ns sw ip link add br0 type bridge mcast_snooping 0
+  in_ns sw ip link set br0 up
+  local i=0 h a b
+  for h in "$@"; do
+    i=$((i + 1))
+    ns_add "$h"
+    a="arl$i$TAG"
+    b="arl${i}s$TAG"
+    "${ROOT[@]}" ip link add "$a" type veth peer name "$b" || fail "ip link add $a"
+    LINKS+=("$a")
+    "${ROOT[@]}" ip link set "$a" netns "arl-$h-$TAG"
+    "${ROOT[@]}" ip link set "$b" netns "arl-sw-$TAG"
+    in_ns "$h" ip link set "$a" name eth0
+    in_ns "$h" ip addr add "10.77.1.$i/24" dev eth0
+    in_ns "$h" ip link set eth0 up
+    in_ns sw ip link set "$b" master br0 up
+    eval "PORT_$h=$b"
+    eval "IP_$h=10.77.1.$i"
+  done
+}

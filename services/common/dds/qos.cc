@@ -104,9 +104,12 @@ Transport transportFromName(const std::string& name) {
 }
 
 fd::DomainParticipantQos participantQos(const std::string& name, double lease_seconds) {
-  // The factory's default carries the XML default participant profile, if one was loaded.
-  fd::DomainParticipantQos q =
-      fd::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+  // The factory's default carries the XML default participant profile, if one was loaded. Fast
+  // DDS 2.9 loads FASTRTPS_DEFAULT_PROFILES_FILE lazily, in the first create_participant: load it
+  // now, or the default read here is the built-in one and a profile's transports are ignored.
+  auto* factory = fd::DomainParticipantFactory::get_instance();
+  factory->load_profiles();
+  fd::DomainParticipantQos q = factory->get_default_participant_qos();
   q.name(name);
   // A profile that chose its own transports wins; otherwise the environment decides. UDP is the
   // default because a process killed while it held a Fast DDS 2.9 shared-memory port can stall
