@@ -15,6 +15,8 @@ packages=(
   nlohmann-json3-dev                         # summary.json
   clang-format
   bc python3                                 # benchmark scripts
+  docker.io docker-compose debootstrap       # images and the compose tests (deploy/docker/)
+  iproute2 tcpdump                           # network-namespace tests (tests/netns/)
 )
 
 SUDO=""
@@ -31,3 +33,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 echo "install-deps: all ${#packages[@]} packages present"
+
+# The compose tests need a running Docker daemon (nothing is pulled: images are made locally).
+if ! docker info > /dev/null 2>&1; then
+  $SUDO service docker start > /dev/null 2>&1 || true
+  for _ in $(seq 30); do docker info > /dev/null 2>&1 && break; sleep 1; done
+  docker info > /dev/null 2>&1 || echo "install-deps: warning: the Docker daemon is not running" >&2
+fi
