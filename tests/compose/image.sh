@@ -44,5 +44,15 @@ code=$(docker inspect -f '{{.State.ExitCode}}' "$w")
 [ "$code" = 0 ] || fail "the worker exited with $code on SIGTERM (137: killed after the 2 s grace)"
 docker logs "$w" 2>&1 | grep -q "image-test: executed 0 rollouts" || fail "no clean shutdown line"
 [ "$ms" -lt 2000 ] || fail "docker stop took $ms ms"
+# The Discovery Server leaves on SIGINT (compose's stop_signal for it); with SIGTERM it is killed.
+d=$(docker run -d --stop-signal SIGINT "$IMAGE" fast-discovery-server -i 0 -l 0.0.0.0 -p 11811)
+CONTAINERS+=("$d")
+sleep 0.5
+t0=$(date +%s%N)
+docker stop -t 2 "$d" > /dev/null
+dms=$(( ($(date +%s%N) - t0) / 1000000 ))
+[ "$(docker inspect -f '{{.State.ExitCode}}' "$d")" = 0 ] || fail "the Discovery Server did not stop on SIGINT"
+[ "$dms" -lt 2000 ] || fail "docker stop of the Discovery Server took $dms ms"
 size=$(docker image inspect -f '{{.Size}}' "$IMAGE")
-echo "image: $IMAGE $((size / 1000000)) MB, uid $uid, healthy/unhealthy ok, docker stop $ms ms exit 0"
+echo "image: $IMAGE $((size / 1000000)) MB, uid $uid, healthy/unhealthy ok, docker stop $ms ms" \
+  "(Discovery Server $dms ms), exit 0"
