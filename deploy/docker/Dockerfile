@@ -13,7 +13,7 @@ RUN if ! dpkg -s libfastrtps2.9 libode8 libnlopt-cxx0 libprotobuf32 libsqlite3-0
       apt-get update && \
       apt-get install -y --no-install-recommends libfastrtps2.9 libode8 libnlopt-cxx0 \
         libprotobuf32 libsqlite3-0 fastdds-tools && \
-      rm -rf /var/lib/apt/lists/*; \
+      rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin; \
     fi
 
 # A non-root user; /data (experiment outputs) is a volume it owns.
