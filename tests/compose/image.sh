@@ -7,7 +7,7 @@
 source "$(dirname "$0")/../integration/lib.sh" "$@"
 IMAGE=${ARL_TEST_IMAGE:-arl:latest}
 CONTAINERS=()
-docker_cleanup() { for c in "${CONTAINERS[@]:-}"; do [ -n "$c" ] && docker rm -f "$c" > /dev/null 2>&1 || true; done; }
+docker_cleanup() { for c in "${CONTAINERS[@]:-}"; do [ -n "$c" ] && docker rm -f -v "$c" > /dev/null 2>&1 || true; done; }
 eval "lib_$(declare -f cleanup)"
 cleanup() { docker_cleanup; lib_cleanup; }
 trap cleanup EXIT
