@@ -8,6 +8,8 @@
 
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "services/common/dds/interfaces.h"
+
 namespace arl::dds {
 namespace fd = eprosima::fastdds::dds;
 namespace {
@@ -102,9 +104,12 @@ Transport transportFromName(const std::string& name) {
 }
 
 fd::DomainParticipantQos participantQos(const std::string& name, double lease_seconds) {
-  // The factory's default carries the XML default participant profile, if one was loaded.
-  fd::DomainParticipantQos q =
-      fd::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+  // The factory's default carries the XML default participant profile, if one was loaded. Fast
+  // DDS 2.9 loads FASTRTPS_DEFAULT_PROFILES_FILE lazily, in the first create_participant: load it
+  // now, or the default read here is the built-in one and a profile's transports are ignored.
+  auto* factory = fd::DomainParticipantFactory::get_instance();
+  factory->load_profiles();
+  fd::DomainParticipantQos q = factory->get_default_participant_qos();
   q.name(name);
   // A profile that chose its own transports wins; otherwise the environment decides. UDP is the
   // default because a process killed while it held a Fast DDS 2.9 shared-memory port can stall
@@ -112,12 +117,17 @@ fd::DomainParticipantQos participantQos(const std::string& name, double lease_se
   if (q.transport().use_builtin_transports && q.transport().user_transports.empty()) {
     const char* env = std::getenv("FASTDDS_BUILTIN_TRANSPORTS");
     const Transport t = transportFromName(env ? env : "");
-    if (t != Transport::kUdpAndShm) {
+    // Loopback only unless ARL_DDS_INTERFACES names others (interfaces.h): local stays local.
+    const char* ifaces = std::getenv(kInterfacesVariable);
+    const std::vector<std::string> whitelist = interfaceWhitelist(ifaces ? ifaces : "");
+    if (t != Transport::kUdpAndShm || !whitelist.empty()) {
       q.transport().use_builtin_transports = false;
-      if (t == Transport::kUdp) {
-        q.transport().user_transports.push_back(
-            std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-      } else {
+      if (t != Transport::kShm) {
+        auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+        udp->interfaceWhiteList = whitelist;
+        q.transport().user_transports.push_back(udp);
+      }
+      if (t != Transport::kUdp) {
         q.transport().user_transports.push_back(
             std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
       }
