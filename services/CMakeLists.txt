@@ -40,3 +40,10 @@ arl_warnings(arl_policy_service)
 add_executable(arl-policy policy_search/service/policy_main.cc)
 target_link_libraries(arl-policy PRIVATE arl_policy_service)
 arl_warnings(arl-policy)
+
+# arl_store: the experiment store (SQLite; services/store/experiment_store.h).
+find_package(SQLite3 REQUIRED)
+add_library(arl_store STATIC store/sqlite.cc store/experiment_store.cc)
+target_include_directories(arl_store PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_store PUBLIC arl_proto SQLite::SQLite3)
+arl_warnings(arl_store)
