@@ -7,7 +7,7 @@ arl_warnings(arl_expert)
 add_library(arl_frontend STATIC arl/experiment_command.cc arl/run_command.cc)
 target_include_directories(arl_frontend PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_frontend PUBLIC arl_config arl_expert arl_report arl_service
-                      PRIVATE Threads::Threads)
+                      arl_store PRIVATE Threads::Threads)
 arl_warnings(arl_frontend)
 
 add_executable(arl arl/main.cc)

@@ -23,27 +23,31 @@ target_include_directories(arl_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_report PUBLIC arl_config nlohmann_json::nlohmann_json)
 arl_warnings(arl_report)
 
+# arl_store: the experiment store (SQLite; services/store/experiment_store.h).
+find_package(SQLite3 REQUIRED)
+add_library(arl_store STATIC store/sqlite.cc store/experiment_store.cc)
+target_include_directories(arl_store PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_store PUBLIC arl_proto SQLite::SQLite3)
+# Conversions between DDS types and stored records (used by the services' journals).
+target_sources(arl_store PRIVATE common/record_convert.cc)
+target_link_libraries(arl_store PUBLIC arl_idl)
+arl_warnings(arl_store)
+
 # arl_service: what every service shell shares (command line, config loading).
 add_library(arl_service STATIC common/service_options.cc)
 target_include_directories(arl_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_service PUBLIC arl_config arl_dds arl_report CLI11::CLI11)
 arl_warnings(arl_service)
 
-add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc)
-target_link_libraries(arl-reward PRIVATE arl_service)
+add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc
+               reward_model/service/reward_journal.cc)
+target_link_libraries(arl-reward PRIVATE arl_service arl_store)
 arl_warnings(arl-reward)
 
 add_library(arl_policy_service STATIC policy_search/service/dispatcher.cc
-            policy_search/service/policy_service.cc)
-target_link_libraries(arl_policy_service PUBLIC arl_service)
+            policy_search/service/policy_service.cc policy_search/service/policy_journal.cc)
+target_link_libraries(arl_policy_service PUBLIC arl_service arl_store)
 arl_warnings(arl_policy_service)
 add_executable(arl-policy policy_search/service/policy_main.cc)
 target_link_libraries(arl-policy PRIVATE arl_policy_service)
 arl_warnings(arl-policy)
-
-# arl_store: the experiment store (SQLite; services/store/experiment_store.h).
-find_package(SQLite3 REQUIRED)
-add_library(arl_store STATIC store/sqlite.cc store/experiment_store.cc)
-target_include_directories(arl_store PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(arl_store PUBLIC arl_proto SQLite::SQLite3)
-arl_warnings(arl_store)

@@ -36,6 +36,11 @@ int main(int argc, char** argv) {
   runc->add_option("--domain", run.domain, "DDS domain id")->capture_default_str();
   runc->add_option("--experiment", run.experiment, "Experiment id (default: <name>-<pid>)");
   runc->add_flag("!--no-progress", run.progress, "No progress line");
+  runc->add_option("--store", run.store, "Experiment store directory (default: OUT/store)");
+  runc->add_option("--resume", run.resume,
+                   "Continue the stopped or crashed run in this output directory");
+  runc->add_option("--restarts", run.restarts, "Restarts of crashed services before giving up")
+      ->capture_default_str();
 
   int status_domain = 0;
   double status_wait = 1.5;

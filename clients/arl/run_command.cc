@@ -6,8 +6,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -20,6 +22,7 @@
 #include "services/common/dds/topics.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
+#include "services/store/experiment_store.h"
 
 extern char** environ;
 
@@ -94,7 +97,45 @@ class Child {
 
 }  // namespace
 
-int runRunCommand(const RunCommand& command) {
+int runRunCommand(const RunCommand& given) {
+  RunCommand command = given;
+  if (!command.resume.empty()) {
+    if (command.out != RunCommand{}.out && command.out != command.resume) {
+      throw ConfigError("--resume DIR continues in DIR: --out does not apply");
+    }
+    command.out = command.resume;
+  }
+  if (command.store.empty()) command.store = command.out + "/store";
+  const std::string store_file = store::storeFile(command.store);
+  if (!command.resume.empty()) {
+    if (!std::filesystem::exists(store_file)) {
+      throw ConfigError("--resume " + command.resume + ": no experiment store " + store_file);
+    }
+    if (!command.config.empty() || !command.sets.empty() || !command.experiment.empty()) {
+      throw ConfigError(
+          "--resume takes the experiment id and config from the store: give no "
+          "config, --set or --experiment");
+    }
+    store::StoreOptions existing;
+    existing.existing = true;
+    store::ExperimentStore s(store_file, existing);
+    const std::optional<store::ExperimentInfo> info = s.experiment();
+    if (!info) throw ConfigError(store_file + " holds no experiment yet: start it afresh");
+    if (info->finished_unix_ns != 0) {
+      std::cerr << "[arl] experiment " << info->experiment_id << " in " << command.resume
+                << " is finished; nothing to resume\n";
+      return 0;
+    }
+    command.experiment = info->experiment_id;
+    command.config = command.store + "/config.txtpb";
+    std::ofstream(command.config) << info->config_text;
+    std::cerr << "[arl] resuming experiment " << info->experiment_id << " from " << store_file
+              << "\n";
+  } else if (std::filesystem::exists(store_file)) {
+    throw ConfigError(command.out + " already holds an experiment store (" + store_file +
+                      "): continue it with `arl run --resume " + command.out +
+                      "`, or choose another --out");
+  }
   const pb::ExperimentConfig config = loadConfig(command.config, command.sets);
   if (command.workers < 1) throw ConfigError("--workers must be >= 1");
   const std::string experiment = command.experiment.empty()
@@ -115,52 +156,105 @@ int runRunCommand(const RunCommand& command) {
     return head;
   };
 
+  // Every child with the arguments it is (re)started with.
   std::vector<std::unique_ptr<Child>> services;
-  services.push_back(std::make_unique<Child>("arl-reward", with({bin + "/arl-reward"}, common)));
+  std::map<std::string, std::vector<std::string>> args_of;
+  auto launch = [&](const std::string& name, const std::vector<std::string>& args) {
+    args_of[name] = args;
+    return std::make_unique<Child>(name, args);
+  };
+  services.push_back(
+      launch("arl-reward", with({bin + "/arl-reward", "--store", command.store}, common)));
   for (int i = 0; i < command.workers; ++i) {
     const std::string id = experiment + "-w" + std::to_string(i + 1);
-    const std::vector<std::string> args = {
-        bin + "/arl-sim-worker", "--domain", std::to_string(command.domain), "--worker-id", id,
-        "--experiment",          experiment};
-    services.push_back(std::make_unique<Child>(id, args));
+    services.push_back(
+        launch(id, {bin + "/arl-sim-worker", "--domain", std::to_string(command.domain),
+                    "--worker-id", id, "--experiment", experiment}));
   }
-  services.push_back(
-      std::make_unique<Child>("arl-expert", with({bin + "/arl-expert", "programmed"}, common)));
-  std::vector<std::string> policy_args = with(
-      {bin + "/arl-policy", "--out", command.out, "--min-workers", std::to_string(command.workers)},
-      common);
+  services.push_back(launch("arl-expert", with({bin + "/arl-expert", "programmed"}, common)));
+  std::vector<std::string> policy_args =
+      with({bin + "/arl-policy", "--out", command.out, "--store", command.store, "--min-workers",
+            std::to_string(command.workers)},
+           common);
   if (!command.progress) policy_args.push_back("--no-progress");
-  Child policy("arl-policy", policy_args);
+  std::unique_ptr<Child> policy = launch("arl-policy", policy_args);
 
   int code = 0;
-  std::set<std::string> gone;  // services already reported as exited
-  while (!policy.exited(&code)) {
+  int restarts = 0;
+  std::set<std::string> gone;  // services reported as gone for good
+  auto describe = [](int c) {
+    return c > 128 ? "signal " + std::to_string(c - 128) : "code " + std::to_string(c);
+  };
+  // Restarts a crashed service on the store (its state is there); false once out of tries.
+  auto restart = [&](std::unique_ptr<Child>& child, int c) {
+    if (restarts >= command.restarts) {
+      std::cerr << "[arl] " << child->name() << " exited (" << describe(c) << "); "
+                << command.restarts << " restarts used up: stopping (continue with `arl run "
+                << "--resume " << command.out << "`)\n";
+      return false;
+    }
+    ++restarts;
+    std::cerr << "[arl] " << child->name() << " exited (" << describe(c)
+              << "); restarting it on its store (restart " << restarts << " of " << command.restarts
+              << ")\n";
+    child = std::make_unique<Child>(child->name(), args_of.at(child->name()));
+    return true;
+  };
+  auto stopAll = [&] {
+    policy->stop();
+    for (auto& s : services) s->stop();
+  };
+  for (;;) {
+    if (policy->exited(&code)) {
+      // Killed by a signal: restart it; an error exit (bad config, a store it cannot use) would
+      // only fail again.
+      if (code <= 128 || !restart(policy, code)) break;
+    }
     if (shutdownRequested()) {
-      std::cerr << "\n[arl] interrupted: stopping the experiment\n";
-      policy.stop();
-      for (auto& s : services) s->stop();
+      std::cerr << "\n[arl] interrupted: stopping the experiment (continue it with `arl run "
+                << "--resume " << command.out << "`)\n";
+      stopAll();
       return 130;
     }
     for (auto& s : services) {
       int c = 0;
-      if (!s->exited(&c) || !gone.insert(s->name()).second) continue;
-      std::cerr << "[arl] " << s->name() << " exited early ("
-                << (c > 128 ? "signal " + std::to_string(c - 128) : "code " + std::to_string(c))
-                << ")";
-      if (s->name() == "arl-reward" || s->name() == "arl-expert") {
-        std::cerr << "; stopping\n";
-        policy.stop();
-        return 2;
+      if (gone.count(s->name()) || !s->exited(&c)) continue;
+      if (s->name() == "arl-reward") {
+        if (!restart(s, c)) {
+          stopAll();
+          return 2;
+        }
+      } else if (s->name() == "arl-expert") {
+        gone.insert(s->name());
+        std::cerr << "[arl] the expert left (" << describe(c)
+                  << "); the experiment waits for an expert: start one with `arl-expert "
+                  << "programmed --domain " << command.domain << " --experiment " << experiment
+                  << " CONFIG` (or a rating client)\n";
+      } else if (c > 128 && restarts < command.restarts) {
+        // Under a new id: the dispatcher then sees the old worker's lease end and moves its
+        // outstanding episodes at once (a worker back under the same id would have them wait
+        // for --rollout-timeout).
+        ++restarts;
+        std::vector<std::string> args = args_of.at(s->name());
+        const std::string id = s->name() + ".r" + std::to_string(restarts);
+        *std::find(args.begin(), args.end(), s->name()) = id;
+        std::cerr << "[arl] " << s->name() << " exited (" << describe(c) << "); starting " << id
+                  << " in its place (restart " << restarts << " of " << command.restarts << ")\n";
+        gone.insert(s->name());
+        s = launch(id, args);
+      } else {
+        gone.insert(s->name());
+        std::cerr << "[arl] " << s->name() << " exited early (" << describe(c)
+                  << "); its rollouts go to the other workers\n";
       }
-      std::cerr << "; its rollouts go to the other workers\n";
     }
     std::this_thread::sleep_for(5ms);
   }
   for (auto& s : services) s->terminate();
   for (auto& s : services) s->stop();
   // Where the CPU went: on a machine with few cores the services compete with the workers.
-  std::cerr << "[arl] CPU seconds: " << policy.name() << " " << std::fixed << std::setprecision(2)
-            << policy.cpuSeconds();
+  std::cerr << "[arl] CPU seconds: " << policy->name() << " " << std::fixed << std::setprecision(2)
+            << policy->cpuSeconds();
   for (const auto& s : services) std::cerr << ", " << s->name() << " " << s->cpuSeconds();
   std::cerr << "\n";
   return code;

@@ -1,6 +1,9 @@
 // `arl run [CONFIG] [--workers N] [--out DIR] [--set FRAGMENT]...`: the embedded default. Starts
 // arl-reward, N arl-sim-workers, the programmed arl-expert and arl-policy as separate processes
 // talking over DDS on this machine, waits for the experiment to finish, and stops them all.
+// A service that crashes is restarted on the experiment store (at most `restarts` times); the
+// expert leaving does not end the run: it waits for an expert and says so.
+// `arl run --resume DIR` continues the experiment in DIR's store with its own id and config.
 // `arl status`: the live state of every experiment on a domain.
 #pragma once
 
@@ -17,6 +20,9 @@ struct RunCommand {
   std::string experiment;  // default: <config name>-<pid>
   std::string out = "results/run";
   bool progress = true;
+  std::string store;   // experiment store directory (default: OUT/store)
+  std::string resume;  // an output directory of a stopped or crashed run: continue it
+  int restarts = 5;    // restarts of a crashed service before the run gives up
 };
 
 int runRunCommand(const RunCommand& command);

@@ -51,7 +51,9 @@ void ExpertClient::run(const RatingPolicy& rate) {
       auto it = answers_.find(std::make_pair(a.data.experiment_id(), a.data.query_id()));
       if (it != answers_.end()) {
         if (it->second.acknowledged) continue;  // the answer to a re-sent copy
-        it->second.acknowledged = true;         // any verdict is final
+        // Any verdict is final but "not stored": that rating goes again on the next announcement.
+        it->second.acknowledged = a.data.verdict() != arl::dds::RATING_NOT_STORED;
+        if (a.data.verdict() == arl::dds::RATING_ACCEPTED) ++accepted_;
       }
       if (a.data.verdict() != arl::dds::RATING_ACCEPTED) {
         std::cerr << "[" << expert_id_ << "] rating of query " << a.data.query_id()
@@ -59,6 +61,11 @@ void ExpertClient::run(const RatingPolicy& rate) {
       }
     }
   }
+}
+
+void ExpertClient::reportAcknowledged() const {
+  std::cerr << "[" << expert_id_ << "] " << answers_.size() << " queries rated, " << accepted_
+            << " ratings acknowledged as stored\n";
 }
 
 void ExpertClient::send(Answer& a) {

@@ -28,6 +28,8 @@ class ExpertClient {
   ExpertClient(dds::Participant& participant, std::string expert_id, std::string experiment_id);
   void run(const RatingPolicy& rate);  // until shutdownRequested()
   int rated() const { return static_cast<int>(answers_.size()); }
+  int acknowledged() const { return accepted_; }  // ACCEPTED acks received
+  void reportAcknowledged() const;                // one line on stderr
 
  private:
   std::string expert_id_;
@@ -42,6 +44,7 @@ class ExpertClient {
   // Send `a` unless acknowledged; a rating is never asked for twice.
   void send(Answer& a);
   std::map<std::pair<std::string, std::uint64_t>, Answer> answers_;  // by (experiment, query)
+  int accepted_ = 0;
 };
 
 // The programmed expert's rating policy: re-execute, take the ground truth, add noise.

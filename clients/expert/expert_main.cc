@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     arl::dds::Participant participant(options.domain, "arl-expert/" + expert_id);
     arl::ExpertClient client(participant, expert_id, any_experiment ? "" : options.experiment);
     client.run(arl::programmedRatings(config.expert().noise_std(), config.seed()));
+    client.reportAcknowledged();
   } catch (const std::exception& e) {
     std::cerr << "arl-expert: error: " << e.what() << "\n";
     arl::dds::exitProcess(2);

@@ -128,6 +128,8 @@ ExperimentStore::ExperimentStore(const std::string& file, StoreOptions options)
 }
 
 int ExperimentStore::schemaVersion() {
+  Statement table(db_, "SELECT 1 FROM sqlite_master WHERE name = 'schema_version'");
+  if (!table.step()) return 0;  // a file created but never initialised (a crash at creation)
   Statement s(db_, "SELECT COALESCE(MAX(version), 0) FROM schema_version");
   s.step();
   return static_cast<int>(s.integer(0));
@@ -173,6 +175,7 @@ ExperimentInfo ExperimentStore::openExperiment(const std::string& experiment_id,
 }
 
 std::optional<ExperimentInfo> ExperimentStore::experiment() {
+  if (schemaVersion() == 0) return std::nullopt;
   Statement s(db_,
               "SELECT experiment_id, config_text, created_unix_ns, finished_unix_ns, "
               "summary_json FROM experiment WHERE id = 1");

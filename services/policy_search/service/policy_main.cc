@@ -25,9 +25,19 @@ int main(int argc, char** argv) {
   app.add_option("--startup-timeout", startup_timeout, "Seconds to wait for workers and arl-reward")
       ->capture_default_str();
   app.add_flag("!--no-progress", policy.progress, "No progress line");
+  bool no_store = false;
+  app.add_option("--store", policy.store,
+                 "Experiment store directory: a restart continues the experiment it holds "
+                 "(default: OUT/store with --out, else none)");
+  app.add_flag("--no-store", no_store, "Keep nothing durable (even with --out)");
   CLI11_PARSE(app, argc, argv);
   try {
     arl::installShutdownHandlers();
+    if (no_store) {
+      policy.store.clear();
+    } else if (policy.store.empty() && !policy.out.empty()) {
+      policy.store = policy.out + "/store";
+    }
     const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
     auto ms = [](double s) { return std::chrono::milliseconds(static_cast<long>(s * 1000)); };
     policy.reward_timeout = ms(reward_timeout);

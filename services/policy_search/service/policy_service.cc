@@ -28,7 +28,8 @@ PolicyService::PolicyService(dds::Participant& participant, std::string experime
       dispatcher_(participant, experiment_id_, taskConfigText(config.task()), options_.dispatch),
       reward_requests_(participant, topics::kRewardRequest, dds::TopicClass::kWork),
       reward_replies_(participant, topics::kRewardReply, dds::TopicClass::kWork),
-      status_(participant, topics::kExperimentStatus, dds::TopicClass::kState) {}
+      status_(participant, topics::kExperimentStatus, dds::TopicClass::kState),
+      journal_(options_.store, experiment_id_, config) {}
 
 arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardRequest& request) {
   // The replier answers only after its query loop; a human may take long, so a time-out
@@ -42,8 +43,12 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
                                std::to_string(request.iteration()));
     }
     const auto deadline = Clock::now() + options_.reward_timeout;
+    const int matches = rewardReaderMatches();
     while (Clock::now() < deadline && !shutdownRequested()) {
       waiter.wait(20ms);
+      // A reward service (re)started since the request went out missed it: send it again now
+      // rather than after the time-out.
+      if (rewardReaderMatches() != matches) break;
       for (const auto& r : reward_replies_.take()) {
         if (!r.valid() || r.data.experiment_id() != experiment_id_ ||
             r.data.iteration() != request.iteration()) {
@@ -61,6 +66,12 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
       }
     }
   }
+}
+
+int PolicyService::rewardReaderMatches() const {
+  eprosima::fastdds::dds::PublicationMatchedStatus s;
+  reward_requests_.raw()->get_publication_matched_status(s);
+  return s.total_count;
 }
 
 void PolicyService::publishStatus(int iteration, int rollouts, int queries, double predicted,
@@ -88,6 +99,10 @@ SeedRun PolicyService::run() {
   const std::string task_config = taskConfigText(config_.task());
 
   publishStatus(0, 0, 0, 0.0, false);
+  if (journal_.durable() && journal_.storedIterations() > 0) {
+    std::cerr << "[arl-policy] store " << journal_.file() << ": resuming after "
+              << journal_.storedIterations() << " stored iteration(s)\n";
+  }
   if (!dispatcher_.waitForWorkers(options_.min_workers, options_.startup_timeout)) {
     throw std::runtime_error("no rollout worker appeared within " +
                              std::to_string(options_.startup_timeout.count() / 1000) + " s");
@@ -123,11 +138,13 @@ SeedRun PolicyService::run() {
   auto scoreEvaluations = [&](bool wait) {
     for (auto it = unscored.begin(); it != unscored.end();) {
       const std::uint64_t id = kEvaluationEpisode | static_cast<std::uint64_t>(*it);
-      if (!wait && !dispatcher_.finished(id)) {
+      if (!wait && !journal_.result(id) && !dispatcher_.finished(id)) {
         ++it;
         continue;
       }
-      const arl::dds::RolloutResult r = dispatcher_.collect({id}).at(id);
+      const arl::dds::RolloutResult* stored = journal_.result(id);
+      const arl::dds::RolloutResult r = stored ? *stored : dispatcher_.collect({id}).at(id);
+      if (!stored) journal_.recordResults({{id, r}});
       run.simulation_seconds += r.simulation_seconds();
       result.iterations.at(static_cast<std::size_t>(*it)).true_reward =
           *task->groundTruth(fromWire(r.outcome()));
@@ -137,15 +154,26 @@ SeedRun PolicyService::run() {
 
   for (int it = 0; it < iterations; ++it) {
     const std::vector<Episode> episodes = search.sampleIteration();
-    dispatcher_.submit(episodes);
+    // Episodes with a stored result (a restart) are not run again; the others are dispatched
+    // with their ids, hence their original seeds.
+    std::vector<Episode> to_run;
+    for (const Episode& e : episodes) {
+      if (!journal_.result(e.id)) to_run.push_back(e);
+    }
+    dispatcher_.submit(to_run);
     if (remote_evaluation && it > 0) {
-      dispatcher_.submit({evaluationEpisode(it - 1)});
+      const Episode evaluation = evaluationEpisode(it - 1);
+      if (!journal_.result(evaluation.id)) dispatcher_.submit({evaluation});
       unscored.push_back(it - 1);
     }
     std::vector<std::uint64_t> ids;
-    for (const Episode& e : episodes) ids.push_back(e.id);
+    for (const Episode& e : to_run) ids.push_back(e.id);
     const auto dispatched = Clock::now();
     std::map<std::uint64_t, arl::dds::RolloutResult> results = dispatcher_.collect(ids);
+    journal_.recordResults(results);  // stored before they are used
+    for (const Episode& e : episodes) {
+      if (!results.count(e.id)) results.emplace(e.id, *journal_.result(e.id));
+    }
     time_.rollouts += std::chrono::duration<double>(Clock::now() - dispatched).count();
     for (const Episode& e : episodes) {  // consumed in episode-id order
       const arl::dds::RolloutResult& r = results.at(e.id);
@@ -179,7 +207,8 @@ SeedRun PolicyService::run() {
       request.trajectories().push_back(r.trajectory());
     }
     const auto requested = Clock::now();
-    const arl::dds::RewardReply reply = requestRewards(request);
+    const std::optional<arl::dds::RewardReply> stored_reply = journal_.reply(it);
+    const arl::dds::RewardReply reply = stored_reply ? *stored_reply : requestRewards(request);
     time_.rewards += std::chrono::duration<double>(Clock::now() - requested).count();
 
     IterationRecord record;
@@ -194,6 +223,7 @@ SeedRun PolicyService::run() {
                 reply.query_ratings()[q], reply.query_sigma_ratios()[q]});
     }
     record.update = search.update(rewards);
+    journal_.checkpoint(it, search, reply);
     record.rollouts = (it + 1) * per_iteration;
     record.queries = static_cast<int>(reply.ratings());
     if (!remote_evaluation)
@@ -227,9 +257,11 @@ SeedRun PolicyService::run() {
   publishStatus(iterations, last ? last->rollouts : 0, last ? last->queries : 0,
                 last ? last->predicted_reward : 0.0, true);
   status_.raw()->wait_for_acknowledgments({2, 0});
-  if (!options_.out.empty()) {
-    writeExperimentOutputs(options_.out, config_, {run}, run.wall_seconds, 1);
-  }
+  const nlohmann::json summary =
+      options_.out.empty()
+          ? summarize(taskName(config_), acquisitionName(config_), {run}, run.wall_seconds)
+          : writeExperimentOutputs(options_.out, config_, {run}, run.wall_seconds, 1);
+  journal_.finished(summary.dump(2));
   return run;
 }
 

@@ -12,6 +12,7 @@
 #include "services/common/dds/participant.h"
 #include "services/common/report.h"
 #include "services/policy_search/service/dispatcher.h"
+#include "services/policy_search/service/policy_journal.h"
 
 namespace arl {
 
@@ -22,6 +23,8 @@ struct PolicyServiceOptions {
   int min_workers = 1;
   bool progress = true;
   DispatchOptions dispatch;
+  // Experiment store directory (policy_journal.h); empty: nothing durable.
+  std::string store;
 };
 
 // Where an experiment's wall time went, as the policy service saw it.
@@ -41,6 +44,7 @@ class PolicyService {
 
  private:
   arl::dds::RewardReply requestRewards(const arl::dds::RewardRequest& request);
+  int rewardReaderMatches() const;  // reward-request readers matched so far, ever
   void publishStatus(int iteration, int rollouts, int queries, double predicted, bool finished);
 
   dds::Participant& participant_;
@@ -53,6 +57,7 @@ class PolicyService {
   dds::Writer<arl::dds::ExperimentStatus> status_;
   std::uint64_t next_request_id_ = 1;
   PolicyServiceTime time_;
+  PolicyJournal journal_;
 };
 
 }  // namespace arl

@@ -13,12 +13,16 @@ int main(int argc, char** argv) {
   CLI::App app{"arl-reward: GP reward model and acquisition algorithm of one ARL experiment"};
   arl::ServiceOptions options;
   arl::addServiceOptions(app, options);
+  std::string store;
+  app.add_option("--store", store,
+                 "Experiment store directory: ratings are acknowledged once committed there, and "
+                 "a restart continues the experiment it holds (default: none, nothing durable)");
   CLI11_PARSE(app, argc, argv);
   try {
     arl::installShutdownHandlers();
     const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
     arl::dds::Participant participant(options.domain, "arl-reward/" + options.experiment);
-    arl::RewardService service(participant, options.experiment, config);
+    arl::RewardService service(participant, options.experiment, config, store);
     service.run();
   } catch (const std::exception& e) {
     std::cerr << "arl-reward: error: " << e.what() << "\n";

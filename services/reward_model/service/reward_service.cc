@@ -8,6 +8,7 @@
 
 #include "services/common/config.h"
 #include "services/common/convert.h"
+#include "services/common/record_convert.h"
 #include "services/common/shutdown.h"
 
 namespace arl {
@@ -18,7 +19,7 @@ using namespace std::chrono_literals;
 }  // namespace
 
 RewardService::RewardService(dds::Participant& participant, std::string experiment_id,
-                             const pb::ExperimentConfig& config)
+                             const pb::ExperimentConfig& config, const std::string& store_dir)
     : participant_(participant),
       experiment_id_(std::move(experiment_id)),
       config_(config),
@@ -30,13 +31,15 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
-      status_(participant, topics::kModelStatus, dds::TopicClass::kState) {}
+      status_(participant, topics::kModelStatus, dds::TopicClass::kState),
+      journal_(store_dir, experiment_id_, config) {}
 
 void RewardService::run() {
   dds::DataWaiter waiter;
   waiter.attach(requests_.raw());
   waiter.attach(ratings_.raw());
   publishModelStatus(0);
+  replay();
   while (!shutdownRequested()) {
     waiter.wait(20ms);
     for (const auto& r : requests_.take()) {
@@ -47,7 +50,7 @@ void RewardService::run() {
   }
 }
 
-void RewardService::handleRequest(const arl::dds::RewardRequest& request) {
+void RewardService::handleRequest(const arl::dds::RewardRequest& request, bool replaying) {
   const auto done = answered_.find(request.iteration());
   if (done != answered_.end()) {
     arl::dds::RewardReply reply = done->second.reply;
@@ -81,6 +84,8 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request) {
                                   std::to_string(request.iteration()) +
                                   ": sizes of outcomes, seeds, omegas and trajectories disagree");
     }
+    // Stored before the episodes are used: a restart replays exactly what was received.
+    if (!replaying) journal_.recordRequest(request);
     std::vector<std::uint64_t> new_ids;
     std::vector<Outcome> new_outcomes;
     for (std::size_t i = 0; i < n; ++i) {
@@ -113,6 +118,16 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request) {
     std::cerr << "[arl-reward] " << e.what() << "\n";
   }
   answered_[request.iteration()] = Answered{request.episode_ids(), reply};
+  if (replaying) {
+    if (const auto stored = journal_.storedReply(request.iteration())) {
+      checkReplay(*stored, reply);
+      return;  // answered before the restart; a repeated request gets it from answered_
+    }
+  }
+  journal_.recordReply(reply);
+  // After a restart the requester's reply reader may not have matched yet: a reply written
+  // before would be lost (the requester re-sends on the match, answered from answered_).
+  replies_.waitForReaders(1, 2s);
   replies_.write(reply);
   publishModelStatus(0);
 }
@@ -164,7 +179,15 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
   const Episode& e = episodes_.at(episode_id);
   arl::dds::RewardQuery q;
   q.experiment_id(experiment_id_);
-  q.query_id(next_query_id_++);
+  const RewardJournal::Slot slot =
+      journal_.openQuery(static_cast<std::uint32_t>(iteration), episode_id);
+  query_of_episode_[episode_id] = slot.query_id;
+  if (slot.rating) {  // replaying: asked and rated before the restart
+    rated_queries_.insert(slot.query_id);
+    return *slot.rating;
+  }
+  pending_slot_ = slot;
+  q.query_id(slot.query_id);
   q.episode_id(episode_id);
   q.iteration(static_cast<uint32_t>(iteration));
   q.task_config(task_config);
@@ -174,7 +197,6 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
   q.seed(e.seed);
   q.scale_min(config_.query().scale_min());
   q.scale_max(config_.query().scale_max());
-  query_of_episode_[episode_id] = q.query_id();
   pending_ = q;
   publishModelStatus(1);
   queries_.write(q);
@@ -209,7 +231,12 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
     ack.expert_id(rating.expert_id());
     const double lo = config_.query().scale_min(), hi = config_.query().scale_max();
     std::ostringstream why;
-    if (rated_queries_.count(rating.query_id())) {
+    const store::StoredRating* kept = journal_.ratingOf(rating.query_id());
+    if (kept && kept->expert_id == rating.expert_id() && kept->rating == rating.rating()) {
+      // The expert's own rating again (its ack was lost, or it re-sent): it is kept, once.
+      ack.verdict(arl::dds::RATING_ACCEPTED);
+      why << "query " << rating.query_id() << ": this rating is already stored";
+    } else if (rated_queries_.count(rating.query_id())) {
       ack.verdict(arl::dds::RATING_ALREADY_RATED);
       why << "query " << rating.query_id() << " was already rated";
     } else if (!waiting_for || *waiting_for != rating.query_id() || accepted) {
@@ -222,14 +249,46 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       ack.verdict(arl::dds::RATING_OUT_OF_RANGE);
       why << "rating " << rating.rating() << " outside [" << lo << ", " << hi << "]";
     } else {
-      ack.verdict(arl::dds::RATING_ACCEPTED);
-      rated_queries_.insert(rating.query_id());
-      accepted = rating.rating();
+      try {
+        journal_.recordRating(pending_slot_, rating);  // committed before the ack is sent
+        ack.verdict(arl::dds::RATING_ACCEPTED);
+        rated_queries_.insert(rating.query_id());
+        accepted = rating.rating();
+      } catch (const store::StoreError& e) {
+        ack.verdict(arl::dds::RATING_NOT_STORED);
+        why << "the rating could not be stored, send it again later: " << e.what();
+        std::cerr << "[arl-reward] rating of query " << rating.query_id()
+                  << " refused, not stored: " << e.what() << "\n";
+      }
     }
     ack.reason(why.str());
     acks_.write(ack);
   }
   return accepted;
+}
+
+void RewardService::replay() {
+  const std::vector<arl::dds::RewardRequest> stored = journal_.storedRequests();
+  if (journal_.durable()) {
+    std::cerr << "[arl-reward] store " << journal_.file() << ": " << stored.size()
+              << " stored iteration(s) to replay\n";
+  } else {
+    std::cerr << "[arl-reward] no --store: ratings are kept in memory only\n";
+  }
+  for (const arl::dds::RewardRequest& r : stored) {
+    if (shutdownRequested()) return;
+    handleRequest(r, true);
+  }
+}
+
+void RewardService::checkReplay(const pb::RewardReplyRecord& stored,
+                                const arl::dds::RewardReply& replayed) {
+  const pb::RewardReplyRecord now = toRecord(replayed);
+  if (now.SerializeAsString() != stored.SerializeAsString()) {
+    std::cerr << "[arl-reward] warning: the replay of iteration " << stored.iteration()
+              << " gives another reply than the one stored: the result may differ from an "
+                 "uninterrupted run\n";
+  }
 }
 
 void RewardService::publishModelStatus(int pending) {

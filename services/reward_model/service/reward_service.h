@@ -17,13 +17,16 @@
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 #include "services/experiment/experiment.h"
+#include "services/reward_model/service/reward_journal.h"
 
 namespace arl {
 
 class RewardService {
  public:
+  // `store_dir` empty: nothing is durable. Otherwise the service continues the experiment the
+  // store holds (reward_journal.h) and acknowledges a rating only once it is committed there.
   RewardService(dds::Participant& participant, std::string experiment_id,
-                const pb::ExperimentConfig& config);
+                const pb::ExperimentConfig& config, const std::string& store_dir = "");
   // Serves until shutdownRequested().
   void run();
 
@@ -35,7 +38,10 @@ class RewardService {
     arl::dds::DisplayTrajectory trajectory;
   };
 
-  void handleRequest(const arl::dds::RewardRequest& request);
+  void handleRequest(const arl::dds::RewardRequest& request, bool replaying = false);
+  // Handles the stored requests again, answering the expert's part from the store.
+  void replay();
+  void checkReplay(const pb::RewardReplyRecord& stored, const arl::dds::RewardReply& replayed);
   arl::dds::RewardReply answer(const arl::dds::RewardRequest& request,
                                const std::vector<Query>& asked);
   // Publishes the query and blocks until an accepted rating arrives (or shutdown).
@@ -67,8 +73,9 @@ class RewardService {
   std::map<std::uint32_t, Answered> answered_;  // by iteration
   std::map<std::uint64_t, std::uint64_t> query_of_episode_;
   std::set<std::uint64_t> rated_queries_;
-  std::uint64_t next_query_id_ = 1;
   std::optional<arl::dds::RewardQuery> pending_;
+  RewardJournal journal_;
+  RewardJournal::Slot pending_slot_;
 };
 
 }  // namespace arl
