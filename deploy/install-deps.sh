@@ -12,6 +12,7 @@ packages=(
   libprotobuf-dev protobuf-compiler          # stored records and configs
   libgtest-dev libbenchmark-dev              # tests and micro-benchmarks
   libcli11-dev                               # command-line parsing
+  libsqlite3-dev                             # the experiment store
   nlohmann-json3-dev                         # summary.json
   clang-format
   bc python3                                 # benchmark scripts
