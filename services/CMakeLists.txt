@@ -40,7 +40,7 @@ target_link_libraries(arl_service PUBLIC arl_config arl_dds arl_report CLI11::CL
 arl_warnings(arl_service)
 
 add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc
-               reward_model/service/reward_journal.cc)
+               reward_model/service/reward_journal.cc reward_model/service/sender_budget.cc)
 target_link_libraries(arl-reward PRIVATE arl_service arl_store)
 arl_warnings(arl-reward)
 

@@ -16,10 +16,25 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// Longer expert ids are refused (and not echoed back): a client's name, not a payload.
+constexpr std::size_t kMaxExpertId = 256;
+// A request is one iteration's sample window: far fewer episodes than this.
+constexpr std::size_t kMaxEpisodesPerRequest = 100000;
+
+// The DDS writer a sample came from: the sender whose cost SenderBudget bounds.
+std::string senderOf(const eprosima::fastdds::dds::SampleInfo& info) {
+  std::string key(16, '\0');
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    key[i] = static_cast<char>(info.publication_handle.value[static_cast<unsigned>(i)]);
+  }
+  return key;
+}
+
 }  // namespace
 
 RewardService::RewardService(dds::Participant& participant, std::string experiment_id,
-                             const pb::ExperimentConfig& config, const std::string& store_dir)
+                             const pb::ExperimentConfig& config, const std::string& store_dir,
+                             const store::StoreOptions& store_options)
     : participant_(participant),
       experiment_id_(std::move(experiment_id)),
       config_(config),
@@ -32,7 +47,7 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
       status_(participant, topics::kModelStatus, dds::TopicClass::kState),
-      journal_(store_dir, experiment_id_, config) {}
+      journal_(store_dir, experiment_id_, config, store_options) {}
 
 void RewardService::run() {
   dds::DataWaiter waiter;
@@ -84,6 +99,18 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request, bool r
                                   std::to_string(request.iteration()) +
                                   ": sizes of outcomes, seeds, omegas and trajectories disagree");
     }
+    if (n > kMaxEpisodesPerRequest) {
+      throw std::invalid_argument(
+          "RewardRequest for iteration " + std::to_string(request.iteration()) + " carries " +
+          std::to_string(n) + " episodes (at most " + std::to_string(kMaxEpisodesPerRequest) + ")");
+    }
+    for (std::size_t i = 0; i < n * d; ++i) {
+      if (!std::isfinite(request.outcomes()[i])) {
+        throw std::invalid_argument(
+            "RewardRequest for iteration " + std::to_string(request.iteration()) + ": episode " +
+            std::to_string(request.episode_ids()[i / d]) + " has a non-finite outcome");
+      }
+    }
     // Stored before the episodes are used: a restart replays exactly what was received.
     if (!replaying) journal_.recordRequest(request);
     std::vector<std::uint64_t> new_ids;
@@ -112,6 +139,8 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request, bool r
       asked = acquisition_.update(iteration, new_ids, new_outcomes, expert);
     }
     reply = answer(request, asked);
+  } catch (const store::StoreError&) {
+    throw;  // the service stops; restarted, it replays the store to where it was
   } catch (const std::exception& e) {
     if (shutdownRequested()) return;  // interrupted while waiting for the expert
     reply.error(e.what());
@@ -228,11 +257,17 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
     arl::dds::RatingAck ack;
     ack.experiment_id(experiment_id_);
     ack.query_id(rating.query_id());
-    ack.expert_id(rating.expert_id());
+    const bool oversized = rating.expert_id().size() > kMaxExpertId;
+    ack.expert_id(oversized ? std::string() : rating.expert_id());
     const double lo = config_.query().scale_min(), hi = config_.query().scale_max();
     std::ostringstream why;
     const store::StoredRating* kept = journal_.ratingOf(rating.query_id());
-    if (kept && kept->expert_id == rating.expert_id() && kept->rating == rating.rating()) {
+    bool stored_now = false;
+    if (oversized) {
+      ack.verdict(arl::dds::RATING_INVALID);
+      why << "expert_id has " << rating.expert_id().size() << " characters (at most "
+          << kMaxExpertId << ")";
+    } else if (kept && kept->expert_id == rating.expert_id() && kept->rating == rating.rating()) {
       // The expert's own rating again (its ack was lost, or it re-sent): it is kept, once.
       ack.verdict(arl::dds::RATING_ACCEPTED);
       why << "query " << rating.query_id() << ": this rating is already stored";
@@ -254,6 +289,7 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
         ack.verdict(arl::dds::RATING_ACCEPTED);
         rated_queries_.insert(rating.query_id());
         accepted = rating.rating();
+        stored_now = true;
       } catch (const store::StoreError& e) {
         ack.verdict(arl::dds::RATING_NOT_STORED);
         why << "the rating could not be stored, send it again later: " << e.what();
@@ -262,7 +298,21 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       }
     }
     ack.reason(why.str());
+    if (!stored_now && !budget_.allow(senderOf(r.info), std::chrono::steady_clock::now())) {
+      continue;  // a flood from one sender: dropped unacknowledged, counted below
+    }
     acks_.write(ack);
+  }
+  if (const std::uint64_t dropped = budget_.takeDropped()) {
+    dropped_ratings_ += dropped;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_flood_report_ > 5s) {
+      std::cerr << "[arl-reward] " << dropped_ratings_
+                << " rejected rating(s) dropped unacknowledged: a sender exceeded "
+                << kRejectedPerSecond << " rejected ratings per second\n";
+      dropped_ratings_ = 0;
+      last_flood_report_ = now;
+    }
   }
   return accepted;
 }

@@ -18,6 +18,7 @@
 #include "services/common/dds/topics.h"
 #include "services/experiment/experiment.h"
 #include "services/reward_model/service/reward_journal.h"
+#include "services/reward_model/service/sender_budget.h"
 
 namespace arl {
 
@@ -26,7 +27,8 @@ class RewardService {
   // `store_dir` empty: nothing is durable. Otherwise the service continues the experiment the
   // store holds (reward_journal.h) and acknowledges a rating only once it is committed there.
   RewardService(dds::Participant& participant, std::string experiment_id,
-                const pb::ExperimentConfig& config, const std::string& store_dir = "");
+                const pb::ExperimentConfig& config, const std::string& store_dir = "",
+                const store::StoreOptions& store_options = {});
   // Serves until shutdownRequested().
   void run();
 
@@ -76,6 +78,10 @@ class RewardService {
   std::optional<arl::dds::RewardQuery> pending_;
   RewardJournal journal_;
   RewardJournal::Slot pending_slot_;
+  static constexpr double kRejectedPerSecond = 50.0;
+  SenderBudget budget_{kRejectedPerSecond, 2 * kRejectedPerSecond};
+  std::uint64_t dropped_ratings_ = 0;
+  std::chrono::steady_clock::time_point last_flood_report_;
 };
 
 }  // namespace arl
