@@ -47,6 +47,10 @@ int main(int argc, char** argv) {
   CLI::App* statusc = app.add_subcommand("status", "Live state of every experiment on a domain");
   statusc->add_option("--domain", status_domain, "DDS domain id")->capture_default_str();
   statusc->add_option("--wait", status_wait, "Seconds to listen")->capture_default_str();
+  std::vector<std::string> status_stores;
+  statusc->add_option("--stores", status_stores,
+                      "Also list the experiments stored under these directories (finished or "
+                      "stopped runs)");
 
   std::vector<std::string> dirs;
   std::string plot_out = "curves.svg", title = "ARL";
@@ -60,7 +64,11 @@ int main(int argc, char** argv) {
     if (*exp) return arl::runExperimentCommand(experiment);
     if (*plot) return arl::runPlotCommand(dirs, plot_out, title);
     if (*runc) return arl::runRunCommand(run);
-    if (*statusc) arl::dds::exitProcess(arl::runStatusCommand(status_domain, status_wait));
+    if (*statusc) {
+      int code = arl::runStatusCommand(status_domain, status_wait);
+      if (!status_stores.empty()) code = arl::runStoresStatus(status_stores);
+      arl::dds::exitProcess(code);
+    }
   } catch (const std::exception& e) {
     std::cerr << "arl: error: " << e.what() << "\n";
     return 2;

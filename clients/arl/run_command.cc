@@ -14,8 +14,11 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "services/common/config.h"
 #include "services/common/dds/participant.h"
@@ -260,6 +263,35 @@ int runRunCommand(const RunCommand& given) {
   return code;
 }
 
+namespace {
+
+// What an experiment waits for, in words, from its statuses (empty: nothing, it is working).
+std::string waitingFor(const arl::dds::ExperimentStatus& e, const arl::dds::ModelStatus* m,
+                       bool model_alive) {
+  if (e.finished()) return "";
+  const std::string& w = e.waiting_for();
+  if (w == "workers" || (w == "rollouts" && e.workers().size() <= e.quarantined_workers().size())) {
+    return e.quarantined_workers().empty() ? "no worker" : "no worker (the others are quarantined)";
+  }
+  if (w == "rewards") {
+    if (!m || !model_alive) return "reward service down";
+    if (m->pending_queries() > 0) {
+      const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+      std::ostringstream out;
+      out << "a query pending for " << std::fixed << std::setprecision(0)
+          << static_cast<double>(now - m->pending_since_unix_ns()) / 1e9 << " s";
+      if (m->experts() == 0) out << ", no expert connected";
+      return out.str();
+    }
+    return "the reward model";
+  }
+  return "";
+}
+
+}  // namespace
+
 int runStatusCommand(int domain, double wait_seconds) {
   dds::Participant participant(domain, "arl-status");
   dds::Reader<arl::dds::ExperimentStatus> experiments(participant, topics::kExperimentStatus,
@@ -271,6 +303,7 @@ int runStatusCommand(int domain, double wait_seconds) {
   std::map<std::string, arl::dds::ExperimentStatus> e;
   std::map<std::string, arl::dds::ModelStatus> m;
   std::map<std::string, arl::dds::WorkerStatus> w;
+  std::map<std::string, bool> model_alive;
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<long>(wait_seconds * 1000));
   while (std::chrono::steady_clock::now() < deadline) {
@@ -278,7 +311,16 @@ int runStatusCommand(int domain, double wait_seconds) {
       if (s.valid()) e[s.data.experiment_id()] = s.data;
     }
     for (const auto& s : models.take()) {
-      if (s.valid()) m[s.data.experiment_id()] = s.data;
+      if (s.valid()) {
+        m[s.data.experiment_id()] = s.data;
+        model_alive[s.data.experiment_id()] = true;
+      } else if (s.info.instance_state != eprosima::fastdds::dds::ALIVE_INSTANCE_STATE) {
+        for (auto& [id, status] : m) {  // the instance's key is its experiment id
+          if (models.raw()->lookup_instance(&status) == s.info.instance_handle) {
+            model_alive[id] = false;
+          }
+        }
+      }
     }
     for (const auto& s : workers.take()) {
       if (s.valid()) w[s.data.worker_id()] = s.data;
@@ -294,10 +336,17 @@ int runStatusCommand(int domain, double wait_seconds) {
               << s.queries() << ", mean predicted reward " << std::fixed << std::setprecision(1)
               << s.mean_predicted_reward() << ", workers " << s.workers().size() << "\n";
     const auto it = m.find(id);
+    const std::string waits = waitingFor(s, it == m.end() ? nullptr : &it->second, model_alive[id]);
+    if (!waits.empty()) std::cout << "  waiting for: " << waits << "\n";
+    for (const std::string& q : s.quarantined_workers()) {
+      std::cout << "  worker " << q << " quarantined (bad results)\n";
+    }
     if (it != m.end()) {
       std::cout << "  reward model: " << it->second.ratings() << " ratings, "
                 << it->second.candidates() << " candidates, " << it->second.pending_queries()
-                << " pending queries, noise std " << it->second.noise_std() << "\n";
+                << " pending queries, noise std " << it->second.noise_std() << ", "
+                << it->second.experts() << " expert(s) connected"
+                << (model_alive[id] ? "" : " (reward service down)") << "\n";
     }
   }
   for (const auto& [id, s] : w) {
@@ -305,6 +354,50 @@ int runStatusCommand(int domain, double wait_seconds) {
               << (s.experiment_id().empty() ? std::string("any experiment") : s.experiment_id())
               << ", outstanding " << s.outstanding() << "\n";
   }
+  return 0;
+}
+
+int runStoresStatus(const std::vector<std::string>& dirs) {
+  // Every store under the directories given: finished experiments, and stopped ones.
+  std::vector<std::string> files;
+  for (const std::string& d : dirs) {
+    if (std::filesystem::is_regular_file(d)) {
+      files.push_back(d);
+      continue;
+    }
+    if (!std::filesystem::is_directory(d)) throw ConfigError(d + ": no such directory");
+    for (const auto& e : std::filesystem::recursive_directory_iterator(d)) {
+      if (e.path().filename() == "experiment.sqlite") files.push_back(e.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& f : files) {
+    try {
+      store::StoreOptions existing;
+      existing.existing = true;
+      store::ExperimentStore s(f, existing);
+      const std::optional<store::ExperimentInfo> info = s.experiment();
+      if (!info) {
+        std::cout << f << ": no experiment yet\n";
+        continue;
+      }
+      const auto checkpoints = s.checkpoints();
+      const std::size_t ratings = s.ratings().size();
+      std::cout << "experiment " << info->experiment_id << " (" << f << ") ";
+      if (info->finished_unix_ns != 0) {
+        const nlohmann::json summary = nlohmann::json::parse(info->summary_json);
+        std::cout << "finished: " << summary.value("rollouts", 0) << " rollouts, " << ratings
+                  << " ratings, final true reward " << std::fixed << std::setprecision(1)
+                  << summary["final_reward"]["mean"].get<double>() << "\n";
+      } else {
+        std::cout << "stopped after iteration " << checkpoints.size() << ", " << ratings
+                  << " ratings stored (continue with `arl run --resume DIR`)\n";
+      }
+    } catch (const std::exception& e) {
+      std::cout << f << ": unreadable: " << e.what() << "\n";
+    }
+  }
+  if (files.empty()) std::cout << "no experiment store found\n";
   return 0;
 }
 

@@ -27,5 +27,7 @@ struct RunCommand {
 
 int runRunCommand(const RunCommand& command);
 int runStatusCommand(int domain, double wait_seconds);
+// The experiments in the stores found under `dirs` (finished or stopped).
+int runStoresStatus(const std::vector<std::string>& dirs);
 
 }  // namespace arl

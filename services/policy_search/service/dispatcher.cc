@@ -1,6 +1,7 @@
 #include "services/policy_search/service/dispatcher.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 #include <thread>
@@ -88,6 +89,7 @@ bool Dispatcher::assign(const Episode& e, int attempts) {
   const int known = static_cast<int>(workers_.size());
   const bool all_matched = requests_.matched() >= known && results_.matched() >= known;
   for (auto& [id, w] : workers_) {
+    if (quarantined_.count(id)) continue;
     if (static_cast<int>(w.outstanding.size()) >= options_.in_flight) continue;
     if (!all_matched && now - w.first_seen < options_.join_grace) continue;
     if (!best || w.outstanding.size() < best->outstanding.size()) {
@@ -137,6 +139,20 @@ void Dispatcher::requeue(std::uint64_t id) {
   ++reassignments_;
 }
 
+std::string Dispatcher::badOutcome(const arl::dds::RolloutResult& r) const {
+  if (options_.outcome_dim <= 0 || !r.error().empty()) return "";
+  const std::string who =
+      "worker " + r.worker_id() + " returned for episode " + std::to_string(r.episode_id()) + " ";
+  if (static_cast<int>(r.outcome().size()) != options_.outcome_dim) {
+    return who + std::to_string(r.outcome().size()) + " outcome values (the task has " +
+           std::to_string(options_.outcome_dim) + ")";
+  }
+  for (const double v : r.outcome()) {
+    if (!std::isfinite(v)) return who + "a non-finite outcome";
+  }
+  return "";
+}
+
 void Dispatcher::takeResults() {
   for (auto& r : results_.take()) {
     if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
@@ -149,6 +165,20 @@ void Dispatcher::takeResults() {
       auto w = workers_.find(a->second.worker);
       if (w != workers_.end()) w->second.outstanding.erase(id);
       assigned_.erase(a);
+    }
+    if (const std::string bad = badOutcome(r.data); !bad.empty()) {
+      // The worker's fault, not the episode's: it runs again, and the worker may be quarantined.
+      const std::string& worker = r.data.worker_id();
+      const int n = ++bad_results_[worker];
+      std::cerr << "[arl-policy] " << bad << "; episode " << id << " runs again\n";
+      if (n >= options_.quarantine_after && quarantined_.insert(worker).second) {
+        std::cerr << "[arl-policy] worker " << worker << " quarantined after " << n
+                  << " bad results: it gets no more work\n";
+      }
+      if (std::find(queue_.begin(), queue_.end(), id) == queue_.end()) {
+        queue_.insert(queue_.begin(), id);
+      }
+      continue;
     }
     if (!r.data.error().empty()) {
       if (++attempts_[id] >= options_.max_attempts) {

@@ -26,6 +26,10 @@ struct DispatchOptions {
   // its result writer have matched (a request or result written before would be lost).
   std::chrono::milliseconds join_grace{600};
   int max_attempts = 3;  // a rollout failing this often fails the run
+  // >0: a result whose outcome has another size, or a non-finite value, is bad: the episode
+  // runs again, and a worker with `quarantine_after` bad results gets no more work.
+  int outcome_dim = 0;
+  int quarantine_after = 2;
 };
 
 class Dispatcher {
@@ -48,6 +52,9 @@ class Dispatcher {
   // Waits until at least `count` workers are alive.
   bool waitForWorkers(int count, std::chrono::milliseconds timeout);
   std::vector<std::string> liveWorkers() const;
+  std::vector<std::string> quarantinedWorkers() const {
+    return std::vector<std::string>(quarantined_.begin(), quarantined_.end());
+  }
   int reassignments() const { return reassignments_; }
 
  private:
@@ -70,6 +77,8 @@ class Dispatcher {
   // One round of dispatch: results in, lost or late work re-queued, queued work sent.
   void pump();
   void takeResults();
+  // Why a result cannot be used (empty: it can).
+  std::string badOutcome(const arl::dds::RolloutResult& r) const;
   void requeue(std::uint64_t id);
   void sendQueued();
 
@@ -86,6 +95,8 @@ class Dispatcher {
   std::map<std::uint64_t, int> attempts_;     // failed executions per pending episode
   std::map<std::uint64_t, arl::dds::RolloutResult> done_;  // results not yet collected
   int reassignments_ = 0;
+  std::map<std::string, int> bad_results_;  // by worker
+  std::set<std::string> quarantined_;
 };
 
 }  // namespace arl

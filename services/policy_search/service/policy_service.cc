@@ -19,13 +19,24 @@ using Clock = std::chrono::steady_clock;
 // Episode ids of evaluation rollouts: the top bit set, the iteration below it.
 constexpr std::uint64_t kEvaluationEpisode = std::uint64_t{1} << 63;
 
+namespace {
+
+// The dispatcher checks every result's outcome against the task's dimension.
+DispatchOptions checkedOutcomes(DispatchOptions options, const pb::ExperimentConfig& config) {
+  options.outcome_dim = makeTask(config.task())->outcomeDim();
+  return options;
+}
+
+}  // namespace
+
 PolicyService::PolicyService(dds::Participant& participant, std::string experiment_id,
                              const pb::ExperimentConfig& config, PolicyServiceOptions options)
     : participant_(participant),
       experiment_id_(std::move(experiment_id)),
       config_(config),
       options_(std::move(options)),
-      dispatcher_(participant, experiment_id_, taskConfigText(config.task()), options_.dispatch),
+      dispatcher_(participant, experiment_id_, taskConfigText(config.task()),
+                  checkedOutcomes(options_.dispatch, config)),
       reward_requests_(participant, topics::kRewardRequest, dds::TopicClass::kWork),
       reward_replies_(participant, topics::kRewardReply, dds::TopicClass::kWork),
       status_(participant, topics::kExperimentStatus, dds::TopicClass::kState),
@@ -86,7 +97,16 @@ void PolicyService::publishStatus(int iteration, int rollouts, int queries, doub
   s.mean_predicted_reward(predicted);
   s.workers(dispatcher_.liveWorkers());
   s.finished(finished);
+  s.quarantined_workers(dispatcher_.quarantinedWorkers());
+  last_status_ = s;
   status_.write(s);
+}
+
+void PolicyService::publishWaiting(const std::string& waiting_for) {
+  last_status_.waiting_for(waiting_for);
+  last_status_.workers(dispatcher_.liveWorkers());
+  last_status_.quarantined_workers(dispatcher_.quarantinedWorkers());
+  status_.write(last_status_);
 }
 
 SeedRun PolicyService::run() {
@@ -99,6 +119,7 @@ SeedRun PolicyService::run() {
   const std::string task_config = taskConfigText(config_.task());
 
   publishStatus(0, 0, 0, 0.0, false);
+  publishWaiting("workers");
   if (journal_.durable() && journal_.storedIterations() > 0) {
     std::cerr << "[arl-policy] store " << journal_.file() << ": resuming after "
               << journal_.storedIterations() << " stored iteration(s)\n";
@@ -169,6 +190,7 @@ SeedRun PolicyService::run() {
     std::vector<std::uint64_t> ids;
     for (const Episode& e : to_run) ids.push_back(e.id);
     const auto dispatched = Clock::now();
+    if (!ids.empty()) publishWaiting("rollouts");
     std::map<std::uint64_t, arl::dds::RolloutResult> results = dispatcher_.collect(ids);
     journal_.recordResults(results);  // stored before they are used
     for (const Episode& e : episodes) {
@@ -208,6 +230,7 @@ SeedRun PolicyService::run() {
     }
     const auto requested = Clock::now();
     const std::optional<arl::dds::RewardReply> stored_reply = journal_.reply(it);
+    if (!stored_reply) publishWaiting("rewards");
     const arl::dds::RewardReply reply = stored_reply ? *stored_reply : requestRewards(request);
     time_.rewards += std::chrono::duration<double>(Clock::now() - requested).count();
 

@@ -46,6 +46,8 @@ class PolicyService {
   arl::dds::RewardReply requestRewards(const arl::dds::RewardRequest& request);
   int rewardReaderMatches() const;  // reward-request readers matched so far, ever
   void publishStatus(int iteration, int rollouts, int queries, double predicted, bool finished);
+  // The last status again, saying what the service now waits for.
+  void publishWaiting(const std::string& waiting_for);
 
   dds::Participant& participant_;
   std::string experiment_id_;
@@ -58,6 +60,7 @@ class PolicyService {
   std::uint64_t next_request_id_ = 1;
   PolicyServiceTime time_;
   PolicyJournal journal_;
+  arl::dds::ExperimentStatus last_status_;
 };
 
 }  // namespace arl

@@ -242,6 +242,7 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
     // TRANSIENT_LOCAL alone can miss a late joiner: re-announce the pending query now and then.
     if (std::chrono::steady_clock::now() - announced > 2s) {
       queries_.write(q);
+      publishModelStatus(1);  // the experts connected, for `arl status`
       announced = std::chrono::steady_clock::now();
     }
     waiter.wait(20ms);
@@ -352,6 +353,8 @@ void RewardService::publishModelStatus(int pending) {
   s.length_scales(toWire(m.hyperparameters().length_scales));
   s.noise_std(m.hyperparameters().noise_std);
   s.log_marginal_likelihood(m.logMarginalLikelihood());
+  s.pending_since_unix_ns(pending ? pending_slot_.asked_unix_ns : 0);
+  s.experts(static_cast<uint32_t>(ratings_.matched()));
   status_.write(s);
 }
 
