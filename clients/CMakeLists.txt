@@ -4,7 +4,8 @@ add_library(arl_expert STATIC expert/programmed_expert.cc)
 target_include_directories(arl_expert PUBLIC ${PROJECT_SOURCE_DIR})
 arl_warnings(arl_expert)
 
-add_library(arl_frontend STATIC arl/experiment_command.cc arl/run_command.cc)
+add_library(arl_frontend STATIC arl/experiment_command.cc arl/run_command.cc
+            arl/store_commands.cc)
 target_include_directories(arl_frontend PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_frontend PUBLIC arl_config arl_expert arl_report arl_service
                       arl_store PRIVATE Threads::Threads)

@@ -7,6 +7,7 @@
 
 #include "clients/arl/experiment_command.h"
 #include "clients/arl/run_command.h"
+#include "clients/arl/store_commands.h"
 #include "services/common/dds/participant.h"
 
 int main(int argc, char** argv) {
@@ -59,11 +60,23 @@ int main(int argc, char** argv) {
   plot->add_option("--out", plot_out, "SVG file to write")->capture_default_str();
   plot->add_option("--title", title, "Figure title");
 
+  std::string export_dir, export_ratings;
+  CLI::App* exportc = app.add_subcommand("export", "Write an experiment store's ratings as JSONL");
+  exportc->add_option("dir", export_dir, "Output directory of a run (or its store)")->required();
+  exportc->add_option("--ratings", export_ratings, "JSONL file to write, one rating per line")
+      ->required();
+  std::string replay_dir;
+  CLI::App* replayc = app.add_subcommand(
+      "replay", "Recompute a finished experiment in-process from its store and check the record");
+  replayc->add_option("dir", replay_dir, "Output directory of a run (or its store)")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*exp) return arl::runExperimentCommand(experiment);
     if (*plot) return arl::runPlotCommand(dirs, plot_out, title);
     if (*runc) return arl::runRunCommand(run);
+    if (*exportc) return arl::runExportCommand(export_dir, export_ratings);
+    if (*replayc) return arl::runReplayCommand(replay_dir);
     if (*statusc) {
       int code = arl::runStatusCommand(status_domain, status_wait);
       if (!status_stores.empty()) code = arl::runStoresStatus(status_stores);

@@ -1,0 +1,149 @@
+#include "clients/arl/store_commands.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "services/common/config.h"
+#include "services/common/report.h"
+#include "services/store/experiment_store.h"
+
+namespace arl {
+namespace {
+
+store::ExperimentStore openExisting(const std::string& file) {
+  store::StoreOptions existing;
+  existing.existing = true;
+  return store::ExperimentStore(file, existing);
+}
+
+// summary.json without what depends on the machine.
+nlohmann::json comparable(nlohmann::json summary) {
+  summary.erase("wall_seconds");
+  return summary;
+}
+
+}  // namespace
+
+std::string findStoreFile(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (fs::is_regular_file(dir)) return dir;
+  for (const fs::path& p : {fs::path(dir) / "store", fs::path(dir)}) {
+    if (fs::exists(store::storeFile(p.string()))) return store::storeFile(p.string());
+  }
+  throw ConfigError(dir + ": no experiment store (" + store::storeFile(dir + "/store") + ")");
+}
+
+int runExportCommand(const std::string& dir, const std::string& ratings_out) {
+  store::ExperimentStore s = openExisting(findStoreFile(dir));
+  const std::optional<store::ExperimentInfo> info = s.experiment();
+  if (!info) throw ConfigError(dir + ": the store holds no experiment yet");
+  std::ofstream out(ratings_out);
+  if (!out) throw std::runtime_error(ratings_out + ": cannot open for writing");
+  int n = 0;
+  for (const store::StoredRating& r : s.ratings()) {
+    if (r.kind != "rating") continue;  // amendments and "can't judge" are not ratings
+    const nlohmann::json line = {{"experiment_id", info->experiment_id},
+                                 {"outcome", r.outcome},
+                                 {"rating", r.rating},
+                                 {"episode_id", r.episode_id},
+                                 {"query_id", r.query_id},
+                                 {"rating_id", r.rating_id},
+                                 {"expert_id", r.expert_id},
+                                 {"client_kind", r.client_kind},
+                                 {"iteration", r.iteration},
+                                 {"unix_time_ns", r.received_unix_ns},
+                                 {"expert_ns", r.expert_ns}};
+    out << line.dump() << "\n";
+    ++n;
+  }
+  out.close();
+  if (!out) throw std::runtime_error(ratings_out + ": write failed");
+  std::cerr << "[arl] exported " << n << " ratings of experiment " << info->experiment_id << " to "
+            << ratings_out << "\n";
+  return 0;
+}
+
+int runReplayCommand(const std::string& dir) {
+  store::ExperimentStore s = openExisting(findStoreFile(dir));
+  const std::optional<store::ExperimentInfo> info = s.experiment();
+  if (!info) throw ConfigError(dir + ": the store holds no experiment yet");
+  if (info->finished_unix_ns == 0) {
+    throw ConfigError(dir + ": experiment " + info->experiment_id +
+                      " is not finished (continue it with `arl run --resume`); replay checks a "
+                      "finished experiment against its record");
+  }
+  const pb::ExperimentConfig config = parseConfig(info->config_text, dir + " (stored config)");
+  const std::unique_ptr<Task> task = makeTask(config.task());
+  const ExperimentOptions options = toExperimentOptions(config);
+
+  std::map<std::uint64_t, Outcome> outcomes;
+  for (const auto& [id, e] : s.episodes()) {
+    outcomes[id] = Eigen::Map<const Eigen::VectorXd>(e.outcome().data(), e.outcome_size());
+  }
+  for (const auto& [id, r] : s.results()) {
+    outcomes[id] = Eigen::Map<const Eigen::VectorXd>(r.outcome().data(), r.outcome_size());
+  }
+  std::map<std::uint64_t, double> ratings;
+  std::vector<std::uint64_t> rated_order;
+  for (const store::StoredRating& r : s.ratings()) {
+    if (r.kind != "rating") continue;
+    ratings[r.episode_id] = r.rating;
+    rated_order.push_back(r.episode_id);
+  }
+  int executed = 0;
+  const RolloutExecutor execute = [&](const Episode& e) {
+    Rollout r;
+    const auto it = outcomes.find(e.id);
+    if (it == outcomes.end()) {  // not stored (a store from the reward side only): simulate
+      ++executed;
+      return task->execute(e.omega, e.context, e.seed);
+    }
+    r.outcome = it->second;
+    if (const std::optional<double> truth = task->groundTruth(r.outcome)) r.ground_truth = *truth;
+    return r;
+  };
+  std::vector<std::uint64_t> asked;
+  const RatingSource rate = [&](const Episode& e, const Rollout&) {
+    const auto it = ratings.find(e.id);
+    if (it == ratings.end()) {
+      throw std::runtime_error("the replay asks the expert about episode " + std::to_string(e.id) +
+                               ", which the store has no rating for: the store and this build's "
+                               "algorithm disagree");
+    }
+    asked.push_back(e.id);
+    return it->second;
+  };
+  SeedRun run;
+  run.seed = config.seed();
+  try {
+    run.result = runExperiment(*task, options, execute, rate);
+  } catch (const std::runtime_error& e) {
+    std::cout << "replay of " << info->experiment_id << ": DIFFERENT from the record: " << e.what()
+              << "\n";
+    return 1;
+  }
+  const nlohmann::json replayed =
+      comparable(summarize(taskName(config), acquisitionName(config), {run}, 0.0));
+  const nlohmann::json recorded = comparable(nlohmann::json::parse(info->summary_json));
+  bool same = replayed == recorded;
+  std::cout << "replay of " << info->experiment_id << ": " << rated_order.size()
+            << " stored ratings, " << asked.size() << " asked by the replay";
+  if (asked != rated_order) {
+    same = false;
+    std::cout << " (in another order or set than stored)";
+  }
+  if (executed > 0) std::cout << ", " << executed << " rollouts simulated (not stored)";
+  std::cout << "; summary " << (replayed == recorded ? "identical to" : "DIFFERENT from")
+            << " the record\n";
+  if (replayed != recorded) {
+    std::cout << "recorded: " << recorded.dump() << "\nreplayed: " << replayed.dump() << "\n";
+  }
+  return same ? 0 : 1;
+}
+
+}  // namespace arl
