@@ -21,3 +21,10 @@ add_executable(dds_dispatch_bench dds_dispatch_bench.cc)
 target_link_libraries(dds_dispatch_bench PRIVATE arl_policy_service)
 arl_warnings(dds_dispatch_bench)
 add_dependencies(dds_dispatch_bench arl-sim-worker)
+
+# Submit -> ack latency of a rating with the store's commit in it (starts arl-reward).
+add_executable(ack_latency ack_latency.cc)
+target_link_libraries(ack_latency PRIVATE arl_dds)
+target_compile_definitions(ack_latency PRIVATE ARL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+arl_warnings(ack_latency)
+add_dependencies(ack_latency arl-reward)

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   runc->add_option("--store", run.store, "Experiment store directory (default: OUT/store)");
   runc->add_option("--resume", run.resume,
                    "Continue the stopped or crashed run in this output directory");
+  runc->add_flag("--no-store", run.no_store, "Keep nothing durable (no store, no restarts)");
   runc->add_option("--restarts", run.restarts, "Restarts of crashed services before giving up")
       ->capture_default_str();
 

@@ -134,7 +134,7 @@ int runRunCommand(const RunCommand& given) {
     std::ofstream(command.config) << info->config_text;
     std::cerr << "[arl] resuming experiment " << info->experiment_id << " from " << store_file
               << "\n";
-  } else if (std::filesystem::exists(store_file)) {
+  } else if (!command.no_store && std::filesystem::exists(store_file)) {
     throw ConfigError(command.out + " already holds an experiment store (" + store_file +
                       "): continue it with `arl run --resume " + command.out +
                       "`, or choose another --out");
@@ -166,8 +166,9 @@ int runRunCommand(const RunCommand& given) {
     args_of[name] = args;
     return std::make_unique<Child>(name, args);
   };
-  services.push_back(
-      launch("arl-reward", with({bin + "/arl-reward", "--store", command.store}, common)));
+  std::vector<std::string> reward_args = {bin + "/arl-reward"};
+  if (!command.no_store) reward_args.insert(reward_args.end(), {"--store", command.store});
+  services.push_back(launch("arl-reward", with(reward_args, common)));
   for (int i = 0; i < command.workers; ++i) {
     const std::string id = experiment + "-w" + std::to_string(i + 1);
     services.push_back(
@@ -175,10 +176,14 @@ int runRunCommand(const RunCommand& given) {
                     "--worker-id", id, "--experiment", experiment}));
   }
   services.push_back(launch("arl-expert", with({bin + "/arl-expert", "programmed"}, common)));
-  std::vector<std::string> policy_args =
-      with({bin + "/arl-policy", "--out", command.out, "--store", command.store, "--min-workers",
-            std::to_string(command.workers)},
-           common);
+  std::vector<std::string> policy_args = with(
+      {bin + "/arl-policy", "--out", command.out, "--min-workers", std::to_string(command.workers)},
+      common);
+  if (command.no_store) {
+    policy_args.push_back("--no-store");
+  } else {
+    policy_args.insert(policy_args.end(), {"--store", command.store});
+  }
   if (!command.progress) policy_args.push_back("--no-progress");
   std::unique_ptr<Child> policy = launch("arl-policy", policy_args);
 
@@ -190,7 +195,7 @@ int runRunCommand(const RunCommand& given) {
   };
   // Restarts a crashed service on the store (its state is there); false once out of tries.
   auto restart = [&](std::unique_ptr<Child>& child, int c) {
-    if (restarts >= command.restarts) {
+    if (command.no_store || restarts >= command.restarts) {
       std::cerr << "[arl] " << child->name() << " exited (" << describe(c) << "); "
                 << command.restarts << " restarts used up: stopping (continue with `arl run "
                 << "--resume " << command.out << "`)\n";

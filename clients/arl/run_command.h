@@ -23,6 +23,7 @@ struct RunCommand {
   std::string store;   // experiment store directory (default: OUT/store)
   std::string resume;  // an output directory of a stopped or crashed run: continue it
   int restarts = 5;    // restarts of a crashed service before the run gives up
+  bool no_store = false;  // nothing durable (to measure what durability costs)
 };
 
 int runRunCommand(const RunCommand& command);
