@@ -36,3 +36,11 @@ target_compile_definitions(reward_store_test PRIVATE ARL_BIN_DIR="${ARL_BIN}")
 arl_warnings(reward_store_test)
 add_dependencies(reward_store_test arl-reward)
 gtest_discover_tests(reward_store_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+
+add_executable(bad_worker_test bad_worker_test.cc)
+target_link_libraries(bad_worker_test PRIVATE arl_dds GTest::gtest_main)
+target_compile_definitions(bad_worker_test PRIVATE ARL_BIN_DIR="${ARL_BIN}"
+                           ARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+arl_warnings(bad_worker_test)
+add_dependencies(bad_worker_test arl arl-reward arl-policy arl-sim-worker arl-expert)
+gtest_discover_tests(bad_worker_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
