@@ -5,17 +5,19 @@
 # model used is in the store exactly once (and none more; no more acknowledged than stored).
 # Then the power-cut model: the store copied while the services run (both frozen for the copy)
 # resumes with `arl run --resume` to the same result.
-# Usage: crash_resume.sh BIN SRC [POINTS_PER_PROCESS] [SEED]  (ctest runs 3; 20 by hand)
+# Usage: crash_resume.sh BIN SRC [POINTS_PER_PROCESS] [SEED] [CONFIG] [SET]  (ctest runs 3 points
+# on via2_budget20; 20 by hand; CONFIG and SET choose another experiment, e.g. five-link PI)
 source "$(dirname "$0")/lib.sh" "$@"
 POINTS=${3:-3}
 SEED=${4:-9}
-CFG="$SRC/configs/via2_budget20.txtpb"
+CFG=${5:-"$SRC/configs/via2_budget20.txtpb"}
+SET=${6:-"seed: 1"}
 CHECK="$SRC/tests/integration/store_check.py"
-"$BIN/arl" experiment "$CFG" --out "$WORK/ref" --no-progress > /dev/null
+"$BIN/arl" experiment "$CFG" --set "$SET" --out "$WORK/ref" --no-progress > /dev/null
 
 # The uninterrupted run over DDS, timed: kill points are drawn from [0.05 s, its duration].
 t0=$(date +%s%N)
-"$BIN/arl" run "$CFG" --workers 2 --domain $DOMAIN --out "$WORK/plain" --no-progress \
+"$BIN/arl" run "$CFG" --set "$SET" --workers 2 --domain $DOMAIN --out "$WORK/plain" --no-progress \
   > "$WORK/plain.log" 2>&1 || fail "the uninterrupted run failed"
 t1=$(date +%s%N)
 same_summary "$WORK/ref/summary.json" "$WORK/plain/summary.json"
@@ -29,7 +31,7 @@ for target in arl-reward arl-policy both worker; do
   for k in $(seq 1 "$POINTS"); do
     delay_ms=$(( 50 + RANDOM % (span_ms > 60 ? span_ms - 50 : 10) ))
     name="$target-$k"
-    "$BIN/arl" run "$CFG" --workers 2 --domain $DOMAIN --out "$WORK/$name" --no-progress \
+    "$BIN/arl" run "$CFG" --set "$SET" --workers 2 --domain $DOMAIN --out "$WORK/$name" --no-progress \
       > "$WORK/$name.log" 2>&1 &
     arl_pid=$!
     sleep "$(printf '0.%03d' "$delay_ms")"
@@ -53,10 +55,24 @@ for target in arl-reward arl-policy both worker; do
   done
 done
 
+# Between the commit of a rating and its ack: arl-reward dies right after the 5th rating has
+# committed (a fault-injection point). The expert never gets that ack (acknowledged < stored),
+# the restarted service does not ask again, and nothing is lost or stored twice.
+name=commit-ack
+ARL_CRASH_AFTER_RATING=5 "$BIN/arl" run "$CFG" --set "$SET" --workers 2 --domain $DOMAIN \
+  --out "$WORK/$name" --no-progress > "$WORK/$name.log" 2>&1 || fail "$name: arl run failed"
+grep -q "dying between the commit and the ack" "$WORK/$name.log" || fail "$name: no crash"
+same_summary "$WORK/ref/summary.json" "$WORK/$name/summary.json"
+acked=$(sed -n 's/.* \([0-9]*\) ratings acknowledged as stored/\1/p' "$WORK/$name.log")
+line=$(python3 "$CHECK" "$WORK/$name/store/experiment.sqlite" "$WORK/$name/queries-1.csv" \
+       "$acked") || fail "$name: $line"
+echo "$name: arl-reward died after the 5th commit, before its ack; restarted, summary identical, $line"
+passed=$((passed + 1))
+
 # Power cut: freeze both services, copy the store files as they are on disk, let them go on.
 for k in 1 2; do
   name="snapshot-$k"
-  "$BIN/arl" run "$CFG" --workers 2 --domain $DOMAIN --out "$WORK/$name-live" --no-progress \
+  "$BIN/arl" run "$CFG" --set "$SET" --workers 2 --domain $DOMAIN --out "$WORK/$name-live" --no-progress \
     > "$WORK/$name-live.log" 2>&1 &
   arl_pid=$!
   # At a random iteration: once the live store holds that many checkpoints, both services are

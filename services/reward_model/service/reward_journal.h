@@ -49,6 +49,7 @@ class RewardJournal {
   void recordRating(const Slot& query, const dds::ExpertRating& rating);
   // The stored rating of a query, if any (to acknowledge an expert's repeated copy).
   const store::StoredRating* ratingOf(std::uint64_t query_id) const;
+  std::size_t ratings() const { return ratings_.size(); }  // stored (or kept) ratings
 
  private:
   std::string experiment_id_;

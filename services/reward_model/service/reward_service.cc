@@ -1,6 +1,7 @@
 #include "services/reward_model/service/reward_service.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -28,6 +29,18 @@ std::string senderOf(const eprosima::fastdds::dds::SampleInfo& info) {
     key[i] = static_cast<char>(info.publication_handle.value[static_cast<unsigned>(i)]);
   }
   return key;
+}
+
+// A fault-injection point for the crash tests: with ARL_CRASH_AFTER_RATING=N in the
+// environment, the process dies (as by kill -9) right after the N-th stored rating committed and
+// before its ack is sent. Counted in the store, so a restarted process passes it.
+void crashPoint(std::size_t stored_ratings) {
+  static const char* const at = std::getenv("ARL_CRASH_AFTER_RATING");
+  if (at && std::to_string(stored_ratings) == at) {
+    std::cerr << "[arl-reward] ARL_CRASH_AFTER_RATING=" << at
+              << ": dying between the commit and the ack\n";
+    std::_Exit(137);
+  }
 }
 
 }  // namespace
@@ -287,6 +300,7 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
     } else {
       try {
         journal_.recordRating(pending_slot_, rating);  // committed before the ack is sent
+        crashPoint(journal_.ratings());
         ack.verdict(arl::dds::RATING_ACCEPTED);
         rated_queries_.insert(rating.query_id());
         accepted = rating.rating();
