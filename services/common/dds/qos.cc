@@ -7,6 +7,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 
 namespace arl::dds {
 namespace fd = eprosima::fastdds::dds;
@@ -114,7 +115,19 @@ fd::DomainParticipantQos participantQos(const std::string& name, double lease_se
     const Transport t = transportFromName(env ? env : "");
     if (t != Transport::kUdpAndShm) {
       q.transport().use_builtin_transports = false;
-      if (t == Transport::kUdp) {
+      const char* drop = std::getenv("ARL_TEST_DROP_PERCENT");
+      if (t == Transport::kUdp && drop && *drop) {
+        // Fault injection for tests: Fast DDS's test UDP transport drops this percentage of
+        // every kind of RTPS message (data, heartbeats, acknacks, discovery) it sends.
+        auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+        const int percent = std::stoi(drop);
+        if (percent < 0 || percent > 100) {
+          throw std::invalid_argument("ARL_TEST_DROP_PERCENT='" + std::string(drop) +
+                                      "': a percentage, 0 to 100");
+        }
+        lossy->percentageOfMessagesToDrop = static_cast<uint8_t>(percent);
+        q.transport().user_transports.push_back(lossy);
+      } else if (t == Transport::kUdp) {
         q.transport().user_transports.push_back(
             std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
       } else {
