@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "arlPubSubTypes.h"
@@ -21,7 +22,13 @@ bool deserialize(const std::uint8_t* data, std::size_t size, T* out) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
-  return type.deserialize(&payload, out);
+  // fastddsgen's deserialize() lets every fastcdr exception but NotEnoughMemory escape (a bad
+  // encapsulation header: BadParamException); dds::Reader::take() drops such samples.
+  try {
+    return type.deserialize(&payload, out);
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return false;
+  }
 }
 
 // The size checks arl-reward applies to a RewardRequest before it slices it.

@@ -17,8 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::filesystem::create_directories(dir);
   const std::string file = arl::store::storeFile(dir);
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(file + suffix);
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(data),
-                                              static_cast<std::streamsize>(size));
+  std::ofstream(file, std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   try {
     arl::store::StoreOptions existing;
     existing.existing = true;

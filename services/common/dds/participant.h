@@ -3,12 +3,14 @@
 #pragma once
 
 #include <chrono>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <fastcdr/exceptions/Exception.h>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -130,11 +132,23 @@ class Reader {
             p.filteredTopic(p.topic<T>(topic), filter_name, expression, parameters, filter_class),
             c)) {}
 
-  // Every available sample, valid or an instance-state change, in reception order.
+  // Every available sample, valid or an instance-state change, in reception order. A sample
+  // whose payload does not deserialise is dropped: fastddsgen's deserialize() catches only
+  // NotEnoughMemoryException, so a malformed encapsulation header (found by
+  // fuzz/dds_messages_fuzz) would otherwise throw out of take_next_sample and end the process.
   std::vector<Received<T>> take() {
     std::vector<Received<T>> out;
     Received<T> r;
-    while (reader_->take_next_sample(&r.data, &r.info) == ReturnCode_t::RETCODE_OK) {
+    for (int malformed = 0; malformed < 1000;) {
+      try {
+        if (reader_->take_next_sample(&r.data, &r.info) != ReturnCode_t::RETCODE_OK) break;
+      } catch (const eprosima::fastcdr::exception::Exception& e) {
+        ++malformed;
+        std::cerr << "[dds] dropped a malformed sample on "
+                  << reader_->get_topicdescription()->get_name() << ": " << e.what() << "\n";
+        r = Received<T>();
+        continue;
+      }
       out.push_back(std::move(r));
       r = Received<T>();
     }
