@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libbenchmark-dev              # tests and micro-benchmarks
   libcli11-dev                               # command-line parsing
   libsqlite3-dev                             # the experiment store
+  clang libclang-rt-14-dev                   # libFuzzer targets (fuzz/run.sh)
   nlohmann-json3-dev                         # summary.json
   clang-format
   bc python3                                 # benchmark scripts

@@ -28,7 +28,7 @@ for t in config store dds; do
     tail -30 "$CORPUS/$t.log"
     mkdir -p build-fuzz/findings && cp "$CORPUS/artifacts-$t/"* build-fuzz/findings/ 2>/dev/null || true
   fi
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$CORPUS/$t.log" | grep -o '[0-9]*$' || true)
+  execs=$(grep -o 'Done [0-9]* runs' "$CORPUS/$t.log" | grep -o '[0-9]*' || true)
   [ -n "$execs" ] || execs=$(grep -o '^#[0-9]*' "$CORPUS/$t.log" | tail -1 | tr -d '#')
   echo "fuzz $target: ${SECONDS_EACH} s, ${execs:-?} executions, $result"
 done
