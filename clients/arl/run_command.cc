@@ -341,17 +341,17 @@ int runStatusCommand(int domain, double wait_seconds) {
               << s.queries() << ", mean predicted reward " << std::fixed << std::setprecision(1)
               << s.mean_predicted_reward() << ", workers " << s.workers().size() << "\n";
     const auto it = m.find(id);
-    const std::string waits = waitingFor(s, it == m.end() ? nullptr : &it->second, model_alive[id]);
-    if (!waits.empty()) std::cout << "  waiting for: " << waits << "\n";
-    for (const std::string& q : s.quarantined_workers()) {
-      std::cout << "  worker " << q << " quarantined (bad results)\n";
-    }
     if (it != m.end()) {
       std::cout << "  reward model: " << it->second.ratings() << " ratings, "
                 << it->second.candidates() << " candidates, " << it->second.pending_queries()
                 << " pending queries, noise std " << it->second.noise_std() << ", "
                 << it->second.experts() << " expert(s) connected"
                 << (model_alive[id] ? "" : " (reward service down)") << "\n";
+    }
+    const std::string waits = waitingFor(s, it == m.end() ? nullptr : &it->second, model_alive[id]);
+    if (!waits.empty()) std::cout << "  waiting for: " << waits << "\n";
+    for (const std::string& q : s.quarantined_workers()) {
+      std::cout << "  worker " << q << " quarantined (bad results)\n";
     }
   }
   for (const auto& [id, s] : w) {

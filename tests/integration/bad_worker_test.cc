@@ -146,7 +146,9 @@ TEST(BadWorkerTest, BadOutcomesRunAgainElsewhereAndTheWorkerIsQuarantined) {
   for (pid_t pid : pids) waitpid(pid, nullptr, 0);
   const std::string log = slurp((dir / "policy.log").string());
   ASSERT_EQ(code, 0) << log;
-  EXPECT_EQ(answered, 2) << "the quarantined worker got more work\n" << log;
+  // Two bad results quarantine it; at most in_flight (2) more requests were already on their way.
+  EXPECT_GE(answered, 2);
+  EXPECT_LE(answered, 4) << "the quarantined worker got more work\n" << log;
   EXPECT_NE(log.find("returned for episode"), std::string::npos) << log;
   EXPECT_NE(log.find("3 outcome values (the task has 1)"), std::string::npos) << log;
   EXPECT_NE(log.find("a non-finite outcome"), std::string::npos) << log;

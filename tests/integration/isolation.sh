@@ -52,7 +52,7 @@ until "$BIN/arl" status --domain $DOMAIN --wait 0.3 | grep "experiment crash" | 
 done
 pkill -9 -f "worker-id crash-w2" || fail "no worker crash-w2 to kill"
 wait "$PID_rund" || { cat "$WORK/rund.log"; fail "arl run failed after losing a worker"; }
-grep -q "crash-w2 exited early (signal 9); its rollouts go to the other workers" "$WORK/rund.log" ||
+grep -q "crash-w2 exited (signal 9); starting crash-w2.r1 in its place" "$WORK/rund.log" ||
   { cat "$WORK/rund.log"; fail "the lost worker was not reported"; }
 "$BIN/arl" experiment "$SRC/configs/five_link_pi.txtpb" --out "$WORK/crash-inproc" --no-progress > /dev/null
 same_summary "$WORK/crash-inproc/summary.json" "$WORK/crash/summary.json"
