@@ -7,6 +7,7 @@
 
 #include "clients/arl/experiment_command.h"
 #include "clients/arl/run_command.h"
+#include "clients/arl/store_commands.h"
 #include "services/common/dds/participant.h"
 
 int main(int argc, char** argv) {
@@ -35,12 +36,22 @@ int main(int argc, char** argv) {
   runc->add_option("--domain", run.domain, "DDS domain id")->capture_default_str();
   runc->add_option("--experiment", run.experiment, "Experiment id (default: <name>-<pid>)");
   runc->add_flag("!--no-progress", run.progress, "No progress line");
+  runc->add_option("--store", run.store, "Experiment store directory (default: OUT/store)");
+  runc->add_option("--resume", run.resume,
+                   "Continue the stopped or crashed run in this output directory");
+  runc->add_flag("--no-store", run.no_store, "Keep nothing durable (no store, no restarts)");
+  runc->add_option("--restarts", run.restarts, "Restarts of crashed services before giving up")
+      ->capture_default_str();
 
   int status_domain = 0;
   double status_wait = 1.5;
   CLI::App* statusc = app.add_subcommand("status", "Live state of every experiment on a domain");
   statusc->add_option("--domain", status_domain, "DDS domain id")->capture_default_str();
   statusc->add_option("--wait", status_wait, "Seconds to listen")->capture_default_str();
+  std::vector<std::string> status_stores;
+  statusc->add_option("--stores", status_stores,
+                      "Also list the experiments stored under these directories (finished or "
+                      "stopped runs)");
 
   std::vector<std::string> dirs;
   std::string plot_out = "curves.svg", title = "ARL";
@@ -49,12 +60,28 @@ int main(int argc, char** argv) {
   plot->add_option("--out", plot_out, "SVG file to write")->capture_default_str();
   plot->add_option("--title", title, "Figure title");
 
+  std::string export_dir, export_ratings;
+  CLI::App* exportc = app.add_subcommand("export", "Write an experiment store's ratings as JSONL");
+  exportc->add_option("dir", export_dir, "Output directory of a run (or its store)")->required();
+  exportc->add_option("--ratings", export_ratings, "JSONL file to write, one rating per line")
+      ->required();
+  std::string replay_dir;
+  CLI::App* replayc = app.add_subcommand(
+      "replay", "Recompute a finished experiment in-process from its store and check the record");
+  replayc->add_option("dir", replay_dir, "Output directory of a run (or its store)")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*exp) return arl::runExperimentCommand(experiment);
     if (*plot) return arl::runPlotCommand(dirs, plot_out, title);
     if (*runc) return arl::runRunCommand(run);
-    if (*statusc) arl::dds::exitProcess(arl::runStatusCommand(status_domain, status_wait));
+    if (*exportc) return arl::runExportCommand(export_dir, export_ratings);
+    if (*replayc) return arl::runReplayCommand(replay_dir);
+    if (*statusc) {
+      int code = arl::runStatusCommand(status_domain, status_wait);
+      if (!status_stores.empty()) code = arl::runStoresStatus(status_stores);
+      arl::dds::exitProcess(code);
+    }
   } catch (const std::exception& e) {
     std::cerr << "arl: error: " << e.what() << "\n";
     return 2;

@@ -6,20 +6,26 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "services/common/config.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
+#include "services/store/experiment_store.h"
 
 extern char** environ;
 
@@ -94,7 +100,45 @@ class Child {
 
 }  // namespace
 
-int runRunCommand(const RunCommand& command) {
+int runRunCommand(const RunCommand& given) {
+  RunCommand command = given;
+  if (!command.resume.empty()) {
+    if (command.out != RunCommand{}.out && command.out != command.resume) {
+      throw ConfigError("--resume DIR continues in DIR: --out does not apply");
+    }
+    command.out = command.resume;
+  }
+  if (command.store.empty()) command.store = command.out + "/store";
+  const std::string store_file = store::storeFile(command.store);
+  if (!command.resume.empty()) {
+    if (!std::filesystem::exists(store_file)) {
+      throw ConfigError("--resume " + command.resume + ": no experiment store " + store_file);
+    }
+    if (!command.config.empty() || !command.sets.empty() || !command.experiment.empty()) {
+      throw ConfigError(
+          "--resume takes the experiment id and config from the store: give no "
+          "config, --set or --experiment");
+    }
+    store::StoreOptions existing;
+    existing.existing = true;
+    store::ExperimentStore s(store_file, existing);
+    const std::optional<store::ExperimentInfo> info = s.experiment();
+    if (!info) throw ConfigError(store_file + " holds no experiment yet: start it afresh");
+    if (info->finished_unix_ns != 0) {
+      std::cerr << "[arl] experiment " << info->experiment_id << " in " << command.resume
+                << " is finished; nothing to resume\n";
+      return 0;
+    }
+    command.experiment = info->experiment_id;
+    command.config = command.store + "/config.txtpb";
+    std::ofstream(command.config) << info->config_text;
+    std::cerr << "[arl] resuming experiment " << info->experiment_id << " from " << store_file
+              << "\n";
+  } else if (!command.no_store && std::filesystem::exists(store_file)) {
+    throw ConfigError(command.out + " already holds an experiment store (" + store_file +
+                      "): continue it with `arl run --resume " + command.out +
+                      "`, or choose another --out");
+  }
   const pb::ExperimentConfig config = loadConfig(command.config, command.sets);
   if (command.workers < 1) throw ConfigError("--workers must be >= 1");
   const std::string experiment = command.experiment.empty()
@@ -115,56 +159,143 @@ int runRunCommand(const RunCommand& command) {
     return head;
   };
 
+  // Every child with the arguments it is (re)started with.
   std::vector<std::unique_ptr<Child>> services;
-  services.push_back(std::make_unique<Child>("arl-reward", with({bin + "/arl-reward"}, common)));
+  std::map<std::string, std::vector<std::string>> args_of;
+  auto launch = [&](const std::string& name, const std::vector<std::string>& args) {
+    args_of[name] = args;
+    return std::make_unique<Child>(name, args);
+  };
+  std::vector<std::string> reward_args = {bin + "/arl-reward"};
+  if (!command.no_store) reward_args.insert(reward_args.end(), {"--store", command.store});
+  services.push_back(launch("arl-reward", with(reward_args, common)));
   for (int i = 0; i < command.workers; ++i) {
     const std::string id = experiment + "-w" + std::to_string(i + 1);
-    const std::vector<std::string> args = {
-        bin + "/arl-sim-worker", "--domain", std::to_string(command.domain), "--worker-id", id,
-        "--experiment",          experiment};
-    services.push_back(std::make_unique<Child>(id, args));
+    services.push_back(
+        launch(id, {bin + "/arl-sim-worker", "--domain", std::to_string(command.domain),
+                    "--worker-id", id, "--experiment", experiment}));
   }
-  services.push_back(
-      std::make_unique<Child>("arl-expert", with({bin + "/arl-expert", "programmed"}, common)));
+  services.push_back(launch("arl-expert", with({bin + "/arl-expert", "programmed"}, common)));
   std::vector<std::string> policy_args = with(
       {bin + "/arl-policy", "--out", command.out, "--min-workers", std::to_string(command.workers)},
       common);
+  if (command.no_store) {
+    policy_args.push_back("--no-store");
+  } else {
+    policy_args.insert(policy_args.end(), {"--store", command.store});
+  }
   if (!command.progress) policy_args.push_back("--no-progress");
-  Child policy("arl-policy", policy_args);
+  std::unique_ptr<Child> policy = launch("arl-policy", policy_args);
 
   int code = 0;
-  std::set<std::string> gone;  // services already reported as exited
-  while (!policy.exited(&code)) {
+  int restarts = 0;
+  std::set<std::string> gone;  // services reported as gone for good
+  auto describe = [](int c) {
+    return c > 128 ? "signal " + std::to_string(c - 128) : "code " + std::to_string(c);
+  };
+  // Restarts a crashed service on the store (its state is there); false once out of tries.
+  auto restart = [&](std::unique_ptr<Child>& child, int c) {
+    if (command.no_store || restarts >= command.restarts) {
+      std::cerr << "[arl] " << child->name() << " exited (" << describe(c) << "); "
+                << command.restarts << " restarts used up: stopping (continue with `arl run "
+                << "--resume " << command.out << "`)\n";
+      return false;
+    }
+    ++restarts;
+    std::cerr << "[arl] " << child->name() << " exited (" << describe(c)
+              << "); restarting it on its store (restart " << restarts << " of " << command.restarts
+              << ")\n";
+    child = std::make_unique<Child>(child->name(), args_of.at(child->name()));
+    return true;
+  };
+  auto stopAll = [&] {
+    policy->stop();
+    for (auto& s : services) s->stop();
+  };
+  for (;;) {
+    if (policy->exited(&code)) {
+      // Killed by a signal: restart it; an error exit (bad config, a store it cannot use) would
+      // only fail again.
+      if (code <= 128 || !restart(policy, code)) break;
+    }
     if (shutdownRequested()) {
-      std::cerr << "\n[arl] interrupted: stopping the experiment\n";
-      policy.stop();
-      for (auto& s : services) s->stop();
+      std::cerr << "\n[arl] interrupted: stopping the experiment (continue it with `arl run "
+                << "--resume " << command.out << "`)\n";
+      stopAll();
       return 130;
     }
     for (auto& s : services) {
       int c = 0;
-      if (!s->exited(&c) || !gone.insert(s->name()).second) continue;
-      std::cerr << "[arl] " << s->name() << " exited early ("
-                << (c > 128 ? "signal " + std::to_string(c - 128) : "code " + std::to_string(c))
-                << ")";
-      if (s->name() == "arl-reward" || s->name() == "arl-expert") {
-        std::cerr << "; stopping\n";
-        policy.stop();
-        return 2;
+      if (gone.count(s->name()) || !s->exited(&c)) continue;
+      if (s->name() == "arl-reward") {
+        if (!restart(s, c)) {
+          stopAll();
+          return 2;
+        }
+      } else if (s->name() == "arl-expert") {
+        gone.insert(s->name());
+        std::cerr << "[arl] the expert left (" << describe(c)
+                  << "); the experiment waits for an expert: start one with `arl-expert "
+                  << "programmed --domain " << command.domain << " --experiment " << experiment
+                  << " CONFIG` (or a rating client)\n";
+      } else if (c > 128 && restarts < command.restarts) {
+        // Under a new id: the dispatcher then sees the old worker's lease end and moves its
+        // outstanding episodes at once (a worker back under the same id would have them wait
+        // for --rollout-timeout).
+        ++restarts;
+        std::vector<std::string> args = args_of.at(s->name());
+        const std::string id = s->name() + ".r" + std::to_string(restarts);
+        *std::find(args.begin(), args.end(), s->name()) = id;
+        std::cerr << "[arl] " << s->name() << " exited (" << describe(c) << "); starting " << id
+                  << " in its place (restart " << restarts << " of " << command.restarts << ")\n";
+        gone.insert(s->name());
+        s = launch(id, args);
+      } else {
+        gone.insert(s->name());
+        std::cerr << "[arl] " << s->name() << " exited early (" << describe(c)
+                  << "); its rollouts go to the other workers\n";
       }
-      std::cerr << "; its rollouts go to the other workers\n";
     }
     std::this_thread::sleep_for(5ms);
   }
   for (auto& s : services) s->terminate();
   for (auto& s : services) s->stop();
   // Where the CPU went: on a machine with few cores the services compete with the workers.
-  std::cerr << "[arl] CPU seconds: " << policy.name() << " " << std::fixed << std::setprecision(2)
-            << policy.cpuSeconds();
+  std::cerr << "[arl] CPU seconds: " << policy->name() << " " << std::fixed << std::setprecision(2)
+            << policy->cpuSeconds();
   for (const auto& s : services) std::cerr << ", " << s->name() << " " << s->cpuSeconds();
   std::cerr << "\n";
   return code;
 }
+
+namespace {
+
+// What an experiment waits for, in words, from its statuses (empty: nothing, it is working).
+std::string waitingFor(const arl::dds::ExperimentStatus& e, const arl::dds::ModelStatus* m,
+                       bool model_alive) {
+  if (e.finished()) return "";
+  const std::string& w = e.waiting_for();
+  if (w == "workers" || (w == "rollouts" && e.workers().size() <= e.quarantined_workers().size())) {
+    return e.quarantined_workers().empty() ? "no worker" : "no worker (the others are quarantined)";
+  }
+  if (w == "rewards") {
+    if (!m || !model_alive) return "reward service down";
+    if (m->pending_queries() > 0) {
+      const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+      std::ostringstream out;
+      out << "a query pending for " << std::fixed << std::setprecision(0)
+          << static_cast<double>(now - m->pending_since_unix_ns()) / 1e9 << " s";
+      if (m->experts() == 0) out << ", no expert connected";
+      return out.str();
+    }
+    return "the reward model";
+  }
+  return "";
+}
+
+}  // namespace
 
 int runStatusCommand(int domain, double wait_seconds) {
   dds::Participant participant(domain, "arl-status");
@@ -177,6 +308,7 @@ int runStatusCommand(int domain, double wait_seconds) {
   std::map<std::string, arl::dds::ExperimentStatus> e;
   std::map<std::string, arl::dds::ModelStatus> m;
   std::map<std::string, arl::dds::WorkerStatus> w;
+  std::map<std::string, bool> model_alive;
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<long>(wait_seconds * 1000));
   while (std::chrono::steady_clock::now() < deadline) {
@@ -184,7 +316,16 @@ int runStatusCommand(int domain, double wait_seconds) {
       if (s.valid()) e[s.data.experiment_id()] = s.data;
     }
     for (const auto& s : models.take()) {
-      if (s.valid()) m[s.data.experiment_id()] = s.data;
+      if (s.valid()) {
+        m[s.data.experiment_id()] = s.data;
+        model_alive[s.data.experiment_id()] = true;
+      } else if (s.info.instance_state != eprosima::fastdds::dds::ALIVE_INSTANCE_STATE) {
+        for (auto& [id, status] : m) {  // the instance's key is its experiment id
+          if (models.raw()->lookup_instance(&status) == s.info.instance_handle) {
+            model_alive[id] = false;
+          }
+        }
+      }
     }
     for (const auto& s : workers.take()) {
       if (s.valid()) w[s.data.worker_id()] = s.data;
@@ -203,7 +344,14 @@ int runStatusCommand(int domain, double wait_seconds) {
     if (it != m.end()) {
       std::cout << "  reward model: " << it->second.ratings() << " ratings, "
                 << it->second.candidates() << " candidates, " << it->second.pending_queries()
-                << " pending queries, noise std " << it->second.noise_std() << "\n";
+                << " pending queries, noise std " << it->second.noise_std() << ", "
+                << it->second.experts() << " expert(s) connected"
+                << (model_alive[id] ? "" : " (reward service down)") << "\n";
+    }
+    const std::string waits = waitingFor(s, it == m.end() ? nullptr : &it->second, model_alive[id]);
+    if (!waits.empty()) std::cout << "  waiting for: " << waits << "\n";
+    for (const std::string& q : s.quarantined_workers()) {
+      std::cout << "  worker " << q << " quarantined (bad results)\n";
     }
   }
   for (const auto& [id, s] : w) {
@@ -211,6 +359,50 @@ int runStatusCommand(int domain, double wait_seconds) {
               << (s.experiment_id().empty() ? std::string("any experiment") : s.experiment_id())
               << ", outstanding " << s.outstanding() << "\n";
   }
+  return 0;
+}
+
+int runStoresStatus(const std::vector<std::string>& dirs) {
+  // Every store under the directories given: finished experiments, and stopped ones.
+  std::vector<std::string> files;
+  for (const std::string& d : dirs) {
+    if (std::filesystem::is_regular_file(d)) {
+      files.push_back(d);
+      continue;
+    }
+    if (!std::filesystem::is_directory(d)) throw ConfigError(d + ": no such directory");
+    for (const auto& e : std::filesystem::recursive_directory_iterator(d)) {
+      if (e.path().filename() == "experiment.sqlite") files.push_back(e.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& f : files) {
+    try {
+      store::StoreOptions existing;
+      existing.existing = true;
+      store::ExperimentStore s(f, existing);
+      const std::optional<store::ExperimentInfo> info = s.experiment();
+      if (!info) {
+        std::cout << f << ": no experiment yet\n";
+        continue;
+      }
+      const auto checkpoints = s.checkpoints();
+      const std::size_t ratings = s.ratings().size();
+      std::cout << "experiment " << info->experiment_id << " (" << f << ") ";
+      if (info->finished_unix_ns != 0) {
+        const nlohmann::json summary = nlohmann::json::parse(info->summary_json);
+        std::cout << "finished: " << summary.value("rollouts", 0) << " rollouts, " << ratings
+                  << " ratings, final true reward " << std::fixed << std::setprecision(1)
+                  << summary["final_reward"]["mean"].get<double>() << "\n";
+      } else {
+        std::cout << "stopped after iteration " << checkpoints.size() << ", " << ratings
+                  << " ratings stored (continue with `arl run --resume DIR`)\n";
+      }
+    } catch (const std::exception& e) {
+      std::cout << f << ": unreadable: " << e.what() << "\n";
+    }
+  }
+  if (files.empty()) std::cout << "no experiment store found\n";
   return 0;
 }
 

@@ -1,7 +1,8 @@
 # Integration tests: the real executables as separate processes over Fast DDS on this machine.
 include(GoogleTest)
 set(ARL_BIN ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
-foreach(test equivalence worker_failure isolation)
+foreach(test equivalence worker_failure isolation crash_resume status_waits export_replay
+             network_faults)
   add_test(NAME integration.${test}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR})
   set_tests_properties(integration.${test} PROPERTIES LABELS integration TIMEOUT 300)
@@ -29,3 +30,18 @@ add_executable(expert_client_test expert_client_test.cc)
 target_link_libraries(expert_client_test PRIVATE arl_expert_client GTest::gtest_main)
 arl_warnings(expert_client_test)
 gtest_discover_tests(expert_client_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
+
+add_executable(reward_store_test reward_store_test.cc)
+target_link_libraries(reward_store_test PRIVATE arl_dds arl_store GTest::gtest_main)
+target_compile_definitions(reward_store_test PRIVATE ARL_BIN_DIR="${ARL_BIN}")
+arl_warnings(reward_store_test)
+add_dependencies(reward_store_test arl-reward)
+gtest_discover_tests(reward_store_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+
+add_executable(bad_worker_test bad_worker_test.cc)
+target_link_libraries(bad_worker_test PRIVATE arl_dds GTest::gtest_main)
+target_compile_definitions(bad_worker_test PRIVATE ARL_BIN_DIR="${ARL_BIN}"
+                           ARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+arl_warnings(bad_worker_test)
+add_dependencies(bad_worker_test arl arl-reward arl-policy arl-sim-worker arl-expert)
+gtest_discover_tests(bad_worker_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)

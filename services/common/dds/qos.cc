@@ -7,6 +7,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 
 #include "services/common/dds/interfaces.h"
 
@@ -123,9 +124,24 @@ fd::DomainParticipantQos participantQos(const std::string& name, double lease_se
     if (t != Transport::kUdpAndShm || !whitelist.empty()) {
       q.transport().use_builtin_transports = false;
       if (t != Transport::kShm) {
-        auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-        udp->interfaceWhiteList = whitelist;
-        q.transport().user_transports.push_back(udp);
+        const char* drop = std::getenv("ARL_TEST_DROP_PERCENT");
+        if (drop && *drop) {
+          // Fault injection for tests: Fast DDS's test UDP transport drops this percentage of
+          // every kind of RTPS message (data, heartbeats, acknacks, discovery) it sends.
+          auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+          const int percent = std::stoi(drop);
+          if (percent < 0 || percent > 100) {
+            throw std::invalid_argument("ARL_TEST_DROP_PERCENT='" + std::string(drop) +
+                                        "': a percentage, 0 to 100");
+          }
+          lossy->percentageOfMessagesToDrop = static_cast<uint8_t>(percent);
+          lossy->interfaceWhiteList = whitelist;
+          q.transport().user_transports.push_back(lossy);
+        } else {
+          auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+          udp->interfaceWhiteList = whitelist;
+          q.transport().user_transports.push_back(udp);
+        }
       }
       if (t != Transport::kUdp) {
         q.transport().user_transports.push_back(

@@ -1,6 +1,7 @@
 #include "services/reward_model/service/reward_service.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -8,6 +9,7 @@
 
 #include "services/common/config.h"
 #include "services/common/convert.h"
+#include "services/common/record_convert.h"
 #include "services/common/shutdown.h"
 
 namespace arl {
@@ -15,10 +17,37 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// Longer expert ids are refused (and not echoed back): a client's name, not a payload.
+constexpr std::size_t kMaxExpertId = 256;
+// A request is one iteration's sample window: far fewer episodes than this.
+constexpr std::size_t kMaxEpisodesPerRequest = 100000;
+
+// The DDS writer a sample came from: the sender whose cost SenderBudget bounds.
+std::string senderOf(const eprosima::fastdds::dds::SampleInfo& info) {
+  std::string key(16, '\0');
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    key[i] = static_cast<char>(info.publication_handle.value[static_cast<unsigned>(i)]);
+  }
+  return key;
+}
+
+// A fault-injection point for the crash tests: with ARL_CRASH_AFTER_RATING=N in the
+// environment, the process dies (as by kill -9) right after the N-th stored rating committed and
+// before its ack is sent. Counted in the store, so a restarted process passes it.
+void crashPoint(std::size_t stored_ratings) {
+  static const char* const at = std::getenv("ARL_CRASH_AFTER_RATING");
+  if (at && std::to_string(stored_ratings) == at) {
+    std::cerr << "[arl-reward] ARL_CRASH_AFTER_RATING=" << at
+              << ": dying between the commit and the ack\n";
+    std::_Exit(137);
+  }
+}
+
 }  // namespace
 
 RewardService::RewardService(dds::Participant& participant, std::string experiment_id,
-                             const pb::ExperimentConfig& config)
+                             const pb::ExperimentConfig& config, const std::string& store_dir,
+                             const store::StoreOptions& store_options)
     : participant_(participant),
       experiment_id_(std::move(experiment_id)),
       config_(config),
@@ -30,13 +59,15 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
-      status_(participant, topics::kModelStatus, dds::TopicClass::kState) {}
+      status_(participant, topics::kModelStatus, dds::TopicClass::kState),
+      journal_(store_dir, experiment_id_, config, store_options) {}
 
 void RewardService::run() {
   dds::DataWaiter waiter;
   waiter.attach(requests_.raw());
   waiter.attach(ratings_.raw());
   publishModelStatus(0);
+  replay();
   while (!shutdownRequested()) {
     waiter.wait(20ms);
     for (const auto& r : requests_.take()) {
@@ -47,7 +78,7 @@ void RewardService::run() {
   }
 }
 
-void RewardService::handleRequest(const arl::dds::RewardRequest& request) {
+void RewardService::handleRequest(const arl::dds::RewardRequest& request, bool replaying) {
   const auto done = answered_.find(request.iteration());
   if (done != answered_.end()) {
     arl::dds::RewardReply reply = done->second.reply;
@@ -81,6 +112,20 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request) {
                                   std::to_string(request.iteration()) +
                                   ": sizes of outcomes, seeds, omegas and trajectories disagree");
     }
+    if (n > kMaxEpisodesPerRequest) {
+      throw std::invalid_argument(
+          "RewardRequest for iteration " + std::to_string(request.iteration()) + " carries " +
+          std::to_string(n) + " episodes (at most " + std::to_string(kMaxEpisodesPerRequest) + ")");
+    }
+    for (std::size_t i = 0; i < n * d; ++i) {
+      if (!std::isfinite(request.outcomes()[i])) {
+        throw std::invalid_argument(
+            "RewardRequest for iteration " + std::to_string(request.iteration()) + ": episode " +
+            std::to_string(request.episode_ids()[i / d]) + " has a non-finite outcome");
+      }
+    }
+    // Stored before the episodes are used: a restart replays exactly what was received.
+    if (!replaying) journal_.recordRequest(request);
     std::vector<std::uint64_t> new_ids;
     std::vector<Outcome> new_outcomes;
     for (std::size_t i = 0; i < n; ++i) {
@@ -107,12 +152,24 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request) {
       asked = acquisition_.update(iteration, new_ids, new_outcomes, expert);
     }
     reply = answer(request, asked);
+  } catch (const store::StoreError&) {
+    throw;  // the service stops; restarted, it replays the store to where it was
   } catch (const std::exception& e) {
     if (shutdownRequested()) return;  // interrupted while waiting for the expert
     reply.error(e.what());
     std::cerr << "[arl-reward] " << e.what() << "\n";
   }
   answered_[request.iteration()] = Answered{request.episode_ids(), reply};
+  if (replaying) {
+    if (const auto stored = journal_.storedReply(request.iteration())) {
+      checkReplay(*stored, reply);
+      return;  // answered before the restart; a repeated request gets it from answered_
+    }
+  }
+  journal_.recordReply(reply);
+  // After a restart the requester's reply reader may not have matched yet: a reply written
+  // before would be lost (the requester re-sends on the match, answered from answered_).
+  replies_.waitForReaders(1, 2s);
   replies_.write(reply);
   publishModelStatus(0);
 }
@@ -164,7 +221,15 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
   const Episode& e = episodes_.at(episode_id);
   arl::dds::RewardQuery q;
   q.experiment_id(experiment_id_);
-  q.query_id(next_query_id_++);
+  const RewardJournal::Slot slot =
+      journal_.openQuery(static_cast<std::uint32_t>(iteration), episode_id);
+  query_of_episode_[episode_id] = slot.query_id;
+  if (slot.rating) {  // replaying: asked and rated before the restart
+    rated_queries_.insert(slot.query_id);
+    return *slot.rating;
+  }
+  pending_slot_ = slot;
+  q.query_id(slot.query_id);
   q.episode_id(episode_id);
   q.iteration(static_cast<uint32_t>(iteration));
   q.task_config(task_config);
@@ -174,7 +239,6 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
   q.seed(e.seed);
   q.scale_min(config_.query().scale_min());
   q.scale_max(config_.query().scale_max());
-  query_of_episode_[episode_id] = q.query_id();
   pending_ = q;
   publishModelStatus(1);
   queries_.write(q);
@@ -191,6 +255,7 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
     // TRANSIENT_LOCAL alone can miss a late joiner: re-announce the pending query now and then.
     if (std::chrono::steady_clock::now() - announced > 2s) {
       queries_.write(q);
+      publishModelStatus(1);  // the experts connected, for `arl status`
       announced = std::chrono::steady_clock::now();
     }
     waiter.wait(20ms);
@@ -206,10 +271,21 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
     arl::dds::RatingAck ack;
     ack.experiment_id(experiment_id_);
     ack.query_id(rating.query_id());
-    ack.expert_id(rating.expert_id());
+    const bool oversized = rating.expert_id().size() > kMaxExpertId;
+    ack.expert_id(oversized ? std::string() : rating.expert_id());
     const double lo = config_.query().scale_min(), hi = config_.query().scale_max();
     std::ostringstream why;
-    if (rated_queries_.count(rating.query_id())) {
+    const store::StoredRating* kept = journal_.ratingOf(rating.query_id());
+    bool stored_now = false;
+    if (oversized) {
+      ack.verdict(arl::dds::RATING_INVALID);
+      why << "expert_id has " << rating.expert_id().size() << " characters (at most "
+          << kMaxExpertId << ")";
+    } else if (kept && kept->expert_id == rating.expert_id() && kept->rating == rating.rating()) {
+      // The expert's own rating again (its ack was lost, or it re-sent): it is kept, once.
+      ack.verdict(arl::dds::RATING_ACCEPTED);
+      why << "query " << rating.query_id() << ": this rating is already stored";
+    } else if (rated_queries_.count(rating.query_id())) {
       ack.verdict(arl::dds::RATING_ALREADY_RATED);
       why << "query " << rating.query_id() << " was already rated";
     } else if (!waiting_for || *waiting_for != rating.query_id() || accepted) {
@@ -222,14 +298,62 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       ack.verdict(arl::dds::RATING_OUT_OF_RANGE);
       why << "rating " << rating.rating() << " outside [" << lo << ", " << hi << "]";
     } else {
-      ack.verdict(arl::dds::RATING_ACCEPTED);
-      rated_queries_.insert(rating.query_id());
-      accepted = rating.rating();
+      try {
+        journal_.recordRating(pending_slot_, rating);  // committed before the ack is sent
+        crashPoint(journal_.ratings());
+        ack.verdict(arl::dds::RATING_ACCEPTED);
+        rated_queries_.insert(rating.query_id());
+        accepted = rating.rating();
+        stored_now = true;
+      } catch (const store::StoreError& e) {
+        ack.verdict(arl::dds::RATING_NOT_STORED);
+        why << "the rating could not be stored, send it again later: " << e.what();
+        std::cerr << "[arl-reward] rating of query " << rating.query_id()
+                  << " refused, not stored: " << e.what() << "\n";
+      }
     }
     ack.reason(why.str());
+    if (!stored_now && !budget_.allow(senderOf(r.info), std::chrono::steady_clock::now())) {
+      continue;  // a flood from one sender: dropped unacknowledged, counted below
+    }
     acks_.write(ack);
   }
+  if (const std::uint64_t dropped = budget_.takeDropped()) {
+    dropped_ratings_ += dropped;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_flood_report_ > 5s) {
+      std::cerr << "[arl-reward] " << dropped_ratings_
+                << " rejected rating(s) dropped unacknowledged: a sender exceeded "
+                << kRejectedPerSecond << " rejected ratings per second\n";
+      dropped_ratings_ = 0;
+      last_flood_report_ = now;
+    }
+  }
   return accepted;
+}
+
+void RewardService::replay() {
+  const std::vector<arl::dds::RewardRequest> stored = journal_.storedRequests();
+  if (journal_.durable()) {
+    std::cerr << "[arl-reward] store " << journal_.file() << ": " << stored.size()
+              << " stored iteration(s) to replay\n";
+  } else {
+    std::cerr << "[arl-reward] no --store: ratings are kept in memory only\n";
+  }
+  for (const arl::dds::RewardRequest& r : stored) {
+    if (shutdownRequested()) return;
+    handleRequest(r, true);
+  }
+}
+
+void RewardService::checkReplay(const pb::RewardReplyRecord& stored,
+                                const arl::dds::RewardReply& replayed) {
+  const pb::RewardReplyRecord now = toRecord(replayed);
+  if (now.SerializeAsString() != stored.SerializeAsString()) {
+    std::cerr << "[arl-reward] warning: the replay of iteration " << stored.iteration()
+              << " gives another reply than the one stored: the result may differ from an "
+                 "uninterrupted run\n";
+  }
 }
 
 void RewardService::publishModelStatus(int pending) {
@@ -243,6 +367,8 @@ void RewardService::publishModelStatus(int pending) {
   s.length_scales(toWire(m.hyperparameters().length_scales));
   s.noise_std(m.hyperparameters().noise_std);
   s.log_marginal_likelihood(m.logMarginalLikelihood());
+  s.pending_since_unix_ns(pending ? pending_slot_.asked_unix_ns : 0);
+  s.experts(static_cast<uint32_t>(ratings_.matched()));
   status_.write(s);
 }
 
