@@ -22,6 +22,31 @@ target_include_directories(arl_expert_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_expert_client PUBLIC arl_service arl_expert)
 arl_warnings(arl_expert_client)
 
+add_library(arl_rating_desk STATIC expert/rating_desk.cc)
+target_include_directories(arl_rating_desk PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_rating_desk PUBLIC arl_dds)
+arl_warnings(arl_rating_desk)
+
+# The rating page: its files are embedded in the binary by a header generated at build time.
+set(ARL_WEB_ASSETS index.html app.js style.css)
+set(ARL_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/expert/web/assets)
+set(ARL_WEB_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/clients/expert/web/web_assets.h)
+list(TRANSFORM ARL_WEB_ASSETS PREPEND ${ARL_WEB_DIR}/ OUTPUT_VARIABLE ARL_WEB_ASSET_PATHS)
+string(REPLACE ";" "\\;" ARL_WEB_ASSET_LIST "${ARL_WEB_ASSETS}")
+add_custom_command(
+  OUTPUT ${ARL_WEB_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ARL_WEB_HEADER} -DDIR=${ARL_WEB_DIR}
+          "-DFILES=${ARL_WEB_ASSET_LIST}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expert/web/embed_assets.cmake
+  DEPENDS ${ARL_WEB_ASSET_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/expert/web/embed_assets.cmake
+  COMMENT "Embedding the rating page")
+add_library(arl_web_expert STATIC expert/web/web_server.cc expert/web/query_view.cc
+                                  ${ARL_WEB_HEADER})
+target_include_directories(arl_web_expert PUBLIC ${PROJECT_SOURCE_DIR}
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(arl_web_expert PUBLIC arl_rating_desk arl_config nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+arl_warnings(arl_web_expert)
+
 add_executable(arl-expert expert/expert_main.cc)
-target_link_libraries(arl-expert PRIVATE arl_expert_client)
+target_link_libraries(arl-expert PRIVATE arl_expert_client arl_web_expert)
 arl_warnings(arl-expert)

@@ -15,6 +15,8 @@ packages=(
   nlohmann-json3-dev                         # summary.json
   clang-format
   bc python3                                 # benchmark scripts
+  libcpp-httplib-dev                         # arl-expert web: HTTP server, Server-Sent Events
+  chromium chromium-driver python3-selenium curl  # the rating page's tests (a real browser)
 )
 
 SUDO=""

@@ -29,7 +29,8 @@ target_include_directories(arl_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_service PUBLIC arl_config arl_dds arl_report CLI11::CLI11)
 arl_warnings(arl_service)
 
-add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc)
+add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc
+               reward_model/service/rating_book.cc)
 target_link_libraries(arl-reward PRIVATE arl_service)
 arl_warnings(arl-reward)
 

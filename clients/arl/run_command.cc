@@ -20,6 +20,7 @@
 #include "services/common/dds/topics.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
+#include "services/experiment/experiment.h"
 
 extern char** environ;
 
@@ -124,8 +125,9 @@ int runRunCommand(const RunCommand& command) {
         "--experiment",          experiment};
     services.push_back(std::make_unique<Child>(id, args));
   }
-  services.push_back(
-      std::make_unique<Child>("arl-expert", with({bin + "/arl-expert", "programmed"}, common)));
+  services.push_back(std::make_unique<Child>(
+      "arl-expert",
+      with({bin + "/arl-expert", "programmed", "--expert-id", kProgrammedExpertId}, common)));
   std::vector<std::string> policy_args = with(
       {bin + "/arl-policy", "--out", command.out, "--min-workers", std::to_string(command.workers)},
       common);

@@ -7,6 +7,7 @@
 #include "services/common/config.h"
 #include "services/common/convert.h"
 #include "services/common/shutdown.h"
+#include "services/experiment/experiment.h"
 
 namespace arl {
 
@@ -40,6 +41,7 @@ void ExpertClient::run(const RatingPolicy& rate) {
         a.rating.query_id(query.query_id());
         a.rating.expert_id(expert_id_);
         a.rating.rating(*r);
+        a.rating.client_kind(kProgrammedExpertId);  // a machine: no expert's time to measure
         it = answers_.emplace(key, std::move(a)).first;
       }
       // A first announcement, or a re-announcement of a query whose rating was not yet

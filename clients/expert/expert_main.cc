@@ -1,15 +1,59 @@
 // arl-expert: rates ARL queries. `arl-expert programmed CONFIG` is the paper's noisy expert;
-// the web and terminal modes for people come later.
+// `arl-expert web` serves the rating page through which a person rates.
 #include <unistd.h>
 
+#include <chrono>
 #include <iostream>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
 #include "clients/expert/expert_client.h"
+#include "clients/expert/rating_desk.h"
+#include "clients/expert/web/web_server.h"
+#include "services/common/config.h"
 #include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+
+struct PersonOptions {
+  int domain = 0;
+  std::string experiment;
+  std::string expert_id;
+  std::string listen = "127.0.0.1:8080";
+};
+
+void addPersonOptions(CLI::App& app, PersonOptions& o) {
+  app.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
+  app.add_option("--experiment", o.experiment,
+                 "Experiment whose queries to show (default: every experiment on the domain)");
+  app.add_option("--expert-id", o.expert_id, "Your name in the record (default: $USER)");
+}
+
+std::string defaultExpertId() {
+  const char* user = std::getenv("USER");
+  return user && *user ? user : "expert-" + std::to_string(getpid());
+}
+
+int runWeb(const PersonOptions& o) {
+  const arl::WebOptions web = arl::parseListen(o.listen);
+  if (!o.experiment.empty()) arl::validateExperimentId(o.experiment);
+  const std::string expert_id = o.expert_id.empty() ? defaultExpertId() : o.expert_id;
+  arl::dds::Participant participant(o.domain, "arl-expert/" + expert_id);
+  arl::RatingDesk desk(participant, expert_id, o.experiment, "web");
+  arl::WebServer server(desk, web);
+  const std::string url = server.start();
+  std::cout << "arl-expert: rating page for " << expert_id << " at " << url << std::endl;
+  while (!arl::shutdownRequested()) desk.poll(20ms);
+  server.stop();
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"arl-expert: an expert that rates the queries of ARL experiments"};
@@ -23,9 +67,16 @@ int main(int argc, char** argv) {
   programmed->add_option("--expert-id", expert_id, "Name in ratings (default: programmed-<pid>)");
   programmed->add_flag("--any-experiment", any_experiment,
                        "Rate the queries of every experiment on the domain");
+
+  PersonOptions person;
+  CLI::App* web = app.add_subcommand("web", "Serve the rating page through which a person rates");
+  addPersonOptions(*web, person);
+  web->add_option("--listen", person.listen, "HOST:PORT of the page (port 0: any free port)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     arl::installShutdownHandlers();
+    if (*web) arl::dds::exitProcess(runWeb(person));
     const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
     if (expert_id.empty()) expert_id = "programmed-" + std::to_string(getpid());
     arl::dds::Participant participant(options.domain, "arl-expert/" + expert_id);

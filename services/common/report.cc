@@ -46,13 +46,26 @@ double median(std::vector<double> v) {
 // Rounds for JSON so that the file reads well; the value is still a pure function of the run.
 double tidy(double x) { return std::round(x * 1e6) / 1e6; }
 
+// Expert ids are free text: quote a field that would break the row.
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 }  // namespace
 
 void writeQueriesCsv(const std::string& path, const SeedRun& run) {
   std::ofstream out = openForWrite(path);
-  out << "iteration,episode,rating,sigma_ratio\n";
-  for (const Query& q : run.result.queries) {
-    out << q.iteration << ',' << q.episode_id << ',' << q.rating << ',' << q.sigma_ratio << '\n';
+  out << "iteration,episode,rating,sigma_ratio,expert,client,expert_seconds,prediction_visible\n";
+  for (std::size_t i = 0; i < run.result.queries.size(); ++i) {
+    const Query& q = run.result.queries[i];
+    const RatingProvenance p =
+        i < run.result.provenance.size() ? run.result.provenance[i] : RatingProvenance{};
+    out << q.iteration << ',' << q.episode_id << ',' << q.rating << ',' << q.sigma_ratio << ','
+        << csvField(p.expert_id) << ',' << csvField(p.client_kind) << ',' << p.expert_seconds << ','
+        << (p.prediction_visible ? 1 : 0) << '\n';
   }
 }
 

@@ -121,6 +121,9 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
       const Prediction p = acquisition.predict(o);
       rewards.assign(p.mean.data(), p.mean.data() + p.mean.size());
     }
+    result.provenance.resize(
+        result.queries.size(),
+        RatingProvenance{kProgrammedExpertId, kProgrammedExpertId, 0.0, false});
     record.predicted_reward = iterationMean(rewards, episodes.size());
     record.update = search.update(rewards);
     record.rollouts = rollouts_done;

@@ -18,6 +18,9 @@
 
 namespace arl {
 
+// The expert id and client kind of the programmed expert's ratings in the record.
+inline constexpr const char* kProgrammedExpertId = "programmed";
+
 struct ExperimentOptions {
   std::uint64_t seed = 1;
   int total_rollouts = 800;
@@ -41,10 +44,19 @@ struct IterationRecord {
   UpdateReport update;
 };
 
+// Who gave a rating and how: the record's provenance columns (queries-K.csv).
+struct RatingProvenance {
+  std::string expert_id;
+  std::string client_kind;
+  double expert_seconds = 0.0;  // query shown -> rating submitted
+  bool prediction_visible = false;
+};
+
 struct ExperimentResult {
   std::vector<IterationRecord> iterations;
   std::vector<Query> queries;
-  double initial_true_reward = 0.0;  // of the initial policy mean
+  std::vector<RatingProvenance> provenance;  // parallel to `queries`
+  double initial_true_reward = 0.0;          // of the initial policy mean
   double final_true_reward = 0.0;
   Hyperparameters final_hyperparameters;
   StopCounts stops;

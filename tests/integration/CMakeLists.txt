@@ -29,3 +29,10 @@ add_executable(expert_client_test expert_client_test.cc)
 target_link_libraries(expert_client_test PRIVATE arl_expert_client GTest::gtest_main)
 arl_warnings(expert_client_test)
 gtest_discover_tests(expert_client_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
+
+# A person rating through the web page, played by headless Chromium; screenshots of every step
+# are kept in the build tree.
+add_test(NAME integration.web_expert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_expert_screens)
+set_tests_properties(integration.web_expert PROPERTIES LABELS integration TIMEOUT 300)

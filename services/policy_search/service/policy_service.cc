@@ -192,6 +192,14 @@ SeedRun PolicyService::run() {
       result.queries.push_back(
           Query{id, it, r != window_results.end() ? fromWire(r->second.outcome()) : Outcome(),
                 reply.query_ratings()[q], reply.query_sigma_ratios()[q]});
+      if (q < reply.query_expert_ids().size() && q < reply.query_client_kinds().size() &&
+          q < reply.query_expert_seconds().size() && q < reply.query_prediction_visible().size()) {
+        result.provenance.push_back(
+            RatingProvenance{reply.query_expert_ids()[q], reply.query_client_kinds()[q],
+                             reply.query_expert_seconds()[q], reply.query_prediction_visible()[q]});
+      } else {
+        result.provenance.emplace_back();  // a reward service that does not say
+      }
     }
     record.update = search.update(rewards);
     record.rollouts = (it + 1) * per_iteration;

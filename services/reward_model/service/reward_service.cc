@@ -30,7 +30,8 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
-      status_(participant, topics::kModelStatus, dds::TopicClass::kState) {}
+      status_(participant, topics::kModelStatus, dds::TopicClass::kState),
+      book_(config.query().scale_min(), config.query().scale_max()) {}
 
 void RewardService::run() {
   dds::DataWaiter waiter;
@@ -147,6 +148,11 @@ arl::dds::RewardReply RewardService::answer(const arl::dds::RewardRequest& reque
     reply.query_episode_ids().push_back(q.episode_id);
     reply.query_ratings().push_back(q.rating);
     reply.query_sigma_ratios().push_back(q.sigma_ratio);
+    const RatingRecord* r = book_.ofEpisode(q.episode_id);
+    reply.query_expert_ids().push_back(r ? r->expert_id : "");
+    reply.query_client_kinds().push_back(r ? r->client_kind : "");
+    reply.query_expert_seconds().push_back(r ? r->expert_seconds : 0.0);
+    reply.query_prediction_visible().push_back(r ? r->prediction_visible : false);
   }
   const Hyperparameters& h = acquisition_.model().hyperparameters();
   reply.signal_std(h.signal_std);
@@ -176,6 +182,7 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
   q.scale_max(config_.query().scale_max());
   query_of_episode_[episode_id] = q.query_id();
   pending_ = q;
+  book_.open(q.query_id(), episode_id);
   publishModelStatus(1);
   queries_.write(q);
   auto announced = std::chrono::steady_clock::now();
@@ -207,26 +214,29 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
     ack.experiment_id(experiment_id_);
     ack.query_id(rating.query_id());
     ack.expert_id(rating.expert_id());
-    const double lo = config_.query().scale_min(), hi = config_.query().scale_max();
-    std::ostringstream why;
-    if (rated_queries_.count(rating.query_id())) {
-      ack.verdict(arl::dds::RATING_ALREADY_RATED);
-      why << "query " << rating.query_id() << " was already rated";
-    } else if (!waiting_for || *waiting_for != rating.query_id() || accepted) {
-      ack.verdict(arl::dds::RATING_UNKNOWN_QUERY);
-      why << "query " << rating.query_id() << " is not pending";
-    } else if (!std::isfinite(rating.rating())) {
-      ack.verdict(arl::dds::RATING_NOT_FINITE);
-      why << "the rating is not a finite number";
-    } else if (rating.rating() < lo || rating.rating() > hi) {
-      ack.verdict(arl::dds::RATING_OUT_OF_RANGE);
-      why << "rating " << rating.rating() << " outside [" << lo << ", " << hi << "]";
-    } else {
-      ack.verdict(arl::dds::RATING_ACCEPTED);
-      rated_queries_.insert(rating.query_id());
-      accepted = rating.rating();
+    const RatingDecision d = book_.submit(RatingSubmission{
+        rating.query_id(), rating.expert_id(), rating.rating(), rating.client_kind(),
+        rating.expert_seconds(), rating.prediction_visible()});
+    switch (d.outcome) {
+      case RatingOutcome::kAccepted:
+        ack.verdict(arl::dds::RATING_ACCEPTED);
+        if (waiting_for && *waiting_for == rating.query_id()) accepted = rating.rating();
+        break;
+      case RatingOutcome::kUnknownQuery:
+        ack.verdict(arl::dds::RATING_UNKNOWN_QUERY);
+        break;
+      case RatingOutcome::kAlreadyRated:
+        ack.verdict(arl::dds::RATING_ALREADY_RATED);
+        break;
+      case RatingOutcome::kNotFinite:
+        ack.verdict(arl::dds::RATING_NOT_FINITE);
+        break;
+      case RatingOutcome::kOutOfRange:
+        ack.verdict(arl::dds::RATING_OUT_OF_RANGE);
+        break;
     }
-    ack.reason(why.str());
+    ack.rated_by(d.rated_by);
+    ack.reason(d.reason);
     acks_.write(ack);
   }
   return accepted;

@@ -17,6 +17,7 @@
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 #include "services/experiment/experiment.h"
+#include "services/reward_model/service/rating_book.h"
 
 namespace arl {
 
@@ -66,7 +67,7 @@ class RewardService {
   };
   std::map<std::uint32_t, Answered> answered_;  // by iteration
   std::map<std::uint64_t, std::uint64_t> query_of_episode_;
-  std::set<std::uint64_t> rated_queries_;
+  RatingBook book_;  // verdicts and the provenance of every accepted rating
   std::uint64_t next_query_id_ = 1;
   std::optional<arl::dds::RewardQuery> pending_;
 };

@@ -1,0 +1,158 @@
+#include "clients/expert/rating_desk.h"
+
+#include <cmath>
+#include <iostream>
+
+namespace arl {
+
+namespace {
+constexpr std::size_t kAcksKept = 500;
+}  // namespace
+
+RatingDesk::RatingDesk(dds::Participant& participant, std::string expert_id,
+                       std::string experiment_id, std::string client_kind)
+    : expert_id_(std::move(expert_id)),
+      experiment_id_(std::move(experiment_id)),
+      client_kind_(std::move(client_kind)),
+      queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
+      ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
+      acks_(participant, topics::kRatingAck, dds::TopicClass::kWork) {
+  waiter_.attach(queries_.raw());
+  waiter_.attach(acks_.raw());
+}
+
+void RatingDesk::poll(std::chrono::milliseconds timeout) {
+  waiter_.wait(timeout);
+  const auto queries = queries_.take();
+  const auto acks = acks_.take();
+  std::vector<arl::dds::ExpertRating> resend;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    bool any = false;
+    for (const auto& q : queries) {
+      if (!q.valid()) {
+        // Disposed or unregistered: answered, or its reward service is gone.
+        const auto k = keys_.find(q.info.instance_handle);
+        if (k != keys_.end() && pending_.erase(k->second)) any = true;
+        continue;
+      }
+      const arl::dds::RewardQuery& query = q.data;
+      if (!experiment_id_.empty() && query.experiment_id() != experiment_id_) continue;
+      const Key key{query.experiment_id(), query.query_id()};
+      keys_[q.info.instance_handle] = key;
+      if (closed_.count(key)) continue;
+      const auto s = sent_.find(key);
+      if (s != sent_.end() && !s->second.acknowledged) resend.push_back(s->second.rating);
+      if (!pending_.count(key)) {
+        pending_[key] = PendingQuery{query, next_arrival_++, std::chrono::steady_clock::now()};
+        any = true;
+      }
+    }
+    for (const auto& a : acks) {
+      if (!a.valid() || a.data.expert_id() != expert_id_) continue;
+      const Key key{a.data.experiment_id(), a.data.query_id()};
+      const auto s = sent_.find(key);
+      if (s == sent_.end() || s->second.acknowledged) continue;  // not ours, or a re-sent copy
+      s->second.acknowledged = true;  // any verdict is final for that rating
+      AckEvent e;
+      e.sequence = next_ack_++;
+      e.experiment_id = key.first;
+      e.query_id = key.second;
+      e.rating = s->second.rating.rating();
+      e.verdict = a.data.verdict();
+      e.reason = a.data.reason();
+      e.rated_by = a.data.rated_by();
+      if (e.verdict == arl::dds::RATING_ACCEPTED || e.verdict == arl::dds::RATING_ALREADY_RATED ||
+          e.verdict == arl::dds::RATING_UNKNOWN_QUERY) {
+        pending_.erase(key);  // nothing left to rate
+        closed_[key] = true;
+      }
+      acks_seen_.push_back(std::move(e));
+      if (acks_seen_.size() > kAcksKept) acks_seen_.pop_front();
+      any = true;
+    }
+    if (any) changed();
+  }
+  for (const auto& r : resend) ratings_.write(r);
+}
+
+std::vector<PendingQuery> RatingDesk::pending() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<PendingQuery> out;
+  for (const auto& [k, p] : pending_) out.push_back(p);
+  std::sort(out.begin(), out.end(),
+            [](const PendingQuery& a, const PendingQuery& b) { return a.arrival < b.arrival; });
+  return out;
+}
+
+std::optional<PendingQuery> RatingDesk::find(const std::string& experiment_id,
+                                             std::uint64_t query_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = pending_.find(Key{experiment_id, query_id});
+  if (it == pending_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::optional<std::string> RatingDesk::submit(const PersonRating& r) {
+  arl::dds::ExpertRating rating;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Key key{r.experiment_id, r.query_id};
+    if (!pending_.count(key)) {
+      return "query " + std::to_string(r.query_id) + " of experiment '" + r.experiment_id +
+             "' is not pending (already answered, or never asked)";
+    }
+    const auto s = sent_.find(key);
+    if (s != sent_.end() && !s->second.acknowledged) {
+      return "a rating of query " + std::to_string(r.query_id) +
+             " is on its way; wait for its acknowledgement";
+    }
+    rating.experiment_id(r.experiment_id);
+    rating.query_id(r.query_id);
+    rating.expert_id(expert_id_);
+    rating.rating(r.rating);
+    rating.client_kind(client_kind_);
+    rating.expert_seconds(r.expert_seconds);
+    rating.prediction_visible(r.prediction_visible);
+    sent_[key] = Sent{rating, false};
+  }
+  if (!ratings_.write(rating)) {
+    // Still recorded as sent: the query's next announcement brings it again.
+    std::cerr << "[" << expert_id_ << "] could not send the rating of query " << r.query_id
+              << " now; it goes again on the query's next announcement\n";
+  }
+  return std::nullopt;
+}
+
+std::vector<AckEvent> RatingDesk::acksAfter(std::uint64_t after) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<AckEvent> out;
+  for (const AckEvent& e : acks_seen_) {
+    if (e.sequence > after) out.push_back(e);
+  }
+  return out;
+}
+
+std::uint64_t RatingDesk::version() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return version_;
+}
+
+std::uint64_t RatingDesk::waitForChange(std::uint64_t seen,
+                                        std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait_for(lock, timeout, [&] { return version_ != seen; });
+  return version_;
+}
+
+void RatingDesk::wakeAll() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  changed();
+}
+
+void RatingDesk::changed() {
+  ++version_;
+  cv_.notify_all();
+}
+
+}  // namespace arl

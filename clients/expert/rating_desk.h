@@ -1,0 +1,105 @@
+// The DDS side of a client through which a person rates (web page, terminal): the queue of
+// pending RewardQuery instances, the ratings sent and the RatingAcks that answer them. It
+// never decides a rating itself; a person does, at their own pace, from another thread. One
+// thread calls poll(); every other member is safe to call from any thread. A rating counts as
+// delivered once acknowledged: when the reward service re-announces a query whose rating was
+// not yet acknowledged (written before its reader matched), the same rating goes again.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "services/common/dds/participant.h"
+#include "services/common/dds/topics.h"
+
+namespace arl {
+
+// A query waiting for a rating, as this client knows it.
+struct PendingQuery {
+  arl::dds::RewardQuery query;
+  std::uint64_t arrival = 0;  // order of first arrival at this client: the queue is oldest first
+  std::chrono::steady_clock::time_point received;
+};
+
+// The answer to one of this client's ratings.
+struct AckEvent {
+  std::uint64_t sequence = 0;  // increases with each ack this client receives
+  std::string experiment_id;
+  std::uint64_t query_id = 0;
+  double rating = 0.0;
+  arl::dds::RatingVerdict verdict = arl::dds::RATING_ACCEPTED;
+  std::string reason;
+  std::string rated_by;
+};
+
+// A rating a person gave, with what the record keeps about how.
+struct PersonRating {
+  std::string experiment_id;
+  std::uint64_t query_id = 0;
+  double rating = 0.0;
+  double expert_seconds = 0.0;
+  bool prediction_visible = false;
+};
+
+class RatingDesk {
+ public:
+  RatingDesk(dds::Participant& participant, std::string expert_id, std::string experiment_id,
+             std::string client_kind);
+
+  // Reads what arrived on DDS (waits up to `timeout` for something). Call from one thread.
+  void poll(std::chrono::milliseconds timeout);
+
+  // The pending queries, oldest first (the experiment filter applied).
+  std::vector<PendingQuery> pending() const;
+  std::optional<PendingQuery> find(const std::string& experiment_id, std::uint64_t query_id) const;
+  // Sends a rating. Returns an error sentence, or nothing once it is written.
+  std::optional<std::string> submit(const PersonRating& r);
+  // Acks received after `after` (a sequence number), oldest first.
+  std::vector<AckEvent> acksAfter(std::uint64_t after) const;
+
+  // Increases on every change of the queue or the acks; waitForChange blocks until it passes
+  // `seen` (or the timeout). Lets the page's event stream sleep between changes.
+  std::uint64_t version() const;
+  std::uint64_t waitForChange(std::uint64_t seen, std::chrono::milliseconds timeout) const;
+  // Wakes every waiter (shutdown).
+  void wakeAll();
+
+  const std::string& expertId() const { return expert_id_; }
+  const std::string& experimentFilter() const { return experiment_id_; }
+
+ private:
+  using Key = std::pair<std::string, std::uint64_t>;  // (experiment, query)
+  struct Sent {
+    arl::dds::ExpertRating rating;
+    bool acknowledged = false;
+  };
+  void changed();  // with mutex_ held
+
+  std::string expert_id_;
+  std::string experiment_id_;
+  std::string client_kind_;
+  dds::Reader<arl::dds::RewardQuery> queries_;
+  dds::Writer<arl::dds::ExpertRating> ratings_;
+  dds::Reader<arl::dds::RatingAck> acks_;
+  dds::DataWaiter waiter_;
+
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  std::uint64_t version_ = 1;
+  std::uint64_t next_arrival_ = 1;
+  std::uint64_t next_ack_ = 1;
+  std::map<Key, PendingQuery> pending_;
+  std::map<Key, bool> closed_;  // answered (by anyone): a late re-announcement is not news
+  std::map<dds::fd::InstanceHandle_t, Key> keys_;  // a dispose carries only the instance
+  std::map<Key, Sent> sent_;
+  std::deque<AckEvent> acks_seen_;  // the latest few hundred
+};
+
+}  // namespace arl

@@ -1,0 +1,577 @@
+// The ARL rating page. The queue and the acks arrive by Server-Sent Events from arl-expert web;
+// ratings go back by POST /api/rate. The page draws and measures; arl-expert validates every
+// value it sends. Keyboard first: the same keys as the terminal client.
+"use strict";
+
+const $ = (id) => document.getElementById(id);
+const state = {
+  queries: [],            // pending, oldest first, as the server orders them
+  acks: new Map(),        // sequence -> ack
+  skipped: new Map(),     // key -> times skipped (a skipped query goes to the back)
+  current: null,          // the query shown
+  shownAt: 0,             // performance.now() when the current query was first shown
+  value: null,            // the bar's value
+  typed: "",              // digits typed so far
+  fresh: false,           // the field shows a value set by the bar or the arrows: typing replaces it
+  submitting: null,       // {key, t0, rating}
+  history: [],            // this session's ratings
+  lastLatency: null,
+  expert: "",
+  outcomeRange: {},       // experiment -> {lo, hi} over the outcomes seen
+};
+const keyOf = (q) => q.experiment_id + "/" + q.query_id;
+
+// ---------- the event stream ----------
+function connect() {
+  const es = new EventSource("/api/events");
+  es.onopen = () => setHealth(true);
+  es.onerror = () => setHealth(false);  // EventSource reconnects by itself
+  es.addEventListener("state", (e) => onState(JSON.parse(e.data)));
+}
+
+function setHealth(up) {
+  const h = $("health");
+  h.className = "health " + (up ? "connected" : "reconnecting");
+  const lat = state.lastLatency == null ? "" : " · last round trip " + state.lastLatency.toFixed(0) + " ms";
+  h.textContent = (up ? "connected" : "reconnecting…") + lat;
+}
+
+function onState(s) {
+  state.expert = s.expert_id;
+  $("who").textContent = "expert " + s.expert_id +
+      (s.experiment_filter ? " · experiment " + s.experiment_filter : " · every experiment");
+  const before = new Set(state.queries.map(keyOf));
+  state.queries = s.queries;
+  const fresh = state.queries.some((q) => !before.has(keyOf(q)));
+  if (fresh && document.hidden && $("sound").checked) beep();
+  for (const a of s.acks) {
+    if (!state.acks.has(a.sequence)) { state.acks.set(a.sequence, a); onAck(a); }
+  }
+  renderQueue();
+  chooseCurrent();
+}
+
+// ---------- the queue ----------
+function ordered() {
+  return state.queries.slice().sort((a, b) =>
+      (state.skipped.get(keyOf(a)) || 0) - (state.skipped.get(keyOf(b)) || 0) || a.arrival - b.arrival);
+}
+
+function renderQueue() {
+  const n = state.queries.length;
+  document.title = n ? "(" + n + ") ARL rating" : "ARL rating";
+  $("queue-count").textContent = n;
+  $("queue-empty").style.display = n ? "none" : "";
+  const ol = $("queue");
+  ol.textContent = "";
+  for (const q of ordered()) {
+    const li = document.createElement("li");
+    li.dataset.query = keyOf(q);
+    if (state.current && keyOf(q) === keyOf(state.current)) li.className = "current";
+    li.innerHTML = "<div>Query " + q.query_id + " · episode " + q.episode_id + "</div>" +
+        '<div class="sub">' + esc(q.experiment_id) + " · iteration " + q.iteration +
+        (state.skipped.get(keyOf(q)) ? " · skipped" : "") + "</div>";
+    li.onclick = () => show(q);
+    ol.appendChild(li);
+  }
+}
+
+function chooseCurrent() {
+  if (state.current && state.queries.some((q) => keyOf(q) === keyOf(state.current))) {
+    // Still pending: keep it (its data may have been refreshed).
+    state.current = state.queries.find((q) => keyOf(q) === keyOf(state.current));
+    return;
+  }
+  const next = ordered()[0];
+  if (next) show(next); else showNothing();
+}
+
+function show(q) {
+  const same = state.current && keyOf(state.current) === keyOf(q);
+  state.current = q;
+  if (!same) {
+    state.shownAt = performance.now();
+    state.value = null;
+    state.typed = "";
+    viewer.load(q);
+    drawOutcome(q);
+    setupBar(q);
+    renderValue();
+  }
+  $("work").classList.remove("idle");
+  const c = $("current");
+  c.dataset.queryId = q.query_id;
+  c.dataset.experimentId = q.experiment_id;
+  c.textContent = "Query " + q.query_id + " — episode " + q.episode_id + ", iteration " + q.iteration;
+  $("waiting").textContent = q.experiment_id + " · " + taskName(q);
+  renderQueue();
+}
+
+function showNothing() {
+  state.current = null;
+  $("work").classList.add("idle");
+  $("current").dataset.queryId = "";
+  $("current").textContent = "Nothing to rate";
+  $("waiting").textContent = "";
+  viewer.load(null);
+}
+
+function taskName(q) {
+  return { five_link: "five-link arm", via_point: "via-point task" }[q.scene.kind] || q.scene.kind;
+}
+
+// ---------- the rating bar ----------
+function niceStep(x) {
+  const p = Math.pow(10, Math.floor(Math.log10(x)));
+  const m = x / p;
+  return (m >= 5 ? 5 : m >= 2 ? 2 : 1) * p;
+}
+function steps(q) {
+  const range = q.scale_max - q.scale_min;
+  return { fine: niceStep(range / 200), coarse: niceStep(range / 20) };
+}
+function fmt(v) {
+  const a = Math.abs(v);
+  return a >= 100 ? v.toFixed(0) : a >= 1 ? String(+v.toFixed(2)) : String(+v.toPrecision(3));
+}
+
+function setupBar(q) {
+  const bar = $("bar");
+  bar.setAttribute("aria-valuemin", q.scale_min);
+  bar.setAttribute("aria-valuemax", q.scale_max);
+  const marks = $("marks");
+  marks.textContent = "";
+  const k = 10;
+  for (let i = 0; i <= k; ++i) {
+    const v = q.scale_min + (q.scale_max - q.scale_min) * i / k;
+    const d = document.createElement("div");
+    d.style.top = (100 - 100 * i / k) + "%";
+    d.textContent = fmt(v);
+    marks.appendChild(d);
+  }
+}
+
+function setValue(v, fromTyping) {
+  const q = state.current;
+  if (!q) return;
+  state.value = v;
+  if (!fromTyping) { state.typed = v == null ? "" : fmt(v); state.fresh = true; }
+  renderValue();
+}
+
+function renderValue() {
+  const q = state.current;
+  const bar = $("bar"), input = $("value"), note = $("value-note");
+  if (!q || state.value == null || !isFinite(state.value)) {
+    bar.classList.remove("set");
+    bar.setAttribute("aria-valuenow", "");
+    $("bar-fill").style.height = "0";
+    input.value = state.typed;
+    input.classList.toggle("out", state.typed !== "" && state.typed !== "-");
+    note.textContent = state.typed !== "" && state.typed !== "-" ? "not a number" : "";
+    return;
+  }
+  const f = (state.value - q.scale_min) / (q.scale_max - q.scale_min);
+  const clamped = Math.min(1, Math.max(0, f));
+  bar.classList.add("set");
+  bar.setAttribute("aria-valuenow", state.value);
+  $("bar-fill").style.height = (100 * clamped) + "%";
+  $("bar-handle").style.top = (100 - 100 * clamped) + "%";
+  input.value = state.typed;
+  const out = f < 0 || f > 1;
+  input.classList.toggle("out", out);
+  note.textContent = out ? "outside the scale " + fmt(q.scale_min) + " … " + fmt(q.scale_max) : "";
+}
+
+function nudge(delta) {
+  const q = state.current;
+  if (!q) return;
+  const base = state.value == null ? (q.scale_min + q.scale_max) / 2 : state.value;
+  const step = Math.abs(delta);
+  // Land on the step grid, so that repeated steps give round numbers.
+  let v = Math.round((base + delta) / step) * step;
+  v = Math.min(q.scale_max, Math.max(q.scale_min, v));
+  setValue(+v.toPrecision(12), false);
+}
+
+function barPointer(e) {
+  const q = state.current;
+  if (!q) return;
+  const r = $("bar").getBoundingClientRect();
+  const f = 1 - Math.min(1, Math.max(0, (e.clientY - r.top) / r.height));
+  const { fine } = steps(q);
+  const v = Math.round((q.scale_min + f * (q.scale_max - q.scale_min)) / fine) * fine;
+  setValue(+Math.min(q.scale_max, Math.max(q.scale_min, v)).toPrecision(12), false);
+}
+$("bar").addEventListener("pointerdown", (e) => {
+  $("bar").setPointerCapture(e.pointerId);
+  barPointer(e);
+});
+$("bar").addEventListener("pointermove", (e) => {
+  if ($("bar").hasPointerCapture(e.pointerId)) barPointer(e);
+});
+
+function typeChar(ch) {
+  if (ch === "Backspace") state.typed = state.typed.slice(0, -1);
+  else if (state.typed.length < 24) state.typed += ch;
+  const v = state.typed === "" || state.typed === "-" ? null : Number(state.typed);
+  state.value = v != null && isFinite(v) ? v : null;
+  renderValue();
+}
+
+// ---------- submit, skip, acks ----------
+async function submit() {
+  const q = state.current;
+  if (!q) return;
+  if (state.value == null) { showAck("refused", "Set a value first (type it, or use ↑ ↓ / the bar)."); return; }
+  if (state.submitting) return;
+  const key = keyOf(q);
+  const body = {
+    experiment_id: q.experiment_id, query_id: q.query_id, rating: state.value,
+    expert_ms: performance.now() - state.shownAt, prediction_visible: false,
+  };
+  state.submitting = { key, t0: performance.now(), rating: state.value, query: q };
+  showAck("sending", "Sending " + fmt(state.value) + " for query " + q.query_id + "…");
+  let res, data;
+  try {
+    res = await fetch("/api/rate", { method: "POST", headers: { "Content-Type": "application/json" },
+                                    body: JSON.stringify(body) });
+    data = await res.json();
+  } catch (err) {
+    state.submitting = null;
+    showAck("refused", "Not sent: the link to arl-expert is down (" + err + "). Try again.");
+    return;
+  }
+  if (!res.ok) {
+    state.submitting = null;
+    showAck("refused", "Refused: " + data.error + ".");
+    addHistory(q, body.rating, false, data.error);
+  }
+  // Accepted for sending: the RatingAck arrives on the event stream.
+}
+
+function onAck(a) {
+  const s = state.submitting;
+  if (!s || s.key !== a.experiment_id + "/" + a.query_id) return;
+  const rtt = performance.now() - s.t0;
+  state.lastLatency = rtt;
+  state.submitting = null;
+  setHealth(true);
+  const words = a.accepted
+      ? "Accepted: " + fmt(a.rating) + " stored for query " + a.query_id + " (episode " + s.query.episode_id + ")"
+      : "Not kept (" + a.words + "): " + a.reason;
+  showAck(a.accepted ? "accepted" : "refused", words + " · round trip " + rtt.toFixed(0) + " ms", a.accepted ? "accepted" : a.words);
+  addHistory(s.query, a.rating, a.accepted, a.accepted ? "" : a.words);
+}
+
+function showAck(kind, text, verdict) {
+  const el = $("ack");
+  el.className = "ack " + kind;
+  el.dataset.verdict = verdict || kind;
+  el.textContent = text;
+}
+
+function addHistory(q, rating, ok, why) {
+  state.history.unshift({ q, rating, ok, why });
+  const ol = $("history");
+  ol.textContent = "";
+  for (const h of state.history.slice(0, 30)) {
+    const li = document.createElement("li");
+    if (!h.ok) li.className = "refused";
+    li.innerHTML = "Query " + h.q.query_id + ": <b>" + esc(fmt(h.rating)) + "</b>" +
+        (h.ok ? "" : " — " + esc(h.why)) + '<div class="sub">episode ' + h.q.episode_id +
+        " · iteration " + h.q.iteration + "</div>";
+    ol.appendChild(li);
+  }
+}
+
+function skip() {
+  const q = state.current;
+  if (!q) return;
+  state.skipped.set(keyOf(q), (state.skipped.get(keyOf(q)) || 0) + 1);
+  const next = ordered().find((x) => keyOf(x) !== keyOf(q));
+  showAck("sending", "Skipped query " + q.query_id + (next ? "; it stays in the queue." : "; it is the only one, so it stays shown."));
+  if (next) show(next); else renderQueue();
+}
+
+// ---------- the rollout viewer ----------
+const viewer = (() => {
+  const cv = $("viewer"), ctx = cv.getContext("2d");
+  let q = null, frame = 0, playing = true, last = 0, acc = 0;
+  const frames = () => (q ? q.trajectory.frame_count : 0);
+  const dt = () => (q && frames() > 1 ? q.trajectory.duration / (frames() - 1) : 0.02);
+
+  function load(query) {
+    q = query; frame = 0; acc = 0; playing = true;
+    $("scrub").max = Math.max(0, frames() - 1);
+    legend();
+    draw();
+    controls();
+  }
+  function controls() {
+    $("play").innerHTML = playing
+        ? '<svg width="14" height="14" viewBox="0 0 14 14"><rect x="2" y="2" width="3.5" height="10"/><rect x="8.5" y="2" width="3.5" height="10"/></svg>'
+        : '<svg width="14" height="14" viewBox="0 0 14 14"><path d="M3 2v10l9-5z"/></svg>';
+    $("scrub").value = frame;
+    const n = frames();
+    $("frame").textContent = n ? "frame " + (frame + 1) + "/" + n + " · " + (frame * dt()).toFixed(2) + " s" : "";
+  }
+  function tick(t) {
+    const elapsed = last ? (t - last) / 1000 : 0;
+    last = t;
+    if (q && playing && frames() > 1) {
+      acc += elapsed * Number($("speed").value);
+      while (acc >= dt()) {
+        acc -= dt();
+        if (frame < frames() - 1) ++frame;
+        else if ($("loop").checked) frame = 0;
+        else { playing = false; break; }
+      }
+      draw(); controls();
+    }
+    requestAnimationFrame(tick);
+  }
+  requestAnimationFrame(tick);
+
+  // World -> canvas with equal scales, fitted to every point that will be drawn.
+  function fit(points) {
+    let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+    for (const [x, y] of points) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
+    if (!isFinite(x0)) { x0 = -1; x1 = 1; y0 = -1; y1 = 1; }
+    const pad = 0.08 * Math.max(x1 - x0, y1 - y0, 1e-6);
+    x0 -= pad; x1 += pad; y0 -= pad; y1 += pad;
+    const s = Math.min((cv.width - 20) / (x1 - x0), (cv.height - 20) / (y1 - y0));
+    const ox = (cv.width - s * (x1 + x0)) / 2, oy = (cv.height + s * (y1 + y0)) / 2;
+    return ([x, y]) => [ox + s * x, oy - s * y];
+  }
+  const ee = (i) => [q.trajectory.end_effector[2 * i], q.trajectory.end_effector[2 * i + 1]];
+  function armJoints(i) {
+    const n = q.trajectory.joint_count, L = q.scene.link_length;
+    const pts = [[0, 0]];
+    let a = 0, x = 0, y = 0;
+    for (let j = 0; j < n; ++j) {
+      a += q.trajectory.joint_angles[i * n + j];
+      x += L * Math.cos(a); y += L * Math.sin(a);
+      pts.push([x, y]);
+    }
+    return pts;
+  }
+  function path(T, from, to, colour, width, dash) {
+    ctx.beginPath();
+    for (let i = from; i <= to; ++i) { const [x, y] = T(ee(i)); i === from ? ctx.moveTo(x, y) : ctx.lineTo(x, y); }
+    ctx.strokeStyle = colour; ctx.lineWidth = width; ctx.setLineDash(dash || []); ctx.stroke(); ctx.setLineDash([]);
+  }
+  function marker(T, p, colour, label, shape) {
+    const [x, y] = T(p);
+    ctx.strokeStyle = colour; ctx.fillStyle = colour; ctx.lineWidth = 2.5;
+    ctx.beginPath();
+    if (shape === "cross") { ctx.moveTo(x - 7, y - 7); ctx.lineTo(x + 7, y + 7); ctx.moveTo(x + 7, y - 7); ctx.lineTo(x - 7, y + 7); ctx.stroke(); }
+    else if (shape === "ring") { ctx.arc(x, y, 7, 0, 2 * Math.PI); ctx.stroke(); }
+    else { ctx.arc(x, y, 4, 0, 2 * Math.PI); ctx.fill(); }
+    ctx.font = "12px system-ui, sans-serif";
+    ctx.fillText(label, x + 10, y - 8);
+  }
+  function viaFrame() {
+    const d = q.trajectory.duration;
+    return d > 0 ? Math.min(frames() - 1, Math.round(q.scene.via_time / d * (frames() - 1))) : 0;
+  }
+  function draw() {
+    ctx.clearRect(0, 0, cv.width, cv.height);
+    if (!q) { empty("Nothing to rate: waiting for the learner's next query."); return; }
+    const n = frames();
+    const kind = q.scene.kind;
+    if (kind === "five_link" && n && q.trajectory.joint_count) return drawArm();
+    if (kind === "via_point" && n) return drawVia();
+    if (n && q.trajectory.end_effector.length >= 2 * n) return drawGeneric();
+    empty("This task sends no trajectory: judge it by its outcome below.");
+  }
+  function empty(text) {
+    ctx.fillStyle = "#69727d"; ctx.font = "14px system-ui, sans-serif"; ctx.textAlign = "center";
+    ctx.fillText(text, cv.width / 2, cv.height / 2); ctx.textAlign = "left";
+  }
+  function drawArm() {
+    const n = frames(), pts = [];
+    for (let i = 0; i < n; ++i) { pts.push(ee(i)); for (const p of armJoints(i)) pts.push(p); }
+    pts.push(q.scene.via_point, q.scene.goal);
+    const T = fit(pts);
+    grid(T);
+    // The base.
+    const [bx, by] = T([0, 0]);
+    ctx.fillStyle = "#3b4450"; ctx.fillRect(bx - 12, by, 24, 6);
+    path(T, 0, n - 1, "rgba(31,111,235,0.25)", 2, [4, 4]);   // the whole path, faint
+    path(T, 0, frame, "#1f6feb", 2.5);                        // travelled so far
+    const vf = viaFrame();
+    marker(T, q.scene.via_point, "#cf222e", "via point (t = " + q.scene.via_time + " s)", "cross");
+    marker(T, q.scene.goal, "#1a7f37", "goal", "ring");
+    marker(T, ee(vf), "#9a6700", "at t = " + q.scene.via_time + " s", "dot");
+    // The arm at the current frame.
+    const J = armJoints(frame).map(T);
+    ctx.strokeStyle = "#3b4450"; ctx.lineWidth = 6; ctx.lineCap = "round";
+    ctx.beginPath(); J.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y))); ctx.stroke();
+    ctx.fillStyle = "#fff"; ctx.strokeStyle = "#3b4450"; ctx.lineWidth = 2;
+    for (const [x, y] of J) { ctx.beginPath(); ctx.arc(x, y, 4, 0, 2 * Math.PI); ctx.fill(); ctx.stroke(); }
+    const [ex, ey] = J[J.length - 1];
+    ctx.fillStyle = "#1f6feb"; ctx.beginPath(); ctx.arc(ex, ey, 5, 0, 2 * Math.PI); ctx.fill();
+  }
+  function drawVia() {
+    const n = frames(), pts = [];
+    for (let i = 0; i < n; ++i) pts.push(ee(i));
+    for (const p of q.scene.via_points) pts.push(p);
+    pts.push(q.scene.start, q.scene.goal);
+    const T = fit(pts);
+    grid(T);
+    path(T, 0, n - 1, "rgba(31,111,235,0.25)", 2, [4, 4]);
+    path(T, 0, frame, "#1f6feb", 2.5);
+    q.scene.via_points.forEach((p, k) => marker(T, p, "#cf222e", "via point " + (k + 1) + " (t = " + q.scene.via_times[k] + " s)", "cross"));
+    marker(T, q.scene.start, "#69727d", "start", "ring");
+    marker(T, q.scene.goal, "#1a7f37", "goal", "ring");
+    const d = q.trajectory.duration;
+    q.scene.via_times.forEach((t, k) => {
+      const f = d > 0 ? Math.min(n - 1, Math.round(t / d * (n - 1))) : 0;
+      marker(T, ee(f), "#9a6700", "at t = " + t + " s", "dot");
+    });
+    const [x, y] = T(ee(frame));
+    ctx.fillStyle = "#1f6feb"; ctx.beginPath(); ctx.arc(x, y, 6, 0, 2 * Math.PI); ctx.fill();
+  }
+  function drawGeneric() {
+    const n = frames(), pts = [];
+    for (let i = 0; i < n; ++i) pts.push(ee(i));
+    const T = fit(pts);
+    grid(T);
+    path(T, 0, n - 1, "rgba(31,111,235,0.25)", 2, [4, 4]);
+    path(T, 0, frame, "#1f6feb", 2.5);
+    const [x, y] = T(ee(frame));
+    ctx.fillStyle = "#1f6feb"; ctx.beginPath(); ctx.arc(x, y, 6, 0, 2 * Math.PI); ctx.fill();
+  }
+  // A light unit grid with the axes, so that distances can be read.
+  function grid(T) {
+    const [ax, ay] = T([0, 0]), [bx] = T([1, 0]);
+    const unit = Math.abs(bx - ax);
+    if (unit < 4) return;
+    const step = unit < 25 ? unit * 5 : unit < 60 ? unit : unit / 2;
+    ctx.strokeStyle = "#eef0f3"; ctx.lineWidth = 1;
+    for (let x = ax % step; x < cv.width; x += step) { ctx.beginPath(); ctx.moveTo(x, 0); ctx.lineTo(x, cv.height); ctx.stroke(); }
+    for (let y = ay % step; y < cv.height; y += step) { ctx.beginPath(); ctx.moveTo(0, y); ctx.lineTo(cv.width, y); ctx.stroke(); }
+    ctx.strokeStyle = "#d5dae0";
+    ctx.beginPath(); ctx.moveTo(0, ay); ctx.lineTo(cv.width, ay); ctx.moveTo(ax, 0); ctx.lineTo(ax, cv.height); ctx.stroke();
+  }
+  function legend() {
+    const l = $("legend");
+    if (!q) { l.innerHTML = ""; return; }
+    const items = q.scene.kind === "five_link"
+        ? [["#3b4450", "arm"], ["#1f6feb", "end-effector path"], ["#cf222e", "via point"], ["#9a6700", "end effector at the via time"], ["#1a7f37", "goal (end of the motion)"]]
+        : q.scene.kind === "via_point"
+        ? [["#1f6feb", "path"], ["#cf222e", "via points"], ["#9a6700", "position at each via time"], ["#1a7f37", "goal"]]
+        : [["#1f6feb", "path"]];
+    l.innerHTML = items.map(([c, t]) => '<span><i style="background:' + c + '"></i>' + t + "</span>").join("");
+  }
+  return {
+    load,
+    toggle() { playing = !playing; if (playing && frame >= frames() - 1) frame = 0; controls(); },
+    step(d) { if (!q) return; playing = false; frame = Math.min(frames() - 1, Math.max(0, frame + d)); draw(); controls(); },
+    replay() { if (!q) return; frame = 0; acc = 0; playing = true; draw(); controls(); },
+    seek(f) { if (!q) return; playing = false; frame = f; draw(); controls(); },
+  };
+})();
+
+// ---------- the outcome vector ----------
+function drawOutcome(q) {
+  const svg = $("outcome");
+  const o = q.outcome, n = o.length;
+  const W = 560, rowH = Math.min(22, Math.max(12, 110 / Math.max(1, n)));
+  const H = Math.max(40, n * rowH + 18);
+  svg.setAttribute("height", H);
+  // One axis for every query of the experiment seen so far, so that bars compare across queries.
+  const r = state.outcomeRange[q.experiment_id] || { lo: 0, hi: 0 };
+  r.lo = Math.min(r.lo, ...o); r.hi = Math.max(r.hi, ...o);
+  state.outcomeRange[q.experiment_id] = r;
+  const lo = r.lo, hi = r.hi;
+  const span = hi - lo || 1;
+  const x0 = 76, x1 = W - 70;
+  const X = (v) => x0 + (v - lo) / span * (x1 - x0);
+  const names = q.scene.kind === "five_link" ? o.map((_, i) => "joint " + (i + 1))
+      : q.scene.kind === "via_point" && n === q.scene.via_points.length ? o.map((_, i) => "distance " + (i + 1))
+      : o.map((_, i) => "o" + (i + 1));
+  let s = '<line x1="' + X(0) + '" y1="4" x2="' + X(0) + '" y2="' + (n * rowH + 6) + '" stroke="#9aa4ae"/>';
+  o.forEach((v, i) => {
+    const y = 6 + i * rowH, a = X(Math.min(0, v)), b = X(Math.max(0, v));
+    s += '<text x="' + (x0 - 6) + '" y="' + (y + rowH * 0.7) + '" text-anchor="end" font-size="12" fill="#69727d">' + names[i] + "</text>";
+    s += '<rect x="' + a + '" y="' + (y + 2) + '" width="' + Math.max(1, b - a) + '" height="' + (rowH - 5) + '" fill="#1f6feb" opacity="0.75" rx="2"/>';
+    s += '<text x="' + (x1 + 6) + '" y="' + (y + rowH * 0.7) + '" font-size="12" font-family="monospace" fill="#1d232b">' + (+v.toPrecision(4)) + "</text>";
+  });
+  s += '<text x="' + x0 + '" y="' + (H - 2) + '" font-size="11" fill="#9aa4ae">' + (+lo.toPrecision(3)) + "</text>";
+  s += '<text x="' + x1 + '" y="' + (H - 2) + '" font-size="11" fill="#9aa4ae" text-anchor="end">' + (+hi.toPrecision(3)) + "</text>";
+  svg.innerHTML = s;
+}
+
+// ---------- keyboard ----------
+document.addEventListener("keydown", (e) => {
+  if (e.ctrlKey || e.metaKey || e.altKey) return;
+  const help = $("help");
+  if (!help.classList.contains("hidden")) {
+    if (e.key === "Escape" || e.key === "?") { help.classList.add("hidden"); e.preventDefault(); }
+    return;
+  }
+  const q = state.current;
+  const k = e.key;
+  if (/^[0-9.\-]$/.test(k) || k === "Backspace") {
+    if (!q) return;
+    // A fresh value starts when the field shows a value set by the bar or the arrows.
+    if (k !== "Backspace" && state.fresh) state.typed = "";
+    state.fresh = false;
+    typeChar(k); e.preventDefault(); return;
+  }
+  switch (k) {
+    case "ArrowUp": case "ArrowDown":
+      if (q) nudge((k === "ArrowUp" ? 1 : -1) * steps(q).fine); break;
+    case "PageUp": case "PageDown":
+      if (q) nudge((k === "PageUp" ? 1 : -1) * steps(q).coarse); break;
+    case "Enter": submit(); break;
+    case "s": skip(); break;
+    case " ": viewer.toggle(); break;
+    case ",": viewer.step(-1); break;
+    case ".": viewer.step(1); break;
+    case "r": viewer.replay(); break;
+    case "?": help.classList.remove("hidden"); break;
+    case "Escape": $("value").blur(); break;
+    default: return;  // let the browser have every other key
+  }
+  e.preventDefault();
+});
+$("value").addEventListener("input", () => {
+  // Typed with the mouse in the field: keep the typed text, follow it with the bar.
+  state.typed = $("value").value;
+  const v = Number(state.typed);
+  state.value = state.typed.trim() !== "" && isFinite(v) ? v : null;
+  renderValue();
+});
+
+// ---------- buttons ----------
+$("submit").onclick = submit;
+$("skip").onclick = skip;
+$("play").onclick = () => viewer.toggle();
+$("step-back").onclick = () => viewer.step(-1);
+$("step-fwd").onclick = () => viewer.step(1);
+$("scrub").oninput = () => viewer.seek(Number($("scrub").value));
+$("help-button").onclick = () => $("help").classList.remove("hidden");
+$("help").onclick = (e) => { if (e.target === $("help")) $("help").classList.add("hidden"); };
+$("sound").checked = localStorage.getItem("arl-sound") === "1";
+$("sound").onchange = () => localStorage.setItem("arl-sound", $("sound").checked ? "1" : "0");
+// Buttons must not keep the keyboard focus: Enter and space belong to the rating.
+for (const b of document.querySelectorAll("button, select, input[type=checkbox], input[type=range]")) {
+  b.addEventListener("focus", () => b.blur());
+}
+
+function beep() {
+  try {
+    const a = new AudioContext(), o = a.createOscillator(), g = a.createGain();
+    o.frequency.value = 880; g.gain.value = 0.08;
+    o.connect(g); g.connect(a.destination); o.start(); o.stop(a.currentTime + 0.15);
+  } catch (err) { /* no audio: the title still counts */ }
+}
+function esc(s) {
+  return String(s).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" }[c]));
+}
+
+showNothing();
+connect();

@@ -1,0 +1,99 @@
+#include "clients/expert/web/query_view.h"
+
+#include <exception>
+
+#include "services/common/config.h"
+#include "sim/five_link_task.h"
+#include "sim/via_point_task.h"
+
+namespace arl {
+namespace {
+
+nlohmann::json point(const Eigen::Vector2d& p) { return nlohmann::json::array({p.x(), p.y()}); }
+
+template <class Seq>
+nlohmann::json array(const Seq& s) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& v : s) a.push_back(v);
+  return a;
+}
+
+nlohmann::json scene(const std::string& task_config) {
+  try {
+    const std::unique_ptr<Task> task = makeTask(parseTaskConfig(task_config));
+    if (const auto* arm = dynamic_cast<const FiveLinkTask*>(task.get())) {
+      const FiveLinkOptions& o = arm->options();
+      Eigen::VectorXd goal = o.goal.size() ? o.goal : o.start;
+      if (goal.size() == 0) goal = Eigen::VectorXd::Zero(o.links);
+      return {{"kind", "five_link"},
+              {"links", o.links},
+              {"link_length", o.link_length},
+              {"via_point", point(o.target)},
+              {"via_time", o.via_time},
+              {"duration", o.duration},
+              {"goal", point(arm->endEffector(goal))}};
+    }
+    if (const auto* via = dynamic_cast<const ViaPointTask*>(task.get())) {
+      const ViaPointOptions& o = via->options();
+      nlohmann::json points = nlohmann::json::array();
+      for (const auto& p : o.points) points.push_back(point(p));
+      return {{"kind", "via_point"},     {"via_points", points},  {"via_times", array(o.times)},
+              {"start", point(o.start)}, {"goal", point(o.goal)}, {"duration", o.duration}};
+    }
+    return {{"kind", task->name()}};
+  } catch (const std::exception& e) {
+    // A task this client does not know: the page falls back to the generic view.
+    return {{"kind", "unknown"}, {"error", e.what()}};
+  }
+}
+
+}  // namespace
+
+nlohmann::json queryView(const PendingQuery& p) {
+  const arl::dds::RewardQuery& q = p.query;
+  const arl::dds::DisplayTrajectory& t = q.trajectory();
+  return {{"experiment_id", q.experiment_id()},
+          {"query_id", q.query_id()},
+          {"episode_id", q.episode_id()},
+          {"iteration", q.iteration()},
+          {"arrival", p.arrival},
+          {"outcome", array(q.outcome())},
+          {"scale_min", q.scale_min()},
+          {"scale_max", q.scale_max()},
+          {"scene", scene(q.task_config())},
+          {"trajectory",
+           {{"duration", t.duration()},
+            {"frame_count", t.frame_count()},
+            {"joint_count", t.joint_count()},
+            {"joint_angles", array(t.joint_angles())},
+            {"end_effector", array(t.end_effector())}}}};
+}
+
+std::string verdictWords(const AckEvent& a) {
+  switch (a.verdict) {
+    case arl::dds::RATING_ACCEPTED:
+      return "accepted";
+    case arl::dds::RATING_ALREADY_RATED:
+      return a.rated_by.empty() ? "already rated" : "already rated by " + a.rated_by;
+    case arl::dds::RATING_UNKNOWN_QUERY:
+      return "no longer pending";
+    case arl::dds::RATING_NOT_FINITE:
+      return "not a number";
+    case arl::dds::RATING_OUT_OF_RANGE:
+      return "out of range";
+  }
+  return "refused";
+}
+
+nlohmann::json ackView(const AckEvent& a) {
+  return {{"sequence", a.sequence},
+          {"experiment_id", a.experiment_id},
+          {"query_id", a.query_id},
+          {"rating", a.rating},
+          {"accepted", a.verdict == arl::dds::RATING_ACCEPTED},
+          {"words", verdictWords(a)},
+          {"reason", a.reason},
+          {"rated_by", a.rated_by}};
+}
+
+}  // namespace arl

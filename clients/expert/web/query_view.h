@@ -1,0 +1,18 @@
+// What the rating page needs to show a query, as JSON: the query itself, and the task's scene
+// resolved from its config (the five-link arm's link length, the via point it should pass and
+// the end-effector position of the DMP goal; the via-point task's via points, start and goal).
+// The page only draws; every number it draws comes from here.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "clients/expert/rating_desk.h"
+
+namespace arl {
+
+nlohmann::json queryView(const PendingQuery& p);
+nlohmann::json ackView(const AckEvent& a);
+// The verdict in plain words ("accepted", "already rated by alice", ...).
+std::string verdictWords(const AckEvent& a);
+
+}  // namespace arl

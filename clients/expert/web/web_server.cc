@@ -1,0 +1,181 @@
+#include "clients/expert/web/web_server.h"
+
+#include <httplib.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "clients/expert/web/query_view.h"
+#include "clients/expert/web/web_assets.h"
+
+namespace arl {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+constexpr std::size_t kMaxBody = 4096;  // a rating is a few dozen bytes
+constexpr std::size_t kMaxExperimentId = 256;
+constexpr double kMaxExpertMs = 7.0 * 24 * 3600 * 1000;  // a week: anything longer is a bad clock
+
+void reply(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+void refuse(httplib::Response& res, int status, const std::string& why) {
+  reply(res, status, json{{"ok", false}, {"error", why}});
+}
+
+std::string stateEvent(const RatingDesk& desk) {
+  json queries = json::array();
+  for (const PendingQuery& p : desk.pending()) queries.push_back(queryView(p));
+  json acks = json::array();
+  const std::vector<AckEvent> all = desk.acksAfter(0);
+  const std::size_t first = all.size() > 50 ? all.size() - 50 : 0;
+  for (std::size_t i = first; i < all.size(); ++i) acks.push_back(ackView(all[i]));
+  const json state{{"expert_id", desk.expertId()},
+                   {"experiment_filter", desk.experimentFilter()},
+                   {"queries", queries},
+                   {"acks", acks}};
+  return "event: state\ndata: " + state.dump() + "\n\n";
+}
+
+}  // namespace
+
+WebOptions parseListen(const std::string& listen) {
+  const auto colon = listen.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == listen.size()) {
+    throw std::invalid_argument("--listen '" + listen +
+                                "': expected HOST:PORT, e.g. 127.0.0.1:8080");
+  }
+  WebOptions o;
+  o.host = listen.substr(0, colon);
+  const std::string port = listen.substr(colon + 1);
+  if (port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5 ||
+      std::stoi(port) > 65535) {
+    throw std::invalid_argument("--listen '" + listen + "': the port must be 0..65535");
+  }
+  o.port = std::stoi(port);
+  return o;
+}
+
+WebServer::WebServer(RatingDesk& desk, WebOptions options)
+    : desk_(desk), options_(std::move(options)), server_(std::make_unique<httplib::Server>()) {
+  // Each open page holds one thread for its event stream: more than the default pool of 8.
+  server_->new_task_queue = [] { return new httplib::ThreadPool(32); };
+  server_->set_payload_max_length(kMaxBody);
+  routes();
+}
+
+WebServer::~WebServer() { stop(); }
+
+void WebServer::routes() {
+  for (const WebAsset& a : webAssets()) {
+    const std::string path = a.path == std::string("index.html") ? "/" : "/" + std::string(a.path);
+    server_->Get(path, [a](const httplib::Request&, httplib::Response& res) {
+      res.set_content(reinterpret_cast<const char*>(a.data), a.size, a.content_type);
+      res.set_header("Cache-Control", "no-cache");
+    });
+  }
+
+  server_->Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("X-Accel-Buffering", "no");
+    auto seen = std::make_shared<std::uint64_t>(0);
+    res.set_chunked_content_provider(
+        "text/event-stream", [this, seen](std::size_t, httplib::DataSink& sink) {
+          if (stopping_) return false;
+          const std::uint64_t now = desk_.waitForChange(*seen, 10s);
+          if (stopping_) return false;
+          std::string msg;
+          if (now == *seen) {
+            msg = ": still here\n\n";  // lets both ends notice a dead connection
+          } else {
+            *seen = now;
+            msg = stateEvent(desk_);
+          }
+          return sink.write(msg.data(), msg.size());
+        });
+  });
+
+  server_->Post("/api/rate", [this](const httplib::Request& req, httplib::Response& res) {
+    if (req.body.size() > kMaxBody) return refuse(res, 413, "request too large");
+    json body;
+    try {
+      body = json::parse(req.body);
+    } catch (const json::exception&) {
+      return refuse(res, 400, "the request is not JSON");
+    }
+    if (!body.is_object()) return refuse(res, 400, "the request is not a JSON object");
+    const auto field = [&](const char* name) -> const json* {
+      const auto it = body.find(name);
+      return it == body.end() ? nullptr : &*it;
+    };
+    const json* experiment = field("experiment_id");
+    const json* query = field("query_id");
+    const json* rating = field("rating");
+    const json* expert_ms = field("expert_ms");
+    const json* visible = field("prediction_visible");
+    if (!experiment || !experiment->is_string() ||
+        experiment->get_ref<const std::string&>().size() > kMaxExperimentId) {
+      return refuse(res, 400, "experiment_id must be a string of at most 256 characters");
+    }
+    if (!query || !query->is_number_unsigned()) {
+      return refuse(res, 400, "query_id must be a non-negative integer");
+    }
+    if (!rating || !rating->is_number() || !std::isfinite(rating->get<double>())) {
+      return refuse(res, 400, "the rating must be a finite number");
+    }
+    if (!expert_ms || !expert_ms->is_number() || !std::isfinite(expert_ms->get<double>()) ||
+        expert_ms->get<double>() < 0.0 || expert_ms->get<double>() > kMaxExpertMs) {
+      return refuse(res, 400, "expert_ms must be a number of milliseconds between 0 and a week");
+    }
+    if (visible && !visible->is_boolean()) {
+      return refuse(res, 400, "prediction_visible must be true or false");
+    }
+    const std::string& experiment_id = experiment->get_ref<const std::string&>();
+    const auto query_id = query->get<std::uint64_t>();
+    const std::optional<PendingQuery> p = desk_.find(experiment_id, query_id);
+    if (!p) {
+      return refuse(res, 404,
+                    "query " + std::to_string(query_id) + " is not pending (answered, or unknown)");
+    }
+    const double r = rating->get<double>();
+    if (r < p->query.scale_min() || r > p->query.scale_max()) {
+      std::ostringstream why;
+      why << "rating " << r << " is outside the scale [" << p->query.scale_min() << ", "
+          << p->query.scale_max() << "]";
+      return refuse(res, 400, why.str());
+    }
+    const std::optional<std::string> error =
+        desk_.submit(PersonRating{experiment_id, query_id, r, expert_ms->get<double>() / 1000.0,
+                                  visible && visible->get<bool>()});
+    if (error) return refuse(res, 409, *error);
+    reply(res, 200, json{{"ok", true}});
+  });
+}
+
+std::string WebServer::start() {
+  int port = options_.port;
+  if (port == 0) {
+    port = server_->bind_to_any_port(options_.host);
+    if (port < 0) throw std::runtime_error("cannot listen on " + options_.host);
+  } else if (!server_->bind_to_port(options_.host, port)) {
+    throw std::runtime_error("cannot listen on " + options_.host + ":" + std::to_string(port) +
+                             " (in use, or not an address of this machine)");
+  }
+  thread_ = std::thread([this] { server_->listen_after_bind(); });
+  return "http://" + options_.host + ":" + std::to_string(port) + "/";
+}
+
+void WebServer::stop() {
+  if (stopping_.exchange(true)) return;
+  desk_.wakeAll();
+  server_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace arl

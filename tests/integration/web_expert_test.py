@@ -1,0 +1,160 @@
+#!/usr/bin/python3
+"""A person rating through the page, played by headless Chromium (selenium + chromedriver).
+
+Usage: web_expert_test.py URL SHOTS_DIR SUMMARY_JSON RESULT_JSON
+Against a running system (arl-reward, arl-policy, a worker, arl-expert web): the pending query
+appears with the count in the title; the keyboard sets the bar; an out-of-range value is refused
+with the reason shown; Enter submits and the ack is shown in words with its round trip; every
+further query is rated until the experiment writes SUMMARY_JSON. What it typed goes to
+RESULT_JSON for the shell side to find in the reward service's record. A screenshot per step
+goes to SHOTS_DIR.
+"""
+import json
+import os
+import sys
+import time
+
+from selenium import webdriver
+from selenium.webdriver.chrome.options import Options
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+
+URL, SHOTS, SUMMARY, RESULT = sys.argv[1:5]
+os.makedirs(SHOTS, exist_ok=True)
+step = [0]
+
+
+def fail(msg):
+    shot("failure")
+    print("FAIL:", msg, file=sys.stderr)
+    try:
+        for entry in driver.get_log("browser"):
+            print("browser console:", entry, file=sys.stderr)
+    except Exception:
+        pass
+    sys.exit(1)
+
+
+def shot(name):
+    step[0] += 1
+    driver.save_screenshot(os.path.join(SHOTS, "%02d-%s.png" % (step[0], name)))
+
+
+def wait(pred, what, timeout=30.0):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        try:
+            v = pred()
+            if v:
+                return v
+        except Exception:
+            pass
+        time.sleep(0.05)
+    fail("timed out waiting for " + what)
+
+
+def keys(*ks):
+    ActionChains(driver).send_keys(*ks).perform()
+
+
+def text(id_):
+    return driver.find_element(By.ID, id_).text
+
+
+def attr(id_, name):
+    return driver.find_element(By.ID, id_).get_attribute(name)
+
+
+def current():
+    return attr("current", "data-query-id")
+
+
+opts = Options()
+for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+          "--window-size=1300,900", "--no-first-run", "--no-default-browser-check",
+          "--disable-background-networking", "--disable-extensions"]:
+    opts.add_argument(a)
+opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
+try:
+    driver.get(URL)
+    # 1. The pending query appears, and the title counts it.
+    q1 = wait(lambda: current(), "the first query to appear")
+    wait(lambda: driver.title.startswith("(1)"), "the title to count 1 query, got " + driver.title)
+    wait(lambda: "connected" in text("health"), "the link indicator to say connected")
+    time.sleep(0.4)  # let the animation draw a few frames
+    shot("pending-query")
+    body = driver.find_element(By.TAG_NAME, "body")
+    body.click()
+
+    # 2. Out of range (the scale is 0..1000): refused, with the reason in words.
+    keys("1", "5", "0", "0")
+    wait(lambda: attr("value", "value") == "1500", "the field to show 1500")
+    if "outside the scale" not in text("value-note"):
+        fail("no warning while typing 1500: " + text("value-note"))
+    keys(Keys.ENTER)
+    wait(lambda: attr("ack", "data-verdict") == "refused", "the refusal of 1500")
+    if "outside the scale [0, 1000]" not in text("ack"):
+        fail("the refusal does not say why: " + text("ack"))
+    if current() != q1:
+        fail("the query went away after a refused rating")
+    shot("out-of-range-refused")
+
+    # 3. The keyboard sets the bar: digits replace, arrows step on the fine grid (5), PgUp on
+    # the coarse one (50).
+    for _ in range(4):
+        keys(Keys.BACKSPACE)
+    keys("7", "5", "0")
+    wait(lambda: attr("bar", "aria-valuenow") == "750", "the bar at 750")
+    keys(Keys.ARROW_UP)
+    wait(lambda: attr("bar", "aria-valuenow") == "755", "ArrowUp to 755")
+    keys(Keys.PAGE_UP)
+    wait(lambda: attr("bar", "aria-valuenow") == "800", "PageUp to 800")
+    keys(Keys.ARROW_DOWN)
+    wait(lambda: attr("bar", "aria-valuenow") == "795", "ArrowDown to 795")
+    if attr("value", "value") != "795":
+        fail("the number field shows " + attr("value", "value") + ", the bar 795")
+    # The bar's fill matches: 79.5 % of its height.
+    fill = driver.execute_script(
+        "return document.getElementById('bar-fill').getBoundingClientRect().height /"
+        " document.getElementById('bar').getBoundingClientRect().height")
+    if abs(fill - 0.795) > 0.01:
+        fail("the bar is filled to %.3f, not 0.795" % fill)
+    shot("bar-set-795")
+
+    # 4. Enter submits; the ack comes back in words with its round trip.
+    episode = int(driver.find_element(By.ID, "current").text.split("episode ")[1].split(",")[0])
+    keys(Keys.ENTER)
+    wait(lambda: attr("ack", "data-verdict") == "accepted", "the ack of 795")
+    ack = text("ack")
+    if "Accepted: 795" not in ack or "round trip" not in ack:
+        fail("the ack does not say what was kept: " + ack)
+    if "795" not in text("history"):
+        fail("the history does not list the rating")
+    shot("accepted")
+    with open(RESULT, "w") as f:
+        json.dump({"query_id": int(q1), "episode_id": episode, "rating": 795}, f)
+
+    # 5. Every further query until the experiment is over: 500 each, typed.
+    rated = {q1}
+    deadline = time.time() + 240
+    while not os.path.exists(SUMMARY):
+        if time.time() > deadline:
+            fail("the experiment did not finish")
+        q = current()
+        if q and q not in rated and attr("ack", "data-verdict") != "sending":
+            keys("5", "0", "0", Keys.ENTER)
+            wait(lambda: attr("ack", "data-verdict") == "accepted" and current() != q or
+                 os.path.exists(SUMMARY), "the ack of query " + q)
+            rated.add(q)
+            if len(rated) == 2:
+                shot("second-query-accepted")
+        time.sleep(0.05)
+    wait(lambda: current() == "", "the page to show nothing pending")
+    wait(lambda: driver.title == "ARL rating", "the title without a count")
+    shot("finished")
+    print("web_expert_test: rated %d queries" % len(rated))
+finally:
+    driver.quit()
