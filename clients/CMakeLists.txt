@@ -47,6 +47,11 @@ target_link_libraries(arl_web_expert PUBLIC arl_rating_desk arl_config nlohmann_
                       PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 arl_warnings(arl_web_expert)
 
+add_library(arl_tty_expert STATIC expert/tty/tty_expert.cc expert/tty/terminal_drawing.cc)
+target_include_directories(arl_tty_expert PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_tty_expert PUBLIC arl_rating_desk arl_config)
+arl_warnings(arl_tty_expert)
+
 add_executable(arl-expert expert/expert_main.cc)
-target_link_libraries(arl-expert PRIVATE arl_expert_client arl_web_expert)
+target_link_libraries(arl-expert PRIVATE arl_expert_client arl_web_expert arl_tty_expert)
 arl_warnings(arl-expert)

@@ -36,6 +36,11 @@ int main(int argc, char** argv) {
   runc->add_option("--domain", run.domain, "DDS domain id")->capture_default_str();
   runc->add_option("--experiment", run.experiment, "Experiment id (default: <name>-<pid>)");
   runc->add_flag("!--no-progress", run.progress, "No progress line");
+  runc->add_option("--expert", run.expert, "Who rates: programmed, web, tty or none")
+      ->capture_default_str();
+  runc->add_option("--listen", run.listen, "--expert web: HOST:PORT of the rating page")
+      ->capture_default_str();
+  runc->add_option("--expert-id", run.expert_id, "--expert web/tty: your name (default: $USER)");
 
   int status_domain = 0;
   double status_wait = 1.5;

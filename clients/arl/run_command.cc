@@ -98,6 +98,10 @@ class Child {
 int runRunCommand(const RunCommand& command) {
   const pb::ExperimentConfig config = loadConfig(command.config, command.sets);
   if (command.workers < 1) throw ConfigError("--workers must be >= 1");
+  if (command.expert != "programmed" && command.expert != "web" && command.expert != "tty" &&
+      command.expert != "none") {
+    throw ConfigError("--expert '" + command.expert + "': use web, tty, programmed or none");
+  }
   const std::string experiment = command.experiment.empty()
                                      ? config.name() + "-" + std::to_string(getpid())
                                      : command.experiment;
@@ -125,13 +129,34 @@ int runRunCommand(const RunCommand& command) {
         "--experiment",          experiment};
     services.push_back(std::make_unique<Child>(id, args));
   }
-  services.push_back(std::make_unique<Child>(
-      "arl-expert",
-      with({bin + "/arl-expert", "programmed", "--expert-id", kProgrammedExpertId}, common)));
+  const std::vector<std::string> person = {"--domain", std::to_string(command.domain),
+                                           "--experiment", experiment};
+  std::vector<std::string> person_id;
+  if (!command.expert_id.empty()) person_id = {"--expert-id", command.expert_id};
+  if (command.expert == "programmed") {
+    services.push_back(std::make_unique<Child>(
+        "arl-expert",
+        with({bin + "/arl-expert", "programmed", "--expert-id", kProgrammedExpertId}, common)));
+  } else if (command.expert == "web") {
+    // arl-expert prints the page's URL; the run waits for the person's ratings.
+    services.push_back(std::make_unique<Child>(
+        "arl-expert",
+        with(with({bin + "/arl-expert", "web", "--listen", command.listen}, person), person_id)));
+    std::cerr << "[arl] experiment " << experiment
+              << ": the learner waits for your ratings on the page (Ctrl-C stops)\n";
+  } else if (command.expert == "tty") {
+    services.push_back(std::make_unique<Child>(
+        "arl-expert", with(with({bin + "/arl-expert", "tty"}, person), person_id)));
+  } else {  // none
+    std::cerr << "[arl] experiment " << experiment << " waits for an expert on DDS domain "
+              << command.domain << ", e.g.: arl-expert web --domain " << command.domain
+              << " --experiment " << experiment << "\n";
+  }
   std::vector<std::string> policy_args = with(
       {bin + "/arl-policy", "--out", command.out, "--min-workers", std::to_string(command.workers)},
       common);
-  if (!command.progress) policy_args.push_back("--no-progress");
+  // The terminal belongs to the person rating in it: the policy's progress line would garble it.
+  if (!command.progress || command.expert == "tty") policy_args.push_back("--no-progress");
   Child policy("arl-policy", policy_args);
 
   int code = 0;

@@ -2,6 +2,7 @@
 // `arl-expert web` serves the rating page through which a person rates.
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <iostream>
 #include <thread>
@@ -10,6 +11,7 @@
 
 #include "clients/expert/expert_client.h"
 #include "clients/expert/rating_desk.h"
+#include "clients/expert/tty/tty_expert.h"
 #include "clients/expert/web/web_server.h"
 #include "services/common/config.h"
 #include "services/common/dds/participant.h"
@@ -53,6 +55,22 @@ int runWeb(const PersonOptions& o) {
   return 0;
 }
 
+int runTty(const PersonOptions& o) {
+  if (!o.experiment.empty()) arl::validateExperimentId(o.experiment);
+  const std::string expert_id = o.expert_id.empty() ? defaultExpertId() : o.expert_id;
+  arl::dds::Participant participant(o.domain, "arl-expert/" + expert_id);
+  arl::RatingDesk desk(participant, expert_id, o.experiment, "tty");
+  std::atomic<bool> done{false};
+  std::thread dds([&] {
+    while (!done && !arl::shutdownRequested()) desk.poll(20ms);
+  });
+  arl::TtyExpert tty(desk, STDIN_FILENO, std::cout);
+  const int code = tty.run();
+  done = true;
+  dds.join();
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,10 +91,14 @@ int main(int argc, char** argv) {
   addPersonOptions(*web, person);
   web->add_option("--listen", person.listen, "HOST:PORT of the page (port 0: any free port)")
       ->capture_default_str();
+  PersonOptions tty_person;
+  CLI::App* tty = app.add_subcommand("tty", "Rate in this terminal (works over ssh)");
+  addPersonOptions(*tty, tty_person);
   CLI11_PARSE(app, argc, argv);
   try {
     arl::installShutdownHandlers();
     if (*web) arl::dds::exitProcess(runWeb(person));
+    if (*tty) arl::dds::exitProcess(runTty(tty_person));
     const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
     if (expert_id.empty()) expert_id = "programmed-" + std::to_string(getpid());
     arl::dds::Participant participant(options.domain, "arl-expert/" + expert_id);

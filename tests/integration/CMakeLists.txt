@@ -36,3 +36,11 @@ add_test(NAME integration.web_expert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_expert_screens)
 set_tests_properties(integration.web_expert PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME integration.tty_expert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tty_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/tty_expert_panes)
+set_tests_properties(integration.tty_expert PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME integration.run_expert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/run_expert_screens)
+set_tests_properties(integration.run_expert PROPERTIES LABELS integration TIMEOUT 300)

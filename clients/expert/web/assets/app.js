@@ -17,7 +17,8 @@ const state = {
   history: [],            // this session's ratings
   lastLatency: null,
   expert: "",
-  outcomeRange: {},       // experiment -> {lo, hi} over the outcomes seen
+  outcomeRange: {},
+  firstShown: new Map(),  // key -> performance.now() of the first showing       // experiment -> {lo, hi} over the outcomes seen
 };
 const keyOf = (q) => q.experiment_id + "/" + q.query_id;
 
@@ -90,7 +91,9 @@ function show(q) {
   const same = state.current && keyOf(state.current) === keyOf(q);
   state.current = q;
   if (!same) {
-    state.shownAt = performance.now();
+    // The expert's time counts from the first showing, across skips.
+    if (!state.firstShown.has(keyOf(q))) state.firstShown.set(keyOf(q), performance.now());
+    state.shownAt = state.firstShown.get(keyOf(q));
     state.value = null;
     state.typed = "";
     viewer.load(q);
@@ -487,9 +490,9 @@ function drawOutcome(q) {
   state.outcomeRange[q.experiment_id] = r;
   const lo = r.lo, hi = r.hi;
   const span = hi - lo || 1;
-  const x0 = 76, x1 = W - 70;
+  const x0 = 96, x1 = W - 70;
   const X = (v) => x0 + (v - lo) / span * (x1 - x0);
-  const names = q.scene.kind === "five_link" ? o.map((_, i) => "joint " + (i + 1))
+  const names = q.scene.kind === "five_link" ? o.map((_, i) => "joint " + (i + 1) + " (rad)")
       : q.scene.kind === "via_point" && n === q.scene.via_points.length ? o.map((_, i) => "distance " + (i + 1))
       : o.map((_, i) => "o" + (i + 1));
   let s = '<line x1="' + X(0) + '" y1="4" x2="' + X(0) + '" y2="' + (n * rowH + 6) + '" stroke="#9aa4ae"/>';

@@ -1,0 +1,207 @@
+#include "clients/expert/tty/tty_expert.h"
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <sstream>
+
+#include "clients/expert/tty/terminal_drawing.h"
+#include "services/common/shutdown.h"
+
+namespace arl {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+// The whole line as one finite number, or nothing ("12abc", "", "nan" are not ratings).
+std::optional<double> parseNumber(const std::string& s) {
+  if (s.empty() || s.size() > 32) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (errno != 0 || end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
+}
+
+std::string number(double v) {
+  std::ostringstream o;
+  o << std::setprecision(10) << v;
+  return o.str();
+}
+
+}  // namespace
+
+TtyExpert::TtyExpert(RatingDesk& desk, int input_fd, std::ostream& out)
+    : desk_(desk), fd_(input_fd), out_(out) {}
+
+std::optional<PendingQuery> TtyExpert::next() const {
+  std::vector<PendingQuery> all = desk_.pending();
+  if (all.empty()) return std::nullopt;
+  std::stable_sort(all.begin(), all.end(), [&](const PendingQuery& a, const PendingQuery& b) {
+    const auto sa = skipped_.find({a.query.experiment_id(), a.query.query_id()});
+    const auto sb = skipped_.find({b.query.experiment_id(), b.query.query_id()});
+    return (sa == skipped_.end() ? 0 : sa->second) < (sb == skipped_.end() ? 0 : sb->second);
+  });
+  return all.front();
+}
+
+void TtyExpert::show(const PendingQuery& p) {
+  const arl::dds::RewardQuery& q = p.query;
+  current_ = p;
+  shown_at_ =
+      first_shown_.emplace(Key{q.experiment_id(), q.query_id()}, Clock::now()).first->second;
+  waiting_shown_ = false;
+  const std::size_t queued = desk_.pending().size();
+  out_ << "\n== Query " << q.query_id() << " - episode " << q.episode_id() << ", iteration "
+       << q.iteration() << " - experiment " << q.experiment_id() << " (" << queued
+       << " in the queue) ==\n"
+       << drawRollout(q) << "  Outcome the model rates:\n"
+       << drawOutcome(q);
+  prompt();
+}
+
+void TtyExpert::prompt() {
+  if (!current_) return;
+  out_ << "Rating " << number(current_->query.scale_min()) << " .. "
+       << number(current_->query.scale_max()) << " (s skip, u undo, r redraw, ? help, q quit) > "
+       << std::flush;
+}
+
+void TtyExpert::handle(const std::string& raw) {
+  const std::string line = trim(raw);
+  if (line == "q") {
+    quit_ = true;
+    return;
+  }
+  if (line == "?") {
+    out_ << "  A number (Enter) rates the query shown; s skips it (it stays in the queue);\n"
+            "  u takes back your last accepted rating; r redraws; q quits.\n";
+    return prompt();
+  }
+  if (line == "u") return undo();
+  if (!current_) {
+    if (!line.empty()) out_ << "  Nothing to rate yet.\n" << std::flush;
+    return;
+  }
+  if (line.empty()) return prompt();
+  if (line == "r") return show(*current_);
+  if (line == "s") {
+    const Key key{current_->query.experiment_id(), current_->query.query_id()};
+    ++skipped_[key];
+    out_ << "  Skipped query " << key.second << "; it stays in the queue.\n";
+    current_.reset();
+    return;
+  }
+  const std::optional<double> v = parseNumber(line);
+  if (!v) {
+    out_ << "  '" << line << "' is not a number. ";
+    return prompt();
+  }
+  if (*v < current_->query.scale_min() || *v > current_->query.scale_max()) {
+    out_ << "  " << number(*v) << " is outside the scale. ";
+    return prompt();
+  }
+  rate(*v);
+}
+
+void TtyExpert::rate(double value) {
+  const arl::dds::RewardQuery& q = current_->query;
+  const Key key{q.experiment_id(), q.query_id()};
+  const double seconds = std::chrono::duration<double>(Clock::now() - shown_at_).count();
+  const auto sent = Clock::now();
+  if (const std::optional<std::string> error =
+          desk_.submit(PersonRating{q.experiment_id(), q.query_id(), value, seconds, false})) {
+    out_ << "  Not sent: " << *error << ".\n";
+    current_.reset();
+    return;
+  }
+  const std::optional<AckEvent> ack = awaitAck(key);
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+  if (!ack) {
+    out_ << "  No answer from the reward service yet; the rating goes again when it asks.\n";
+    current_.reset();
+    return;
+  }
+  if (ack->verdict == arl::dds::RATING_ACCEPTED) {
+    out_ << "  Accepted: " << number(value) << " stored for query " << q.query_id()
+         << " (round trip " << std::fixed << std::setprecision(0) << ms << " ms)\n"
+         << std::defaultfloat;
+    last_accepted_ = ack;
+    current_.reset();
+  } else {
+    out_ << "  Not kept: " << ack->reason << ".\n";
+    if (desk_.find(key.first, key.second)) return prompt();
+    current_.reset();
+  }
+}
+
+void TtyExpert::undo() {
+  out_ << "  Undo needs the reward service's amendments, which this version does not have yet.\n";
+  prompt();
+}
+
+std::optional<AckEvent> TtyExpert::awaitAck(const Key& key) {
+  const auto deadline = Clock::now() + 15s;
+  while (Clock::now() < deadline && !shutdownRequested()) {
+    for (const AckEvent& a : desk_.acksAfter(acks_seen_)) {
+      acks_seen_ = a.sequence;
+      if (a.experiment_id == key.first && a.query_id == key.second) return a;
+    }
+    desk_.waitForChange(desk_.version(), 20ms);
+  }
+  return std::nullopt;
+}
+
+int TtyExpert::run() {
+  std::string buffer;
+  out_ << "arl-expert tty: rating as " << desk_.expertId() << " ("
+       << (desk_.experimentFilter().empty() ? "every experiment"
+                                            : "experiment " + desk_.experimentFilter())
+       << "). ? for help.\n"
+       << std::flush;
+  while (!quit_ && !shutdownRequested()) {
+    if (current_ && !desk_.find(current_->query.experiment_id(), current_->query.query_id())) {
+      out_ << "\n  Query " << current_->query.query_id()
+           << " was answered elsewhere or withdrawn.\n";
+      current_.reset();
+    }
+    if (!current_) {
+      if (const std::optional<PendingQuery> p = next()) {
+        show(*p);
+      } else if (!waiting_shown_) {
+        out_ << "Waiting for the learner's next query...\n" << std::flush;
+        waiting_shown_ = true;
+      }
+    }
+    pollfd pfd{fd_, POLLIN, 0};
+    if (::poll(&pfd, 1, 50) <= 0) continue;
+    char chunk[256];
+    const ssize_t n = ::read(fd_, chunk, sizeof chunk);
+    if (n <= 0) break;  // end of input
+    buffer.append(chunk, static_cast<std::size_t>(n));
+    for (auto nl = buffer.find('\n'); nl != std::string::npos; nl = buffer.find('\n')) {
+      const std::string line = buffer.substr(0, nl);
+      buffer.erase(0, nl + 1);
+      handle(line);
+      out_ << std::flush;
+      if (quit_) break;
+    }
+    if (buffer.size() > 4096) buffer.clear();  // not a line a person types
+  }
+  out_ << "\n" << std::flush;
+  return 0;
+}
+
+}  // namespace arl

@@ -1,0 +1,48 @@
+// arl-expert tty: the rating flow in a terminal (works over ssh). Each query is drawn in text
+// (the outcome the model rates and the rollout), then a prompt takes a rating, validated here
+// and re-asked on bad input; `s` skips (the query stays in the queue), `u` takes back the last
+// rating, `r` redraws, `?` helps, `q` quits. Line-based, so that any terminal can have it.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "clients/expert/rating_desk.h"
+
+namespace arl {
+
+class TtyExpert {
+ public:
+  // input_fd: the terminal (read line by line, polled so that the queue stays live).
+  TtyExpert(RatingDesk& desk, int input_fd, std::ostream& out);
+  // Until `q`, end of input or shutdownRequested(). Returns the process exit code.
+  int run();
+
+ private:
+  using Key = std::pair<std::string, std::uint64_t>;
+  std::optional<PendingQuery> next() const;
+  void show(const PendingQuery& p);
+  void prompt();
+  void handle(const std::string& line);
+  void rate(double value);
+  void undo();
+  // Waits for the ack of the rating just sent; prints it in words.
+  std::optional<AckEvent> awaitAck(const Key& key);
+
+  RatingDesk& desk_;
+  int fd_;
+  std::ostream& out_;
+  std::optional<PendingQuery> current_;
+  std::chrono::steady_clock::time_point shown_at_;
+  // When each query was first shown: the expert's time counts from there, across skips.
+  std::map<Key, std::chrono::steady_clock::time_point> first_shown_;
+  std::map<Key, int> skipped_;
+  std::uint64_t acks_seen_ = 0;
+  bool waiting_shown_ = false;
+  bool quit_ = false;
+  std::optional<AckEvent> last_accepted_;
+};
+
+}  // namespace arl

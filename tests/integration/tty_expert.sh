@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# A person rates a whole experiment in the terminal client, driven through tmux (send-keys,
+# capture-pane) against real arl-reward, arl-policy and worker processes: a bad number is
+# re-prompted with the reason, skip keeps the query in the queue, a good number is accepted and
+# stored with the expert id, the client kind and the expert's time.
+# Usage: tty_expert.sh BIN SRC [PANES_DIR] (the captured panes are kept there).
+source "$(dirname "$0")/lib.sh" "$@"
+PANES=${3:-$WORK/panes}
+rm -rf "$PANES"; mkdir -p "$PANES"
+CFG="$SRC/configs/via1_budget10.txtpb"
+SET='query { budget: 3 initial_ratings: 2 scale_min: 0 scale_max: 1000 }'
+E=tty-test
+TMUX_SOCK="arl-tty-$$"
+tmx() { tmux -L "$TMUX_SOCK" "$@"; }
+trap 'tmx kill-server 2>/dev/null || true; cleanup' EXIT
+start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CFG" --set "$SET"
+start worker "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w1 --experiment $E
+start policy "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CFG" --set "$SET" \
+  --set 'total_rollouts: 60' --out "$WORK/out" --no-progress
+tmx new-session -d -s rate -x 110 -y 60 \
+  "$BIN/arl-expert tty --domain $DOMAIN --experiment $E --expert-id carol 2> $WORK/tty-stderr.log"
+step=0
+pane() { tmx capture-pane -p -t rate -S -200; }
+# expect PATTERN [SECONDS]: waits until the pane shows PATTERN; saves the pane.
+expect() {
+  local deadline=$(( $(date +%s) + ${2:-30} ))
+  until pane | grep -qF -- "$1"; do
+    [ "$(date +%s)" -lt "$deadline" ] || { pane; fail "the terminal never showed '$1'"; }
+    sleep 0.1
+  done
+  step=$((step + 1)); pane > "$PANES/$(printf %02d $step).txt"
+}
+send() { tmx send-keys -t rate -l -- "$1"; tmx send-keys -t rate Enter; }
+count() { pane | grep -cF -- "$1" || true; }
+
+expect "== Query 1 - episode" 60
+expect "Rating 0 .. 1000 (s skip"
+expect "X via point"
+send "abc"; expect "'abc' is not a number."
+send "12x"; expect "'12x' is not a number."
+send "1500"; expect "1500 is outside the scale."
+sleep 1  # the expert's time counts from the first showing, across the skip: > 1.5 s
+send "s"; expect "Skipped query 1; it stays in the queue."
+# The only query: it comes back.
+[ "$(count '== Query 1 - episode')" -ge 2 ] || expect "== Query 1 - episode" 5
+until [ "$(count '== Query 1 - episode')" -ge 2 ]; do sleep 0.1; done
+sleep 0.5
+send "600"; expect "Accepted: 600 stored for query 1"
+pane | grep -q "Accepted: 600 stored for query 1 (round trip [0-9]* ms)" || fail "no round trip shown"
+# Every further query: 450.
+deadline=$(( $(date +%s) + 120 ))
+rated=1
+while [ ! -e "$WORK/out/summary.json" ]; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "the experiment did not finish"
+  n=$(count "Accepted: ")
+  if pane | tail -3 | grep -q "(s skip, u undo" && [ "$n" -eq "$rated" ]; then
+    send "450"; rated=$((rated + 1)); expect "Accepted: 450" 30
+  fi
+  sleep 0.1
+done
+pane > "$PANES/final.txt"
+wait "$PID_policy" || fail "arl-policy failed"
+Q="$WORK/out/queries-1.csv"
+cat "$Q"
+row=$(awk -F, 'NR == 2' "$Q")
+IFS=, read -r _ _ rating _ expert client secs _ <<< "$row"
+[ "$rating" = 600 ] || fail "stored $rating, typed 600"
+[ "$expert" = carol ] && [ "$client" = tty ] || fail "stored as '$expert' via '$client'"
+python3 -c "import sys; s=float('$secs'); sys.exit(0 if 1.5 < s < 120 else 1)" || fail "expert's time $secs"
+grep -q ',1500,' "$Q" && fail "a refused value was stored"
+n=$(( $(wc -l < "$Q") - 1 ))
+[ "$n" = "$rated" ] || fail "$n ratings stored, $rated typed"
+echo "tty_expert: passed ($n ratings, panes in $PANES)"
