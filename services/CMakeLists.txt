@@ -29,9 +29,13 @@ target_include_directories(arl_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_service PUBLIC arl_config arl_dds arl_report CLI11::CLI11)
 arl_warnings(arl_service)
 
-add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc
-               reward_model/service/rating_book.cc)
-target_link_libraries(arl-reward PRIVATE arl_service)
+# The reward service's rating bookkeeping: plain C++, unit-tested without DDS.
+add_library(arl_rating_book STATIC reward_model/service/rating_book.cc)
+target_include_directories(arl_rating_book PUBLIC ${PROJECT_SOURCE_DIR})
+arl_warnings(arl_rating_book)
+
+add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc)
+target_link_libraries(arl-reward PRIVATE arl_service arl_rating_book)
 arl_warnings(arl-reward)
 
 add_library(arl_policy_service STATIC policy_search/service/dispatcher.cc

@@ -59,11 +59,13 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
       e.experiment_id = key.first;
       e.query_id = key.second;
       e.rating = s->second.rating.rating();
+      e.cant_judge = s->second.rating.cant_judge();
       e.verdict = a.data.verdict();
       e.reason = a.data.reason();
       e.rated_by = a.data.rated_by();
       if (e.verdict == arl::dds::RATING_ACCEPTED || e.verdict == arl::dds::RATING_ALREADY_RATED ||
-          e.verdict == arl::dds::RATING_UNKNOWN_QUERY) {
+          e.verdict == arl::dds::RATING_UNKNOWN_QUERY ||
+          e.verdict == arl::dds::RATING_NOT_ALLOWED) {
         pending_.erase(key);  // nothing left to rate
         closed_[key] = true;
       }
@@ -114,6 +116,7 @@ std::optional<std::string> RatingDesk::submit(const PersonRating& r) {
     rating.client_kind(client_kind_);
     rating.expert_seconds(r.expert_seconds);
     rating.prediction_visible(r.prediction_visible);
+    rating.cant_judge(r.cant_judge);
     sent_[key] = Sent{rating, false};
   }
   if (!ratings_.write(rating)) {

@@ -34,6 +34,7 @@ struct AckEvent {
   std::string experiment_id;
   std::uint64_t query_id = 0;
   double rating = 0.0;
+  bool cant_judge = false;
   arl::dds::RatingVerdict verdict = arl::dds::RATING_ACCEPTED;
   std::string reason;
   std::string rated_by;
@@ -46,6 +47,7 @@ struct PersonRating {
   double rating = 0.0;
   double expert_seconds = 0.0;
   bool prediction_visible = false;
+  bool cant_judge = false;  // "can't judge": no rating, never asked again
 };
 
 class RatingDesk {

@@ -58,14 +58,15 @@ std::string csvField(const std::string& s) {
 
 void writeQueriesCsv(const std::string& path, const SeedRun& run) {
   std::ofstream out = openForWrite(path);
-  out << "iteration,episode,rating,sigma_ratio,expert,client,expert_seconds,prediction_visible\n";
+  out << "iteration,episode,rating,sigma_ratio,expert,client,expert_seconds,prediction_visible,"
+         "cant_judge\n";
   for (std::size_t i = 0; i < run.result.queries.size(); ++i) {
     const Query& q = run.result.queries[i];
     const RatingProvenance p =
         i < run.result.provenance.size() ? run.result.provenance[i] : RatingProvenance{};
     out << q.iteration << ',' << q.episode_id << ',' << q.rating << ',' << q.sigma_ratio << ','
         << csvField(p.expert_id) << ',' << csvField(p.client_kind) << ',' << p.expert_seconds << ','
-        << (p.prediction_visible ? 1 : 0) << '\n';
+        << (p.prediction_visible ? 1 : 0) << ',' << (std::isnan(q.rating) ? 1 : 0) << '\n';
   }
 }
 

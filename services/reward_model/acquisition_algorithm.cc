@@ -112,6 +112,12 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
     const Outcome o = candidates_.col(nominee);
     const std::uint64_t episode = candidate_ids_[static_cast<std::size_t>(nominee)];
     const double rating = expert(episode, o);
+    if (std::isnan(rating)) {  // kCantJudge: rated but uninformative
+      rated_[static_cast<std::size_t>(nominee)] = true;
+      ++queries_;
+      asked.push_back(Query{episode, iteration, o, rating, ratio});
+      continue;
+    }
     if (!std::isfinite(rating)) {
       throw std::invalid_argument("AcquisitionAlgorithm: the expert's rating of episode " +
                                   std::to_string(episode) + " is not finite");

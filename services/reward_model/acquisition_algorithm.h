@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -55,7 +56,11 @@ struct StopCounts {
   int exhausted = 0;     // no eligible candidate left
 };
 
-// Returns the expert's rating of the episode whose outcome is shown.
+// What an expert returns for an episode it cannot judge ("can't judge", distinct from a skip):
+// the candidate then counts as rated, so it is never asked again, but adds no observation.
+inline const double kCantJudge = std::numeric_limits<double>::quiet_NaN();
+
+// Returns the expert's rating of the episode whose outcome is shown (or kCantJudge).
 using Expert = std::function<double(std::uint64_t episode_id, const Outcome& outcome)>;
 
 class AcquisitionAlgorithm {

@@ -8,7 +8,7 @@ source "$(dirname "$0")/lib.sh" "$@"
 SHOTS=${3:-$WORK/shots}
 rm -rf "$SHOTS"
 CFG="$SRC/configs/via1_budget10.txtpb"
-SET='query { budget: 3 initial_ratings: 2 scale_min: 0 scale_max: 1000 }'
+SET='query { budget: 4 initial_ratings: 3 scale_min: 0 scale_max: 1000 }'
 
 # A wrong --expert: a clear error, exit 2, no output directory.
 if "$BIN/arl" run "$CFG" --expert robot --domain $DOMAIN --out "$WORK/bad" > "$WORK/bad.log" 2>&1; then
@@ -32,6 +32,7 @@ wait "$PID_run" || fail "arl run --expert web failed"
 awk -F, 'NR > 1 && ($5 != "dana" || $6 != "web") { exit 1 }' "$WORK/web/queries-1.csv" ||
   { cat "$WORK/web/queries-1.csv"; fail "ratings not stored as dana's from the web"; }
 grep -q "^0,[0-9]*,795,.*,dana,web," "$WORK/web/queries-1.csv" || fail "795 not stored"
+grep -q "^0,[0-9]*,nan,.*,dana,web,.*,1$" "$WORK/web/queries-1.csv" || fail "can't judge not stored"
 
 # --expert none: nothing rates until an expert joins from elsewhere; the result is then the
 # in-process one.

@@ -8,7 +8,7 @@ source "$(dirname "$0")/lib.sh" "$@"
 PANES=${3:-$WORK/panes}
 rm -rf "$PANES"; mkdir -p "$PANES"
 CFG="$SRC/configs/via1_budget10.txtpb"
-SET='query { budget: 3 initial_ratings: 2 scale_min: 0 scale_max: 1000 }'
+SET='query { budget: 4 initial_ratings: 3 scale_min: 0 scale_max: 1000 }'
 E=tty-test
 TMUX_SOCK="arl-tty-$$"
 tmx() { tmux -L "$TMUX_SOCK" "$@"; }
@@ -34,7 +34,7 @@ send() { tmx send-keys -t rate -l -- "$1"; tmx send-keys -t rate Enter; }
 count() { pane | grep -cF -- "$1" || true; }
 
 expect "== Query 1 - episode" 60
-expect "Rating 0 .. 1000 (s skip"
+expect "Rating 0 .. 1000 (s skip, c can't judge"
 expect "X via point"
 send "abc"; expect "'abc' is not a number."
 send "12x"; expect "'12x' is not a number."
@@ -47,13 +47,16 @@ until [ "$(count '== Query 1 - episode')" -ge 2 ]; do sleep 0.1; done
 sleep 0.5
 send "600"; expect "Accepted: 600 stored for query 1"
 pane | grep -q "Accepted: 600 stored for query 1 (round trip [0-9]* ms)" || fail "no round trip shown"
+expect "== Query 2 - episode"
+send "c"; expect "Can't judge: recorded for query 2"
+cj=$(pane | grep -o "Can't judge: recorded for query 2; episode [0-9]*" | grep -o '[0-9]*$')
+rated=2
 # Every further query: 450.
 deadline=$(( $(date +%s) + 120 ))
-rated=1
 while [ ! -e "$WORK/out/summary.json" ]; do
   [ "$(date +%s)" -lt "$deadline" ] || fail "the experiment did not finish"
-  n=$(count "Accepted: ")
-  if pane | tail -3 | grep -q "(s skip, u undo" && [ "$n" -eq "$rated" ]; then
+  n=$(( $(count "Accepted: ") + $(count "Can't judge: recorded") ))
+  if pane | tail -3 | grep -q "(s skip, c can't judge" && [ "$n" -eq "$rated" ]; then
     send "450"; rated=$((rated + 1)); expect "Accepted: 450" 30
   fi
   sleep 0.1
@@ -68,6 +71,8 @@ IFS=, read -r _ _ rating _ expert client secs _ <<< "$row"
 [ "$expert" = carol ] && [ "$client" = tty ] || fail "stored as '$expert' via '$client'"
 python3 -c "import sys; s=float('$secs'); sys.exit(0 if 1.5 < s < 120 else 1)" || fail "expert's time $secs"
 grep -q ',1500,' "$Q" && fail "a refused value was stored"
+grep -q "^0,$cj,nan,.*,carol,tty,.*,1\$" "$Q" || fail "episode $cj not stored as can't judge"
+[ "$(grep -c "^[0-9]*,$cj," "$Q")" = 1 ] || fail "episode $cj asked again"
 n=$(( $(wc -l < "$Q") - 1 ))
 [ "$n" = "$rated" ] || fail "$n ratings stored, $rated typed"
 echo "tty_expert: passed ($n ratings, panes in $PANES)"

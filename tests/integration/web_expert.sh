@@ -9,7 +9,7 @@ source "$(dirname "$0")/lib.sh" "$@"
 SHOTS=${3:-$WORK/shots}
 rm -rf "$SHOTS"
 CFG="$SRC/configs/via1_budget10.txtpb"
-SET='query { budget: 3 initial_ratings: 2 scale_min: 0 scale_max: 1000 }'
+SET='query { budget: 4 initial_ratings: 3 scale_min: 0 scale_max: 1000 }'
 E=web-test
 start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CFG" --set "$SET"
 start worker "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w1 --experiment $E
@@ -52,17 +52,22 @@ wait "$PID_policy" || fail "arl-policy failed"
 # with a measured expert's time; no rating of the refused attempts is in it.
 ep=$(json_get "$WORK/typed.json" "['episode_id']")
 Q="$WORK/out/queries-1.csv"
-head -1 "$Q" | grep -qx 'iteration,episode,rating,sigma_ratio,expert,client,expert_seconds,prediction_visible' ||
+head -1 "$Q" | grep -qx 'iteration,episode,rating,sigma_ratio,expert,client,expert_seconds,prediction_visible,cant_judge' ||
   fail "queries-1.csv header: $(head -1 "$Q")"
 row=$(awk -F, -v ep="$ep" 'NR > 1 && $2 == ep' "$Q")
 [ -n "$row" ] || { cat "$Q"; fail "episode $ep not in queries-1.csv"; }
-IFS=, read -r _ _ rating _ expert client secs visible <<< "$row"
-[ "$rating" = 795 ] || fail "stored rating $rating, typed 795"
+IFS=, read -r _ _ rating _ expert client secs visible cant <<< "$row"
+[ "$rating" = 795 ] && [ "$cant" = 0 ] || fail "stored rating $rating (can't judge $cant), typed 795"
 [ "$expert" = alice ] || fail "stored expert '$expert'"
 [ "$client" = web ] || fail "stored client '$client'"
 [ "$visible" = 0 ] || fail "prediction_visible $visible"
 python3 -c "import sys; s=float('$secs'); sys.exit(0 if 0.5 < s < 300 else 1)" ||
   fail "expert's time $secs s is not the time the browser took"
+# "Can't judge": stored as such, no rating, and never asked again.
+cj=$(json_get "$WORK/typed.json" "['cant_judge_episode']")
+[ "$(awk -F, -v ep="$cj" 'NR > 1 && $2 == ep' "$Q" | wc -l)" = 1 ] || { cat "$Q"; fail "episode $cj asked again"; }
+awk -F, -v ep="$cj" 'NR > 1 && $2 == ep && $3 == "nan" && $9 == 1 { ok = 1 } END { exit !ok }' "$Q" ||
+  { cat "$Q"; fail "episode $cj not stored as can't judge"; }
 n=$(( $(wc -l < "$Q") - 1 ))
 [ "$n" -ge 2 ] || fail "only $n ratings stored"
 awk -F, 'NR > 1 && ($5 != "alice" || $6 != "web") { exit 1 }' "$Q" || { cat "$Q"; fail "a rating not from alice/web"; }

@@ -134,11 +134,20 @@ try:
     if "795" not in text("history"):
         fail("the history does not list the rating")
     shot("accepted")
+    # 5. The next query: "can't judge" (c), told in words that it is not asked again.
+    q2 = wait(lambda: current() != q1 and current(), "the second query")
+    episode2 = int(driver.find_element(By.ID, "current").text.split("episode ")[1].split(",")[0])
+    keys("c")
+    wait(lambda: attr("ack", "data-verdict") == "cant-judge", "the ack of can't judge")
+    if "will not be asked again" not in text("ack") or "can't judge" not in text("history"):
+        fail("can't judge not acknowledged in words: " + text("ack"))
+    shot("cant-judge")
     with open(RESULT, "w") as f:
-        json.dump({"query_id": int(q1), "episode_id": episode, "rating": 795}, f)
+        json.dump({"query_id": int(q1), "episode_id": episode, "rating": 795,
+                   "cant_judge_episode": episode2}, f)
 
-    # 5. Every further query until the experiment is over: 500 each, typed.
-    rated = {q1}
+    # 6. Every further query until the experiment is over: 500 each, typed.
+    rated = {q1, q2}
     deadline = time.time() + 240
     while not os.path.exists(SUMMARY):
         if time.time() > deadline:
@@ -149,8 +158,8 @@ try:
             wait(lambda: attr("ack", "data-verdict") == "accepted" and current() != q or
                  os.path.exists(SUMMARY), "the ack of query " + q)
             rated.add(q)
-            if len(rated) == 2:
-                shot("second-query-accepted")
+            if len(rated) == 3:
+                shot("third-query-accepted")
         time.sleep(0.05)
     wait(lambda: current() == "", "the page to show nothing pending")
     wait(lambda: driver.title == "ARL rating", "the title without a count")

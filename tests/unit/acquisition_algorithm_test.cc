@@ -1,6 +1,7 @@
 // Tests the acquisition algorithm (Table I's query loop): stopping rules, lambda, budgets, experts.
 #include "services/reward_model/acquisition_algorithm.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -310,15 +311,40 @@ TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceNonSparse) {
   checkNeverAsksTwice(AcquisitionKind::kPI, false);
 }
 
-TEST(AcquisitionAlgorithmTest, NonFiniteExpertRatingThrows) {
+TEST(AcquisitionAlgorithmTest, InfiniteExpertRatingThrows) {
+  // (NaN is kCantJudge, below.)
   for (const double bad :
-       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+       {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
     AcquisitionAlgorithm algo =
         make(AcquisitionKind::kPI, fixedHyperparameters(), theta(1.0, 1.0, 0.1));
     EXPECT_THROW(algo.update(0, {1, 2}, {scalar(0.0), scalar(3.0)},
                              [&](std::uint64_t, const Outcome&) { return bad; }),
                  std::invalid_argument);
     EXPECT_EQ(algo.model().size(), 0);  // the bad rating was not added
+  }
+}
+
+TEST(AcquisitionAlgorithmTest, CantJudgeIsRatedButUninformative) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.initial_ratings = 3;  // ask about all three candidates, whatever the acquisition function says
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  std::vector<std::uint64_t> asked;
+  const Expert expert = [&](std::uint64_t id, const Outcome&) {
+    asked.push_back(id);
+    return id == 2 ? kCantJudge : 1.0;
+  };
+  const std::vector<Query> q =
+      algo.update(0, {1, 2, 3}, {scalar(0.0), scalar(5.0), scalar(10.0)}, expert);
+  ASSERT_EQ(q.size(), 3u);
+  EXPECT_EQ(algo.model().size(), 2);  // no observation from the episode that was not judged
+  EXPECT_EQ(algo.queries(), 3);       // but it was asked: it counts against the budget
+  // Later iterations never ask about it again (nor about the other rated ones).
+  for (int it = 1; it < 4; ++it) {
+    algo.update(it, {10u + static_cast<std::uint64_t>(it)}, {scalar(2.5 * it)}, expert);
+  }
+  EXPECT_EQ(std::count(asked.begin(), asked.end(), 2u), 1);
+  for (const Query& x : q) {
+    EXPECT_EQ(std::isnan(x.rating), x.episode_id == 2);
   }
 }
 

@@ -75,8 +75,8 @@ void TtyExpert::show(const PendingQuery& p) {
 void TtyExpert::prompt() {
   if (!current_) return;
   out_ << "Rating " << number(current_->query.scale_min()) << " .. "
-       << number(current_->query.scale_max()) << " (s skip, u undo, r redraw, ? help, q quit) > "
-       << std::flush;
+       << number(current_->query.scale_max())
+       << " (s skip, c can't judge, u undo, r redraw, ? help, q quit) > " << std::flush;
 }
 
 void TtyExpert::handle(const std::string& raw) {
@@ -87,6 +87,7 @@ void TtyExpert::handle(const std::string& raw) {
   }
   if (line == "?") {
     out_ << "  A number (Enter) rates the query shown; s skips it (it stays in the queue);\n"
+            "  c: can't judge (it is not asked again and adds nothing to the model);\n"
             "  u takes back your last accepted rating; r redraws; q quits.\n";
     return prompt();
   }
@@ -97,6 +98,7 @@ void TtyExpert::handle(const std::string& raw) {
   }
   if (line.empty()) return prompt();
   if (line == "r") return show(*current_);
+  if (line == "c") return rate(0.0, true);
   if (line == "s") {
     const Key key{current_->query.experiment_id(), current_->query.query_id()};
     ++skipped_[key];
@@ -116,13 +118,14 @@ void TtyExpert::handle(const std::string& raw) {
   rate(*v);
 }
 
-void TtyExpert::rate(double value) {
+void TtyExpert::rate(double value, bool cant_judge) {
   const arl::dds::RewardQuery& q = current_->query;
   const Key key{q.experiment_id(), q.query_id()};
   const double seconds = std::chrono::duration<double>(Clock::now() - shown_at_).count();
   const auto sent = Clock::now();
-  if (const std::optional<std::string> error =
-          desk_.submit(PersonRating{q.experiment_id(), q.query_id(), value, seconds, false})) {
+  PersonRating r{q.experiment_id(), q.query_id(), value, seconds, false};
+  r.cant_judge = cant_judge;
+  if (const std::optional<std::string> error = desk_.submit(r)) {
     out_ << "  Not sent: " << *error << ".\n";
     current_.reset();
     return;
@@ -135,6 +138,14 @@ void TtyExpert::rate(double value) {
     return;
   }
   if (ack->verdict == arl::dds::RATING_ACCEPTED) {
+    if (cant_judge) {
+      out_ << "  Can't judge: recorded for query " << q.query_id() << "; episode " << q.episode_id()
+           << " will not be asked again (round trip " << std::fixed << std::setprecision(0) << ms
+           << " ms)\n"
+           << std::defaultfloat;
+      current_.reset();
+      return;
+    }
     out_ << "  Accepted: " << number(value) << " stored for query " << q.query_id()
          << " (round trip " << std::fixed << std::setprecision(0) << ms << " ms)\n"
          << std::defaultfloat;

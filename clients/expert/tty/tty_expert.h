@@ -1,6 +1,7 @@
 // arl-expert tty: the rating flow in a terminal (works over ssh). Each query is drawn in text
 // (the outcome the model rates and the rollout), then a prompt takes a rating, validated here
-// and re-asked on bad input; `s` skips (the query stays in the queue), `u` takes back the last
+// and re-asked on bad input; `s` skips (the query stays in the queue), `c` says "can't judge"
+// (never asked again, no observation), `u` takes back the last
 // rating, `r` redraws, `?` helps, `q` quits. Line-based, so that any terminal can have it.
 #pragma once
 
@@ -26,7 +27,7 @@ class TtyExpert {
   void show(const PendingQuery& p);
   void prompt();
   void handle(const std::string& line);
-  void rate(double value);
+  void rate(double value, bool cant_judge = false);
   void undo();
   // Waits for the ack of the rating just sent; prints it in words.
   std::optional<AckEvent> awaitAck(const Key& key);

@@ -81,6 +81,8 @@ std::string verdictWords(const AckEvent& a) {
       return "not a number";
     case arl::dds::RATING_OUT_OF_RANGE:
       return "out of range";
+    case arl::dds::RATING_NOT_ALLOWED:
+      return "not allowed";
   }
   return "refused";
 }
@@ -89,7 +91,8 @@ nlohmann::json ackView(const AckEvent& a) {
   return {{"sequence", a.sequence},
           {"experiment_id", a.experiment_id},
           {"query_id", a.query_id},
-          {"rating", a.rating},
+          {"rating", a.cant_judge ? nlohmann::json(nullptr) : nlohmann::json(a.rating)},
+          {"cant_judge", a.cant_judge},
           {"accepted", a.verdict == arl::dds::RATING_ACCEPTED},
           {"words", verdictWords(a)},
           {"reason", a.reason},

@@ -119,6 +119,9 @@ void WebServer::routes() {
     const json* rating = field("rating");
     const json* expert_ms = field("expert_ms");
     const json* visible = field("prediction_visible");
+    const json* cant = field("cant_judge");
+    if (cant && !cant->is_boolean()) return refuse(res, 400, "cant_judge must be true or false");
+    const bool cant_judge = cant && cant->get<bool>();
     if (!experiment || !experiment->is_string() ||
         experiment->get_ref<const std::string&>().size() > kMaxExperimentId) {
       return refuse(res, 400, "experiment_id must be a string of at most 256 characters");
@@ -126,7 +129,7 @@ void WebServer::routes() {
     if (!query || !query->is_number_unsigned()) {
       return refuse(res, 400, "query_id must be a non-negative integer");
     }
-    if (!rating || !rating->is_number() || !std::isfinite(rating->get<double>())) {
+    if (!cant_judge && (!rating || !rating->is_number() || !std::isfinite(rating->get<double>()))) {
       return refuse(res, 400, "the rating must be a finite number");
     }
     if (!expert_ms || !expert_ms->is_number() || !std::isfinite(expert_ms->get<double>()) ||
@@ -143,16 +146,17 @@ void WebServer::routes() {
       return refuse(res, 404,
                     "query " + std::to_string(query_id) + " is not pending (answered, or unknown)");
     }
-    const double r = rating->get<double>();
-    if (r < p->query.scale_min() || r > p->query.scale_max()) {
+    const double r = cant_judge ? 0.0 : rating->get<double>();
+    if (!cant_judge && (r < p->query.scale_min() || r > p->query.scale_max())) {
       std::ostringstream why;
       why << "rating " << r << " is outside the scale [" << p->query.scale_min() << ", "
           << p->query.scale_max() << "]";
       return refuse(res, 400, why.str());
     }
-    const std::optional<std::string> error =
-        desk_.submit(PersonRating{experiment_id, query_id, r, expert_ms->get<double>() / 1000.0,
-                                  visible && visible->get<bool>()});
+    PersonRating person{experiment_id, query_id, r, expert_ms->get<double>() / 1000.0,
+                        visible && visible->get<bool>()};
+    person.cant_judge = cant_judge;
+    const std::optional<std::string> error = desk_.submit(person);
     if (error) return refuse(res, 409, *error);
     reply(res, 200, json{{"ok", true}});
   });

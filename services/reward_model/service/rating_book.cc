@@ -6,8 +6,8 @@
 
 namespace arl {
 
-RatingBook::RatingBook(double scale_min, double scale_max)
-    : scale_min_(scale_min), scale_max_(scale_max) {
+RatingBook::RatingBook(double scale_min, double scale_max, bool allow_cant_judge)
+    : scale_min_(scale_min), scale_max_(scale_max), allow_cant_judge_(allow_cant_judge) {
   if (!(scale_min < scale_max)) {
     throw std::invalid_argument("rating scale: scale_min must be below scale_max");
   }
@@ -28,6 +28,12 @@ RatingDecision RatingBook::submit(const RatingSubmission& s) {
   } else if (!isOpen(s.query_id)) {
     d.outcome = RatingOutcome::kUnknownQuery;
     why << "query " << s.query_id << " is not pending";
+  } else if (s.cant_judge && !allow_cant_judge_) {
+    d.outcome = RatingOutcome::kNotAllowed;
+    why << "this experiment needs a rating of every rollout: \"can't judge\" is not possible";
+  } else if (s.cant_judge) {
+    d.outcome = RatingOutcome::kAccepted;
+    why << "can't judge: episode " << open_.at(s.query_id) << " will not be asked again";
   } else if (!std::isfinite(s.rating)) {
     d.outcome = RatingOutcome::kNotFinite;
     why << "the rating is not a finite number";
@@ -36,13 +42,17 @@ RatingDecision RatingBook::submit(const RatingSubmission& s) {
     why << "rating " << s.rating << " outside [" << scale_min_ << ", " << scale_max_ << "]";
   } else {
     d.outcome = RatingOutcome::kAccepted;
+  }
+  if (d.outcome == RatingOutcome::kAccepted) {
     const std::uint64_t episode = open_.at(s.query_id);
     open_.erase(s.query_id);
     // A client's time is only kept if it is one (a clock gone wrong must not poison the record).
     const double t =
         std::isfinite(s.expert_seconds) && s.expert_seconds >= 0.0 ? s.expert_seconds : 0.0;
-    rated_[s.query_id] = RatingRecord{
-        s.query_id, episode, s.rating, s.expert_id, s.client_kind, t, s.prediction_visible};
+    rated_[s.query_id] =
+        RatingRecord{s.query_id,           episode,       s.cant_judge ? std::nan("") : s.rating,
+                     s.expert_id,          s.client_kind, t,
+                     s.prediction_visible, s.cant_judge};
     query_of_episode_[episode] = s.query_id;
   }
   d.reason = why.str();

@@ -20,6 +20,7 @@ struct RatingSubmission {
   std::string client_kind;
   double expert_seconds = 0.0;
   bool prediction_visible = false;
+  bool cant_judge = false;  // the expert cannot judge this episode: no rating
 };
 
 // An accepted rating with what the record keeps about it.
@@ -31,9 +32,17 @@ struct RatingRecord {
   std::string client_kind;
   double expert_seconds = 0.0;
   bool prediction_visible = false;
+  bool cant_judge = false;  // rating is then NaN
 };
 
-enum class RatingOutcome { kAccepted, kUnknownQuery, kAlreadyRated, kNotFinite, kOutOfRange };
+enum class RatingOutcome {
+  kAccepted,
+  kUnknownQuery,
+  kAlreadyRated,
+  kNotFinite,
+  kOutOfRange,
+  kNotAllowed
+};
 
 struct RatingDecision {
   RatingOutcome outcome = RatingOutcome::kUnknownQuery;
@@ -43,7 +52,8 @@ struct RatingDecision {
 
 class RatingBook {
  public:
-  RatingBook(double scale_min, double scale_max);
+  // allow_cant_judge: false where every rollout needs a rating (vanilla RL).
+  RatingBook(double scale_min, double scale_max, bool allow_cant_judge = true);
 
   // A query was published for `episode_id`: ratings of it are now accepted.
   void open(std::uint64_t query_id, std::uint64_t episode_id);
@@ -59,6 +69,7 @@ class RatingBook {
  private:
   double scale_min_;
   double scale_max_;
+  bool allow_cant_judge_;
   std::map<std::uint64_t, std::uint64_t> open_;  // query id -> episode id
   std::map<std::uint64_t, RatingRecord> rated_;  // by query id
   std::map<std::uint64_t, std::uint64_t> query_of_episode_;

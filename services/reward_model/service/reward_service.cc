@@ -31,7 +31,7 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
       status_(participant, topics::kModelStatus, dds::TopicClass::kState),
-      book_(config.query().scale_min(), config.query().scale_max()) {}
+      book_(config.query().scale_min(), config.query().scale_max(), !options_.vanilla) {}
 
 void RewardService::run() {
   dds::DataWaiter waiter;
@@ -216,11 +216,13 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
     ack.expert_id(rating.expert_id());
     const RatingDecision d = book_.submit(RatingSubmission{
         rating.query_id(), rating.expert_id(), rating.rating(), rating.client_kind(),
-        rating.expert_seconds(), rating.prediction_visible()});
+        rating.expert_seconds(), rating.prediction_visible(), rating.cant_judge()});
     switch (d.outcome) {
       case RatingOutcome::kAccepted:
         ack.verdict(arl::dds::RATING_ACCEPTED);
-        if (waiting_for && *waiting_for == rating.query_id()) accepted = rating.rating();
+        if (waiting_for && *waiting_for == rating.query_id()) {
+          accepted = rating.cant_judge() ? kCantJudge : rating.rating();
+        }
         break;
       case RatingOutcome::kUnknownQuery:
         ack.verdict(arl::dds::RATING_UNKNOWN_QUERY);
@@ -233,6 +235,9 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
         break;
       case RatingOutcome::kOutOfRange:
         ack.verdict(arl::dds::RATING_OUT_OF_RANGE);
+        break;
+      case RatingOutcome::kNotAllowed:
+        ack.verdict(arl::dds::RATING_NOT_ALLOWED);
         break;
     }
     ack.rated_by(d.rated_by);

@@ -223,18 +223,19 @@ function typeChar(ch) {
 }
 
 // ---------- submit, skip, acks ----------
-async function submit() {
+async function submit(cantJudge) {
   const q = state.current;
   if (!q) return;
-  if (state.value == null) { showAck("refused", "Set a value first (type it, or use ↑ ↓ / the bar)."); return; }
+  if (!cantJudge && state.value == null) { showAck("refused", "Set a value first (type it, or use ↑ ↓ / the bar)."); return; }
   if (state.submitting) return;
   const key = keyOf(q);
   const body = {
-    experiment_id: q.experiment_id, query_id: q.query_id, rating: state.value,
+    experiment_id: q.experiment_id, query_id: q.query_id,
     expert_ms: performance.now() - state.shownAt, prediction_visible: false,
   };
-  state.submitting = { key, t0: performance.now(), rating: state.value, query: q };
-  showAck("sending", "Sending " + fmt(state.value) + " for query " + q.query_id + "…");
+  if (cantJudge) body.cant_judge = true; else body.rating = state.value;
+  state.submitting = { key, t0: performance.now(), rating: state.value, query: q, cantJudge };
+  showAck("sending", (cantJudge ? "Sending \u201ccan't judge\u201d" : "Sending " + fmt(state.value)) + " for query " + q.query_id + "…");
   let res, data;
   try {
     res = await fetch("/api/rate", { method: "POST", headers: { "Content-Type": "application/json" },
@@ -248,7 +249,7 @@ async function submit() {
   if (!res.ok) {
     state.submitting = null;
     showAck("refused", "Refused: " + data.error + ".");
-    addHistory(q, body.rating, false, data.error);
+    addHistory(q, cantJudge ? null : body.rating, false, data.error);
   }
   // Accepted for sending: the RatingAck arrives on the event stream.
 }
@@ -260,10 +261,13 @@ function onAck(a) {
   state.lastLatency = rtt;
   state.submitting = null;
   setHealth(true);
-  const words = a.accepted
+  const words = a.accepted && a.cant_judge
+      ? "Can't judge: recorded for query " + a.query_id + "; episode " + s.query.episode_id + " will not be asked again"
+      : a.accepted
       ? "Accepted: " + fmt(a.rating) + " stored for query " + a.query_id + " (episode " + s.query.episode_id + ")"
       : "Not kept (" + a.words + "): " + a.reason;
-  showAck(a.accepted ? "accepted" : "refused", words + " · round trip " + rtt.toFixed(0) + " ms", a.accepted ? "accepted" : a.words);
+  showAck(a.accepted ? "accepted" : "refused", words + " · round trip " + rtt.toFixed(0) + " ms",
+          a.accepted ? (a.cant_judge ? "cant-judge" : "accepted") : a.words);
   addHistory(s.query, a.rating, a.accepted, a.accepted ? "" : a.words);
 }
 
@@ -281,7 +285,7 @@ function addHistory(q, rating, ok, why) {
   for (const h of state.history.slice(0, 30)) {
     const li = document.createElement("li");
     if (!h.ok) li.className = "refused";
-    li.innerHTML = "Query " + h.q.query_id + ": <b>" + esc(fmt(h.rating)) + "</b>" +
+    li.innerHTML = "Query " + h.q.query_id + ": <b>" + (h.rating == null ? "can't judge" : esc(fmt(h.rating))) + "</b>" +
         (h.ok ? "" : " — " + esc(h.why)) + '<div class="sub">episode ' + h.q.episode_id +
         " · iteration " + h.q.iteration + "</div>";
     ol.appendChild(li);
@@ -529,7 +533,8 @@ document.addEventListener("keydown", (e) => {
       if (q) nudge((k === "ArrowUp" ? 1 : -1) * steps(q).fine); break;
     case "PageUp": case "PageDown":
       if (q) nudge((k === "PageUp" ? 1 : -1) * steps(q).coarse); break;
-    case "Enter": submit(); break;
+    case "Enter": submit(false); break;
+    case "c": submit(true); break;
     case "s": skip(); break;
     case " ": viewer.toggle(); break;
     case ",": viewer.step(-1); break;
@@ -550,7 +555,8 @@ $("value").addEventListener("input", () => {
 });
 
 // ---------- buttons ----------
-$("submit").onclick = submit;
+$("submit").onclick = () => submit(false);
+$("cant").onclick = () => submit(true);
 $("skip").onclick = skip;
 $("play").onclick = () => viewer.toggle();
 $("step-back").onclick = () => viewer.step(-1);
