@@ -325,27 +325,26 @@ TEST(AcquisitionAlgorithmTest, InfiniteExpertRatingThrows) {
 }
 
 TEST(AcquisitionAlgorithmTest, CantJudgeIsRatedButUninformative) {
+  // The standard algorithm with lambda = 0 asks about every unrated candidate until none is left.
   AcquisitionOptions o = fixedHyperparameters();
-  o.initial_ratings = 3;  // ask about all three candidates, whatever the acquisition function says
+  o.sparse = false;
+  o.lambda = 0.0;
   AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
-  std::vector<std::uint64_t> asked;
+  std::map<std::uint64_t, int> asked;
   const Expert expert = [&](std::uint64_t id, const Outcome&) {
-    asked.push_back(id);
-    return id == 2 ? kCantJudge : 1.0;
+    // (A second question about episode 2 gets a rating, so that a broken algorithm ends.)
+    return ++asked[id] == 1 && id == 2 ? kCantJudge : 1.0;
   };
   const std::vector<Query> q =
       algo.update(0, {1, 2, 3}, {scalar(0.0), scalar(5.0), scalar(10.0)}, expert);
-  ASSERT_EQ(q.size(), 3u);
+  EXPECT_EQ(asked[2], 1);  // never asked again
+  EXPECT_EQ(q.size(), 3u);
   EXPECT_EQ(algo.model().size(), 2);  // no observation from the episode that was not judged
   EXPECT_EQ(algo.queries(), 3);       // but it was asked: it counts against the budget
-  // Later iterations never ask about it again (nor about the other rated ones).
-  for (int it = 1; it < 4; ++it) {
-    algo.update(it, {10u + static_cast<std::uint64_t>(it)}, {scalar(2.5 * it)}, expert);
-  }
-  EXPECT_EQ(std::count(asked.begin(), asked.end(), 2u), 1);
-  for (const Query& x : q) {
-    EXPECT_EQ(std::isnan(x.rating), x.episode_id == 2);
-  }
+  EXPECT_EQ(algo.stops().exhausted, 1);
+  algo.update(1, {4}, {scalar(2.5)}, expert);
+  EXPECT_EQ(asked[2], 1);
+  for (const Query& x : q) EXPECT_EQ(std::isnan(x.rating), x.episode_id == 2);
 }
 
 TEST(AcquisitionAlgorithmTest, RejectsMalformedInput) {
