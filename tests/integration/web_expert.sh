@@ -51,6 +51,7 @@ wait "$PID_policy" || fail "arl-policy failed"
 # The record: the first query's row holds exactly what was typed, by alice, through the web,
 # with a measured expert's time; no rating of the refused attempts is in it.
 ep=$(json_get "$WORK/typed.json" "['episode_id']")
+cj=$(json_get "$WORK/typed.json" "['cant_judge_episode']")
 Q="$WORK/out/queries-1.csv"
 head -1 "$Q" | grep -qx 'iteration,episode,rating,sigma_ratio,expert,client,expert_seconds,prediction_visible,cant_judge' ||
   fail "queries-1.csv header: $(head -1 "$Q")"
@@ -60,11 +61,13 @@ IFS=, read -r _ _ rating _ expert client secs visible cant <<< "$row"
 [ "$rating" = 795 ] && [ "$cant" = 0 ] || fail "stored rating $rating (can't judge $cant), typed 795"
 [ "$expert" = alice ] || fail "stored expert '$expert'"
 [ "$client" = web ] || fail "stored client '$client'"
-[ "$visible" = 0 ] || fail "prediction_visible $visible"
+# The prediction was revealed by the look-again question before the final submit: recorded.
+[ "$visible" = 1 ] || fail "prediction_visible $visible, but the prediction was shown"
+awk -F, -v ep="$cj" 'NR > 1 && $2 == ep && $8 == 0 { ok = 1 } END { exit !ok }' "$Q" ||
+  fail "the can't-judge row says the prediction was visible"
 python3 -c "import sys; s=float('$secs'); sys.exit(0 if 0.5 < s < 300 else 1)" ||
   fail "expert's time $secs s is not the time the browser took"
 # "Can't judge": stored as such, no rating, and never asked again.
-cj=$(json_get "$WORK/typed.json" "['cant_judge_episode']")
 [ "$(awk -F, -v ep="$cj" 'NR > 1 && $2 == ep' "$Q" | wc -l)" = 1 ] || { cat "$Q"; fail "episode $cj asked again"; }
 awk -F, -v ep="$cj" 'NR > 1 && $2 == ep && $3 == "nan" && $9 == 1 { ok = 1 } END { exit !ok }' "$Q" ||
   { cat "$Q"; fail "episode $cj not stored as can't judge"; }

@@ -85,6 +85,9 @@ try:
     wait(lambda: driver.title.startswith("(1)"), "the title to count 1 query, got " + driver.title)
     wait(lambda: "connected" in text("health"), "the link indicator to say connected")
     time.sleep(0.4)  # let the animation draw a few frames
+    # Blind: the model's prediction is not shown before the rating.
+    if "hidden" not in attr("prediction", "class"):
+        fail("the prediction is visible before rating: " + text("prediction"))
     shot("pending-query")
     body = driver.find_element(By.TAG_NAME, "body")
     body.click()
@@ -124,12 +127,21 @@ try:
         fail("the bar is filled to %.3f, not 0.795" % fill)
     shot("bar-set-795")
 
-    # 4. Enter submits; the ack comes back in words with its round trip.
+    # 4. Enter: 795 is a surprise for the first query (prior 0 +- 100): the prediction is revealed
+    # and the expert is asked to look again; a second Enter submits it as it is.
     episode = int(driver.find_element(By.ID, "current").text.split("episode ")[1].split(",")[0])
+    keys(Keys.ENTER)
+    wait(lambda: attr("ack", "data-verdict") == "surprise", "the look-again question")
+    if "Look again? 795 is 8.0 σ from the model's prediction 0 ± 100" not in text("ack"):
+        fail("the surprise is not explained: " + text("ack"))
+    if "Model: 0 ± 100" not in text("prediction"):
+        fail("the prediction is not revealed: " + text("prediction"))
+    shot("surprise-look-again")
+    # Enter submits; the ack comes back in words with its round trip.
     keys(Keys.ENTER)
     wait(lambda: attr("ack", "data-verdict") == "accepted", "the ack of 795")
     ack = text("ack")
-    if "Accepted: 795" not in ack or "round trip" not in ack:
+    if "Accepted: 795" not in ack or "round trip" not in ack or "the model predicted 0 ± 100" not in ack:
         fail("the ack does not say what was kept: " + ack)
     if "795" not in text("history"):
         fail("the history does not list the rating")
@@ -137,6 +149,8 @@ try:
     # 5. The next query: "can't judge" (c), told in words that it is not asked again.
     q2 = wait(lambda: current() != q1 and current(), "the second query")
     episode2 = int(driver.find_element(By.ID, "current").text.split("episode ")[1].split(",")[0])
+    if "hidden" not in attr("prediction", "class"):
+        fail("the prediction of a new query is visible before rating")
     keys("c")
     wait(lambda: attr("ack", "data-verdict") == "cant-judge", "the ack of can't judge")
     if "will not be asked again" not in text("ack") or "can't judge" not in text("history"):
@@ -155,8 +169,13 @@ try:
         q = current()
         if q and q not in rated and attr("ack", "data-verdict") != "sending":
             keys("5", "0", "0", Keys.ENTER)
-            wait(lambda: attr("ack", "data-verdict") == "accepted" and current() != q or
-                 os.path.exists(SUMMARY), "the ack of query " + q)
+            v = wait(lambda: attr("ack", "data-verdict") == "surprise" and "surprise" or
+                     attr("ack", "data-verdict") == "accepted" and current() != q and "accepted" or
+                     os.path.exists(SUMMARY) and "done", "the ack of query " + q)
+            if v == "surprise":
+                keys(Keys.ENTER)  # submit it as it is
+                wait(lambda: attr("ack", "data-verdict") == "accepted" and current() != q or
+                     os.path.exists(SUMMARY), "the ack of query " + q)
             rated.add(q)
             if len(rated) == 3:
                 shot("third-query-accepted")

@@ -180,6 +180,12 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
   q.seed(e.seed);
   q.scale_min(config_.query().scale_min());
   q.scale_max(config_.query().scale_max());
+  q.prediction_std(-1.0);
+  if (!options_.vanilla) {
+    const Prediction p = acquisition_.predict(e.outcome);
+    q.prediction_mean(p.mean[0]);
+    q.prediction_std(p.stddev()[0]);
+  }
   query_of_episode_[episode_id] = q.query_id();
   pending_ = q;
   book_.open(q.query_id(), episode_id);

@@ -18,7 +18,9 @@ const state = {
   lastLatency: null,
   expert: "",
   outcomeRange: {},
-  firstShown: new Map(),  // key -> performance.now() of the first showing       // experiment -> {lo, hi} over the outcomes seen
+  firstShown: new Map(),
+  revealed: false,        // the model's prediction for the current query has been shown
+  surpriseArmed: null,    // "key value": a surprising value the expert was asked to look at again  // key -> performance.now() of the first showing       // experiment -> {lo, hi} over the outcomes seen
 };
 const keyOf = (q) => q.experiment_id + "/" + q.query_id;
 
@@ -96,10 +98,13 @@ function show(q) {
     state.shownAt = state.firstShown.get(keyOf(q));
     state.value = null;
     state.typed = "";
+    state.revealed = false;
+    state.surpriseArmed = null;
     viewer.load(q);
     drawOutcome(q);
     setupBar(q);
     renderValue();
+    renderPrediction();
   }
   $("work").classList.remove("idle");
   const c = $("current");
@@ -137,6 +142,31 @@ function fmt(v) {
   const a = Math.abs(v);
   return a >= 100 ? v.toFixed(0) : a >= 1 ? String(+v.toFixed(2)) : String(+v.toPrecision(3));
 }
+
+// Blind, then reveal: the model's prediction is shown after the rating, or before it when the
+// expert asks for it (and that choice is recorded with the rating).
+function predictionVisible() { return $("show-prediction").checked || state.revealed; }
+function renderPrediction(rated) {
+  const q = state.current, el = $("prediction"), bar = $("bar");
+  const p = q && q.prediction;
+  if (!p || !(predictionVisible() || rated != null)) {
+    el.classList.add("hidden"); bar.classList.remove("predicted"); return;
+  }
+  const span = q.scale_max - q.scale_min;
+  const lo = Math.max(0, (p.mean - p.std - q.scale_min) / span), hi = Math.min(1, (p.mean + p.std - q.scale_min) / span);
+  const band = $("bar-band");
+  band.style.top = (100 - 100 * hi) + "%";
+  band.style.height = Math.max(0, 100 * (hi - lo)) + "%";
+  bar.classList.toggle("predicted", hi > lo);
+  el.classList.remove("hidden");
+  el.textContent = "Model: " + fmt(p.mean) + " ± " + fmt(p.std) +
+      (rated != null ? " · you rated " + fmt(rated) + " (" + (Math.abs(rated - p.mean) / p.std).toFixed(1) + " σ away)" : "");
+}
+$("show-prediction").checked = localStorage.getItem("arl-show-prediction") === "1";
+$("show-prediction").onchange = () => {
+  localStorage.setItem("arl-show-prediction", $("show-prediction").checked ? "1" : "0");
+  renderPrediction();
+};
 
 function setupBar(q) {
   const bar = $("bar");
@@ -229,9 +259,23 @@ async function submit(cantJudge) {
   if (!cantJudge && state.value == null) { showAck("refused", "Set a value first (type it, or use ↑ ↓ / the bar)."); return; }
   if (state.submitting) return;
   const key = keyOf(q);
+  // A large surprise (|rating - mu| > 3 sigma) asks the expert to look again before it counts;
+  // the prediction is then visible, and the record says so.
+  const p = q.prediction;
+  const inScale = state.value >= q.scale_min && state.value <= q.scale_max;  // else refused anyway
+  if (!cantJudge && p && p.std > 0 && inScale && Math.abs(state.value - p.mean) > 3 * p.std &&
+      state.surpriseArmed !== key + " " + state.value) {
+    state.revealed = true;
+    state.surpriseArmed = key + " " + state.value;
+    renderPrediction();
+    showAck("surprise", "Look again? " + fmt(state.value) + " is " + (Math.abs(state.value - p.mean) / p.std).toFixed(1) +
+        " σ from the model's prediction " + fmt(p.mean) + " ± " + fmt(p.std) +
+        ". Enter submits it as it is; or change the value.", "surprise");
+    return;
+  }
   const body = {
     experiment_id: q.experiment_id, query_id: q.query_id,
-    expert_ms: performance.now() - state.shownAt, prediction_visible: false,
+    expert_ms: performance.now() - state.shownAt, prediction_visible: predictionVisible(),
   };
   if (cantJudge) body.cant_judge = true; else body.rating = state.value;
   state.submitting = { key, t0: performance.now(), rating: state.value, query: q, cantJudge };
@@ -269,6 +313,11 @@ function onAck(a) {
   showAck(a.accepted ? "accepted" : "refused", words + " · round trip " + rtt.toFixed(0) + " ms",
           a.accepted ? (a.cant_judge ? "cant-judge" : "accepted") : a.words);
   addHistory(s.query, a.rating, a.accepted, a.accepted ? "" : a.words);
+  // Reveal: what the model expected, next to what was rated (until the next query is drawn).
+  if (a.accepted && !a.cant_judge && s.query.prediction) {
+    const p = s.query.prediction;
+    $("ack").textContent += " · the model predicted " + fmt(p.mean) + " ± " + fmt(p.std);
+  }
 }
 
 function showAck(kind, text, verdict) {
