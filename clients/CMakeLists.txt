@@ -40,6 +40,7 @@ add_custom_command(
   DEPENDS ${ARL_WEB_ASSET_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/expert/web/embed_assets.cmake
   COMMENT "Embedding the rating page")
 add_library(arl_web_expert STATIC expert/web/web_server.cc expert/web/query_view.cc
+                                  expert/web/access_token.cc
                                   ${ARL_WEB_HEADER})
 target_include_directories(arl_web_expert PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -12,6 +12,7 @@
 #include "clients/expert/expert_client.h"
 #include "clients/expert/rating_desk.h"
 #include "clients/expert/tty/tty_expert.h"
+#include "clients/expert/web/access_token.h"
 #include "clients/expert/web/web_server.h"
 #include "services/common/config.h"
 #include "services/common/dds/participant.h"
@@ -27,6 +28,7 @@ struct PersonOptions {
   std::string experiment;
   std::string expert_id;
   std::string listen = "127.0.0.1:8080";
+  std::string token_file;
 };
 
 void addPersonOptions(CLI::App& app, PersonOptions& o) {
@@ -42,13 +44,19 @@ std::string defaultExpertId() {
 }
 
 int runWeb(const PersonOptions& o) {
-  const arl::WebOptions web = arl::parseListen(o.listen);
+  arl::WebOptions web = arl::parseListen(o.listen);
+  if (!o.token_file.empty()) web.token = arl::readTokenFile(o.token_file);
+  if (web.token.empty() && !arl::isLoopback(web.host)) {
+    throw std::invalid_argument("--listen " + o.listen +
+                                " is reachable from other machines: give --token-file");
+  }
   if (!o.experiment.empty()) arl::validateExperimentId(o.experiment);
   const std::string expert_id = o.expert_id.empty() ? defaultExpertId() : o.expert_id;
   arl::dds::Participant participant(o.domain, "arl-expert/" + expert_id);
   arl::RatingDesk desk(participant, expert_id, o.experiment, "web");
   arl::WebServer server(desk, web);
-  const std::string url = server.start();
+  const std::string url =
+      server.start() + (web.token.empty() ? "" : "?token=<the token in " + o.token_file + ">");
   std::cout << "arl-expert: rating page for " << expert_id << " at " << url << std::endl;
   while (!arl::shutdownRequested()) desk.poll(20ms);
   server.stop();
@@ -91,6 +99,8 @@ int main(int argc, char** argv) {
   addPersonOptions(*web, person);
   web->add_option("--listen", person.listen, "HOST:PORT of the page (port 0: any free port)")
       ->capture_default_str();
+  web->add_option("--token-file", person.token_file,
+                  "File holding the page's access token (required unless bound to loopback)");
   PersonOptions tty_person;
   CLI::App* tty = app.add_subcommand("tty", "Rate in this terminal (works over ssh)");
   addPersonOptions(*tty, tty_person);

@@ -44,3 +44,7 @@ add_test(NAME integration.run_expert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/run_expert_screens)
 set_tests_properties(integration.run_expert PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME integration.web_token
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_token.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_token_screens)
+set_tests_properties(integration.web_token PROPERTIES LABELS integration TIMEOUT 300)

@@ -60,10 +60,9 @@ nlohmann::json queryView(const PendingQuery& p) {
           {"outcome", array(q.outcome())},
           {"scale_min", q.scale_min()},
           {"scale_max", q.scale_max()},
-          {"prediction",
-           q.prediction_std() >= 0.0
-               ? nlohmann::json{{"mean", q.prediction_mean()}, {"std", q.prediction_std()}}
-               : nlohmann::json(nullptr)},
+          {"prediction", q.prediction_std() >= 0.0 ? nlohmann::json{{"mean", q.prediction_mean()},
+                                                                    {"std", q.prediction_std()}}
+                                                   : nlohmann::json(nullptr)},
           {"scene", scene(q.task_config())},
           {"trajectory",
            {{"duration", t.duration()},

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "clients/expert/web/access_token.h"
 #include "clients/expert/web/query_view.h"
 #include "clients/expert/web/web_assets.h"
 
@@ -73,6 +74,37 @@ WebServer::WebServer(RatingDesk& desk, WebOptions options)
 WebServer::~WebServer() { stop(); }
 
 void WebServer::routes() {
+  if (!options_.token.empty()) {
+    // Every request, the page itself included, shows the token: in the page's URL (?token=, the
+    // link the expert is given), then in the cookie set from it, or in an Authorization header.
+    server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      std::string given;
+      if (req.has_param("token")) {
+        given = req.get_param_value("token");
+      } else if (req.has_header("Authorization")) {
+        const std::string h = req.get_header_value("Authorization");
+        if (h.rfind("Bearer ", 0) == 0) given = h.substr(7);
+      } else {
+        const std::string cookies = req.get_header_value("Cookie");
+        const auto at = cookies.find("arl_token=");
+        if (at != std::string::npos) {
+          const auto end = cookies.find(';', at);
+          given = cookies.substr(at + 10, end == std::string::npos ? end : end - at - 10);
+        }
+      }
+      if (!sameSecret(given, options_.token)) {
+        refuse(
+            res, 401,
+            given.empty() ? "this page needs its access token (?token=...)" : "wrong access token");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      if (req.has_param("token")) {
+        res.set_header("Set-Cookie",
+                       "arl_token=" + options_.token + "; HttpOnly; SameSite=Strict; Path=/");
+      }
+      return httplib::Server::HandlerResponse::Unhandled;
+    });
+  }
   for (const WebAsset& a : webAssets()) {
     const std::string path = a.path == std::string("index.html") ? "/" : "/" + std::string(a.path);
     server_->Get(path, [a](const httplib::Request&, httplib::Response& res) {

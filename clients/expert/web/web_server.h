@@ -18,7 +18,8 @@ namespace arl {
 
 struct WebOptions {
   std::string host = "127.0.0.1";
-  int port = 8080;  // 0: any free port
+  int port = 8080;    // 0: any free port
+  std::string token;  // empty: no token (loopback only)
 };
 
 // "HOST:PORT" -> options; throws std::invalid_argument naming what is wrong.
