@@ -151,6 +151,17 @@ try:
     episode2 = int(driver.find_element(By.ID, "current").text.split("episode ")[1].split(",")[0])
     if "hidden" not in attr("prediction", "class"):
         fail("the prediction of a new query is visible before rating")
+    # Calibration: the rollout rated 795 is offered as an anchor, viewable in the viewer.
+    anchors = driver.find_elements(By.CSS_SELECTOR, "#anchors li")
+    if len(anchors) != 1 or "you rated 795" not in anchors[0].text:
+        fail("the anchors are %r" % [a.text for a in anchors])
+    anchors[0].click()
+    wait(lambda: "Viewing query 1" in text("anchor-banner") and "which you rated 795" in text("anchor-banner"),
+         "the anchor in the viewer")
+    shot("calibration-anchor")
+    driver.find_element(By.TAG_NAME, "body").click()
+    keys(Keys.ESCAPE)
+    wait(lambda: "hidden" in attr("anchor-banner", "class"), "back from the anchor")
     keys("c")
     wait(lambda: attr("ack", "data-verdict") == "cant-judge", "the ack of can't judge")
     if "will not be asked again" not in text("ack") or "can't judge" not in text("history"):

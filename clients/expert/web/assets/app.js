@@ -19,6 +19,8 @@ const state = {
   expert: "",
   outcomeRange: {},
   firstShown: new Map(),
+  rated: [],              // {q, rating}: this page's accepted ratings, for the calibration anchors
+  anchorShown: null,      // the anchor drawn in the viewer instead of the current query
   revealed: false,        // the model's prediction for the current query has been shown
   surpriseArmed: null,    // "key value": a surprising value the expert was asked to look at again  // key -> performance.now() of the first showing       // experiment -> {lo, hi} over the outcomes seen
 };
@@ -91,6 +93,7 @@ function chooseCurrent() {
 
 function show(q) {
   const same = state.current && keyOf(state.current) === keyOf(q);
+  if (!same) { state.anchorShown = null; $("anchor-banner").classList.add("hidden"); }
   state.current = q;
   if (!same) {
     // The expert's time counts from the first showing, across skips.
@@ -105,6 +108,7 @@ function show(q) {
     setupBar(q);
     renderValue();
     renderPrediction();
+    renderAnchors();
   }
   $("work").classList.remove("idle");
   const c = $("current");
@@ -313,6 +317,7 @@ function onAck(a) {
   showAck(a.accepted ? "accepted" : "refused", words + " · round trip " + rtt.toFixed(0) + " ms",
           a.accepted ? (a.cant_judge ? "cant-judge" : "accepted") : a.words);
   addHistory(s.query, a.rating, a.accepted, a.accepted ? "" : a.words);
+  if (a.accepted && !a.cant_judge) state.rated.push({ q: s.query, rating: a.rating });
   // Reveal: what the model expected, next to what was rated (until the next query is drawn).
   if (a.accepted && !a.cant_judge && s.query.prediction) {
     const p = s.query.prediction;
@@ -560,6 +565,47 @@ function drawOutcome(q) {
   svg.innerHTML = s;
 }
 
+// ---------- calibration anchors ----------
+// The two or three rollouts this expert already rated that lie nearest to the query in outcome
+// space, with the ratings given, so that the scale stays steady over a long session.
+function anchorsFor(q) {
+  const d = (a, b) => Math.hypot(...a.map((v, i) => v - b[i]));
+  return state.rated
+      .filter((r) => r.q.experiment_id === q.experiment_id && r.q.outcome.length === q.outcome.length)
+      .map((r) => ({ ...r, distance: d(r.q.outcome, q.outcome) }))
+      .sort((a, b) => a.distance - b.distance)
+      .slice(0, 3);
+}
+function renderAnchors() {
+  const q = state.current, ol = $("anchors");
+  ol.textContent = "";
+  const list = q ? anchorsFor(q) : [];
+  $("anchors-empty").style.display = list.length ? "none" : "";
+  for (const a of list) {
+    const li = document.createElement("li");
+    li.dataset.query = a.q.query_id;
+    li.innerHTML = "Query " + a.q.query_id + ": you rated <b>" + esc(fmt(a.rating)) + "</b>" +
+        ' <span class="muted">· distance ' + (+a.distance.toPrecision(2)) + "</span>";
+    li.onclick = () => showAnchor(a);
+    ol.appendChild(li);
+  }
+}
+function showAnchor(a) {
+  state.anchorShown = a;
+  viewer.load(a.q);
+  const b = $("anchor-banner");
+  b.classList.remove("hidden");
+  b.textContent = "Viewing query " + a.q.query_id + " (episode " + a.q.episode_id + "), which you rated " +
+      fmt(a.rating) + ". Click here or press Esc to return to query " + (state.current ? state.current.query_id : "") + ".";
+}
+function hideAnchor() {
+  if (!state.anchorShown) return;
+  state.anchorShown = null;
+  $("anchor-banner").classList.add("hidden");
+  viewer.load(state.current);
+}
+$("anchor-banner").onclick = hideAnchor;
+
 // ---------- keyboard ----------
 document.addEventListener("keydown", (e) => {
   if (e.ctrlKey || e.metaKey || e.altKey) return;
@@ -590,7 +636,7 @@ document.addEventListener("keydown", (e) => {
     case ".": viewer.step(1); break;
     case "r": viewer.replay(); break;
     case "?": help.classList.remove("hidden"); break;
-    case "Escape": $("value").blur(); break;
+    case "Escape": hideAnchor(); $("value").blur(); break;
     default: return;  // let the browser have every other key
   }
   e.preventDefault();
