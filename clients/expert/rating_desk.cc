@@ -44,7 +44,9 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
       const auto s = sent_.find(key);
       if (s != sent_.end() && !s->second.acknowledged) resend.push_back(s->second.rating);
       if (!pending_.count(key)) {
-        pending_[key] = PendingQuery{query, next_arrival_++, std::chrono::steady_clock::now()};
+        const auto& ts = q.info.source_timestamp;
+        pending_[key] = PendingQuery{query, next_arrival_++, std::chrono::steady_clock::now(),
+                                     1e-6 * static_cast<double>(ts.to_ns())};
         any = true;
       }
     }

@@ -26,6 +26,7 @@ struct PendingQuery {
   arl::dds::RewardQuery query;
   std::uint64_t arrival = 0;  // order of first arrival at this client: the queue is oldest first
   std::chrono::steady_clock::time_point received;
+  double published_ms = 0.0;  // the writer's source timestamp, ms since the epoch (latency figures)
 };
 
 // The answer to one of this client's ratings.

@@ -57,6 +57,7 @@ nlohmann::json queryView(const PendingQuery& p) {
           {"episode_id", q.episode_id()},
           {"iteration", q.iteration()},
           {"arrival", p.arrival},
+          {"published_ms", p.published_ms},
           {"outcome", array(q.outcome())},
           {"scale_min", q.scale_min()},
           {"scale_max", q.scale_max()},

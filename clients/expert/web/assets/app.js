@@ -24,6 +24,7 @@ const state = {
   revealed: false,        // the model's prediction for the current query has been shown
   surpriseArmed: null,    // "key value": a surprising value the expert was asked to look at again  // key -> performance.now() of the first showing       // experiment -> {lo, hi} over the outcomes seen
 };
+const bench = (window.arlBench = { visible: [], ack: [] });
 const keyOf = (q) => q.experiment_id + "/" + q.query_id;
 
 // ---------- the event stream ----------
@@ -48,6 +49,11 @@ function onState(s) {
   const before = new Set(state.queries.map(keyOf));
   state.queries = s.queries;
   const fresh = state.queries.some((q) => !before.has(keyOf(q)));
+  // Latency figures (bench/web_latency.sh): publication (the DDS source timestamp, same machine
+  // clock) to the query being in the page.
+  for (const q of state.queries) {
+    if (!before.has(keyOf(q)) && q.published_ms > 0) bench.visible.push(Date.now() - q.published_ms);
+  }
   if (fresh && document.hidden && $("sound").checked) beep();
   for (const a of s.acks) {
     if (!state.acks.has(a.sequence)) { state.acks.set(a.sequence, a); onAck(a); }
@@ -307,6 +313,7 @@ function onAck(a) {
   if (!s || s.key !== a.experiment_id + "/" + a.query_id) return;
   const rtt = performance.now() - s.t0;
   state.lastLatency = rtt;
+  bench.ack.push(rtt);
   state.submitting = null;
   setHealth(true);
   const words = a.accepted && a.cant_judge
