@@ -51,7 +51,15 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
       }
     }
     for (const auto& a : acks) {
-      if (!a.valid() || a.data.expert_id() != expert_id_) continue;
+      if (!a.valid()) continue;
+      if (a.data.verdict() == arl::dds::RATING_ACCEPTED &&
+          (experiment_id_.empty() || a.data.experiment_id() == experiment_id_)) {
+        answered_.push_back(
+            Answered{a.data.experiment_id(), a.data.query_id(), a.data.expert_id()});
+        if (answered_.size() > kAcksKept) answered_.pop_front();
+        any = true;
+      }
+      if (a.data.expert_id() != expert_id_) continue;
       const Key key{a.data.experiment_id(), a.data.query_id()};
       const auto s = sent_.find(key);
       if (s == sent_.end() || s->second.acknowledged) continue;  // not ours, or a re-sent copy
@@ -136,6 +144,11 @@ std::vector<AckEvent> RatingDesk::acksAfter(std::uint64_t after) const {
     if (e.sequence > after) out.push_back(e);
   }
   return out;
+}
+
+std::vector<Answered> RatingDesk::answered() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return std::vector<Answered>(answered_.begin(), answered_.end());
 }
 
 std::uint64_t RatingDesk::version() const {

@@ -41,6 +41,13 @@ struct AckEvent {
   std::string rated_by;
 };
 
+// A query answered by some expert (this one or another), as its accepted RatingAck said.
+struct Answered {
+  std::string experiment_id;
+  std::uint64_t query_id = 0;
+  std::string expert_id;
+};
+
 // A rating a person gave, with what the record keeps about how.
 struct PersonRating {
   std::string experiment_id;
@@ -64,6 +71,9 @@ class RatingDesk {
   std::optional<PendingQuery> find(const std::string& experiment_id, std::uint64_t query_id) const;
   // Sends a rating. Returns an error sentence, or nothing once it is written.
   std::optional<std::string> submit(const PersonRating& r);
+  // The latest queries answered by anyone (oldest first): lets a page say who rated the query
+  // it was showing.
+  std::vector<Answered> answered() const;
   // Acks received after `after` (a sequence number), oldest first.
   std::vector<AckEvent> acksAfter(std::uint64_t after) const;
 
@@ -103,6 +113,7 @@ class RatingDesk {
   std::map<dds::fd::InstanceHandle_t, Key> keys_;  // a dispose carries only the instance
   std::map<Key, Sent> sent_;
   std::deque<AckEvent> acks_seen_;  // the latest few hundred
+  std::deque<Answered> answered_;   // the latest few hundred
 };
 
 }  // namespace arl

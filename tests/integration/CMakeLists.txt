@@ -48,3 +48,7 @@ add_test(NAME integration.web_token
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_token.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_token_screens)
 set_tests_properties(integration.web_token PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME integration.web_two_experts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_two_experts.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_two_experts_screens)
+set_tests_properties(integration.web_two_experts PROPERTIES LABELS integration TIMEOUT 300)

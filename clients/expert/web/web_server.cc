@@ -37,7 +37,15 @@ std::string stateEvent(const RatingDesk& desk) {
   const std::vector<AckEvent> all = desk.acksAfter(0);
   const std::size_t first = all.size() > 50 ? all.size() - 50 : 0;
   for (std::size_t i = first; i < all.size(); ++i) acks.push_back(ackView(all[i]));
+  json answered = json::array();
+  const std::vector<Answered> by = desk.answered();
+  for (std::size_t i = by.size() > 50 ? by.size() - 50 : 0; i < by.size(); ++i) {
+    answered.push_back({{"experiment_id", by[i].experiment_id},
+                        {"query_id", by[i].query_id},
+                        {"by", by[i].expert_id}});
+  }
   const json state{{"expert_id", desk.expertId()},
+                   {"answered", answered},
                    {"experiment_filter", desk.experimentFilter()},
                    {"queries", queries},
                    {"acks", acks}};

@@ -17,6 +17,7 @@ const state = {
   history: [],            // this session's ratings
   lastLatency: null,
   expert: "",
+  answered: [],           // {experiment_id, query_id, by}: queries answered by anyone, latest last
   outcomeRange: {},
   firstShown: new Map(),
   rated: [],              // {q, rating}: this page's accepted ratings, for the calibration anchors
@@ -48,6 +49,7 @@ function onState(s) {
       (s.experiment_filter ? " · experiment " + s.experiment_filter : " · every experiment");
   const before = new Set(state.queries.map(keyOf));
   state.queries = s.queries;
+  state.answered = s.answered || [];
   const fresh = state.queries.some((q) => !before.has(keyOf(q)));
   // Latency figures (bench/web_latency.sh): publication (the DDS source timestamp, same machine
   // clock) to the query being in the page.
@@ -92,6 +94,16 @@ function chooseCurrent() {
     // Still pending: keep it (its data may have been refreshed).
     state.current = state.queries.find((q) => keyOf(q) === keyOf(state.current));
     return;
+  }
+  // The query shown was answered: by another expert, say who (ours is acknowledged in onAck).
+  const gone = state.current;
+  if (gone && !(state.submitting && state.submitting.key === keyOf(gone))) {
+    const a = state.answered.find((x) => x.experiment_id === gone.experiment_id && x.query_id === gone.query_id);
+    if (a && a.by !== state.expert) {
+      showAck("elsewhere", "Query " + gone.query_id + " was rated by " + a.by + " meanwhile; nothing of yours was sent.", "rated-elsewhere");
+    } else if (!a && !state.history.some((h) => h.ok && keyOf(h.q) === keyOf(gone))) {
+      showAck("elsewhere", "Query " + gone.query_id + " is no longer pending (answered elsewhere, or withdrawn).", "gone");
+    }
   }
   const next = ordered()[0];
   if (next) show(next); else showNothing();
