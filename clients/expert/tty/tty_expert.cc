@@ -76,7 +76,7 @@ void TtyExpert::prompt() {
   if (!current_) return;
   out_ << "Rating " << number(current_->query.scale_min()) << " .. "
        << number(current_->query.scale_max())
-       << " (s skip, c can't judge, u undo, r redraw, ? help, q quit) > " << std::flush;
+       << " (s skip, c can't judge, r redraw, ? help, q quit) > " << std::flush;
 }
 
 void TtyExpert::handle(const std::string& raw) {
@@ -88,7 +88,7 @@ void TtyExpert::handle(const std::string& raw) {
   if (line == "?") {
     out_ << "  A number (Enter) rates the query shown; s skips it (it stays in the queue);\n"
             "  c: can't judge (it is not asked again and adds nothing to the model);\n"
-            "  u takes back your last accepted rating; r redraws; q quits.\n";
+            "  r redraws; q quits. (u, undo, needs amendments, which are not built yet.)\n";
     return prompt();
   }
   if (line == "u") return undo();

@@ -1,8 +1,8 @@
 // arl-expert tty: the rating flow in a terminal (works over ssh). Each query is drawn in text
 // (the outcome the model rates and the rollout), then a prompt takes a rating, validated here
 // and re-asked on bad input; `s` skips (the query stays in the queue), `c` says "can't judge"
-// (never asked again, no observation), `u` takes back the last
-// rating, `r` redraws, `?` helps, `q` quits. Line-based, so that any terminal can have it.
+// (never asked again, no observation), `r` redraws, `?` helps, `q` quits. (`u`, undo, says that
+// amendments are not built yet.) Line-based, so that any terminal can have it.
 #pragma once
 
 #include <map>
