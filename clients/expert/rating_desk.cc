@@ -16,15 +16,18 @@ RatingDesk::RatingDesk(dds::Participant& participant, std::string expert_id,
       client_kind_(std::move(client_kind)),
       queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
-      acks_(participant, topics::kRatingAck, dds::TopicClass::kWork) {
+      acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
+      status_(participant, topics::kExperimentStatus, dds::TopicClass::kState) {
   waiter_.attach(queries_.raw());
   waiter_.attach(acks_.raw());
+  waiter_.attach(status_.raw());
 }
 
 void RatingDesk::poll(std::chrono::milliseconds timeout) {
   waiter_.wait(timeout);
   const auto queries = queries_.take();
   const auto acks = acks_.take();
+  const auto statuses = status_.take();
   std::vector<arl::dds::ExpertRating> resend;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -81,6 +84,13 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
       }
       acks_seen_.push_back(std::move(e));
       if (acks_seen_.size() > kAcksKept) acks_seen_.pop_front();
+      any = true;
+    }
+    for (const auto& s : statuses) {
+      if (!s.valid() || (!experiment_id_.empty() && s.data.experiment_id() != experiment_id_)) {
+        continue;
+      }
+      experiments_[s.data.experiment_id()] = s.data;
       any = true;
     }
     if (any) changed();
@@ -149,6 +159,13 @@ std::vector<AckEvent> RatingDesk::acksAfter(std::uint64_t after) const {
 std::vector<Answered> RatingDesk::answered() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return std::vector<Answered>(answered_.begin(), answered_.end());
+}
+
+std::vector<arl::dds::ExperimentStatus> RatingDesk::experiments() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<arl::dds::ExperimentStatus> out;
+  for (const auto& [id, s] : experiments_) out.push_back(s);
+  return out;
 }
 
 std::uint64_t RatingDesk::version() const {

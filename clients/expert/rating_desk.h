@@ -74,6 +74,8 @@ class RatingDesk {
   // The latest queries answered by anyone (oldest first): lets a page say who rated the query
   // it was showing.
   std::vector<Answered> answered() const;
+  // The latest ExperimentStatus of each experiment shown (the page's progress panel).
+  std::vector<arl::dds::ExperimentStatus> experiments() const;
   // Acks received after `after` (a sequence number), oldest first.
   std::vector<AckEvent> acksAfter(std::uint64_t after) const;
 
@@ -101,6 +103,7 @@ class RatingDesk {
   dds::Reader<arl::dds::RewardQuery> queries_;
   dds::Writer<arl::dds::ExpertRating> ratings_;
   dds::Reader<arl::dds::RatingAck> acks_;
+  dds::Reader<arl::dds::ExperimentStatus> status_;
   dds::DataWaiter waiter_;
 
   mutable std::mutex mutex_;
@@ -114,6 +117,7 @@ class RatingDesk {
   std::map<Key, Sent> sent_;
   std::deque<AckEvent> acks_seen_;  // the latest few hundred
   std::deque<Answered> answered_;   // the latest few hundred
+  std::map<std::string, arl::dds::ExperimentStatus> experiments_;
 };
 
 }  // namespace arl

@@ -146,6 +146,9 @@ try:
     if "795" not in text("history"):
         fail("the history does not list the rating")
     shot("accepted")
+    # The learner's progress, from ExperimentStatus (the run is 60 rollouts long).
+    wait(lambda: "/60 · " in text("progress") and "queries so far" in text("progress"),
+         "the progress panel (ExperimentStatus)")
     # 5. The next query: "can't judge" (c), told in words that it is not asked again.
     q2 = wait(lambda: current() != q1 and current(), "the second query")
     episode2 = int(driver.find_element(By.ID, "current").text.split("episode ")[1].split(",")[0])
@@ -192,6 +195,7 @@ try:
                 shot("third-query-accepted")
         time.sleep(0.05)
     wait(lambda: current() == "", "the page to show nothing pending")
+
     wait(lambda: driver.title == "ARL rating", "the title without a count")
     shot("finished")
     print("web_expert_test: rated %d queries" % len(rated))

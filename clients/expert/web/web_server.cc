@@ -44,11 +44,20 @@ std::string stateEvent(const RatingDesk& desk) {
                         {"query_id", by[i].query_id},
                         {"by", by[i].expert_id}});
   }
-  const json state{{"expert_id", desk.expertId()},
-                   {"answered", answered},
-                   {"experiment_filter", desk.experimentFilter()},
-                   {"queries", queries},
-                   {"acks", acks}};
+  json experiments = json::array();
+  for (const arl::dds::ExperimentStatus& s : desk.experiments()) {
+    experiments.push_back({{"experiment_id", s.experiment_id()},
+                           {"task", s.task()},
+                           {"iteration", s.iteration()},
+                           {"rollouts", s.rollouts()},
+                           {"total_rollouts", s.total_rollouts()},
+                           {"queries", s.queries()},
+                           {"mean_predicted_reward", s.mean_predicted_reward()},
+                           {"finished", s.finished()}});
+  }
+  const json state{{"expert_id", desk.expertId()}, {"experiments", experiments},
+                   {"answered", answered},         {"experiment_filter", desk.experimentFilter()},
+                   {"queries", queries},           {"acks", acks}};
   return "event: state\ndata: " + state.dump() + "\n\n";
 }
 

@@ -62,6 +62,31 @@ function onState(s) {
   }
   renderQueue();
   chooseCurrent();
+  renderProgress(s.experiments || []);
+}
+
+// The learner's progress (ExperimentStatus) and a small curve of its predicted reward.
+const curves = {};  // experiment -> [[iteration, mean predicted reward]]
+function renderProgress(list) {
+  const el = $("progress");
+  if (!list.length) return;
+  el.innerHTML = list.map((e) => {
+    const c = (curves[e.experiment_id] = curves[e.experiment_id] || []);
+    if (!c.length || c[c.length - 1][0] !== e.iteration) c.push([e.iteration, e.mean_predicted_reward]);
+    return "<div><b>" + esc(e.experiment_id) + "</b> (" + esc(e.task) + ")" + (e.finished ? " finished" : "") +
+        '<div class="sub">iteration ' + e.iteration + " · rollouts " + e.rollouts + "/" + e.total_rollouts +
+        " · " + e.queries + " queries so far · predicted reward " + fmt(e.mean_predicted_reward) + "</div></div>";
+  }).join("");
+  const c = curves[(state.current || list[0]).experiment_id] || [];
+  const svg = $("curve");
+  if (c.length < 2) { svg.innerHTML = ""; return; }
+  const xs = c.map((p) => p[0]), ys = c.map((p) => p[1]);
+  const x0 = Math.min(...xs), x1 = Math.max(...xs), y0 = Math.min(...ys), y1 = Math.max(...ys);
+  const X = (x) => 4 + (x - x0) / (x1 - x0 || 1) * 218, Y = (y) => 54 - (y - y0) / (y1 - y0 || 1) * 48;
+  svg.innerHTML = '<polyline fill="none" stroke="#1f6feb" stroke-width="1.5" points="' +
+      c.map((p) => X(p[0]) + "," + Y(p[1])).join(" ") + '"/>' +
+      '<text x="222" y="10" font-size="10" text-anchor="end" fill="#69727d">' + fmt(y1) + "</text>" +
+      '<text x="222" y="58" font-size="10" text-anchor="end" fill="#69727d">' + fmt(y0) + "</text>";
 }
 
 // ---------- the queue ----------
