@@ -19,6 +19,8 @@ packages=(
   bc python3                                 # benchmark scripts
   docker.io docker-compose debootstrap       # images and the compose tests (deploy/docker/)
   iproute2 tcpdump                           # network-namespace tests (tests/netns/)
+  libcpp-httplib-dev                         # arl-expert web: HTTP server, Server-Sent Events
+  chromium chromium-driver python3-selenium curl  # the rating page's tests (a real browser)
 )
 
 SUDO=""

@@ -42,6 +42,11 @@ int main(int argc, char** argv) {
   runc->add_flag("--no-store", run.no_store, "Keep nothing durable (no store, no restarts)");
   runc->add_option("--restarts", run.restarts, "Restarts of crashed services before giving up")
       ->capture_default_str();
+  runc->add_option("--expert", run.expert, "Who rates: programmed, web, tty or none")
+      ->capture_default_str();
+  runc->add_option("--listen", run.listen, "--expert web: HOST:PORT of the rating page")
+      ->capture_default_str();
+  runc->add_option("--expert-id", run.expert_id, "--expert web/tty: your name (default: $USER)");
 
   int status_domain = 0;
   double status_wait = 1.5;

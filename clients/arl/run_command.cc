@@ -25,6 +25,7 @@
 #include "services/common/dds/topics.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
+#include "services/experiment/experiment.h"
 #include "services/store/experiment_store.h"
 
 extern char** environ;
@@ -141,6 +142,10 @@ int runRunCommand(const RunCommand& given) {
   }
   const pb::ExperimentConfig config = loadConfig(command.config, command.sets);
   if (command.workers < 1) throw ConfigError("--workers must be >= 1");
+  if (command.expert != "programmed" && command.expert != "web" && command.expert != "tty" &&
+      command.expert != "none") {
+    throw ConfigError("--expert '" + command.expert + "': use web, tty, programmed or none");
+  }
   const std::string experiment = command.experiment.empty()
                                      ? config.name() + "-" + std::to_string(getpid())
                                      : command.experiment;
@@ -175,7 +180,29 @@ int runRunCommand(const RunCommand& given) {
         launch(id, {bin + "/arl-sim-worker", "--domain", std::to_string(command.domain),
                     "--worker-id", id, "--experiment", experiment}));
   }
-  services.push_back(launch("arl-expert", with({bin + "/arl-expert", "programmed"}, common)));
+  const std::vector<std::string> person = {"--domain", std::to_string(command.domain),
+                                           "--experiment", experiment};
+  std::vector<std::string> person_id;
+  if (!command.expert_id.empty()) person_id = {"--expert-id", command.expert_id};
+  if (command.expert == "programmed") {
+    services.push_back(launch(
+        "arl-expert",
+        with({bin + "/arl-expert", "programmed", "--expert-id", kProgrammedExpertId}, common)));
+  } else if (command.expert == "web") {
+    // arl-expert prints the page's URL; the run waits for the person's ratings.
+    services.push_back(launch(
+        "arl-expert",
+        with(with({bin + "/arl-expert", "web", "--listen", command.listen}, person), person_id)));
+    std::cerr << "[arl] experiment " << experiment
+              << ": the learner waits for your ratings on the page (Ctrl-C stops)\n";
+  } else if (command.expert == "tty") {
+    services.push_back(
+        launch("arl-expert", with(with({bin + "/arl-expert", "tty"}, person), person_id)));
+  } else {  // none
+    std::cerr << "[arl] experiment " << experiment << " waits for an expert on DDS domain "
+              << command.domain << ", e.g.: arl-expert web --domain " << command.domain
+              << " --experiment " << experiment << "\n";
+  }
   std::vector<std::string> policy_args = with(
       {bin + "/arl-policy", "--out", command.out, "--min-workers", std::to_string(command.workers)},
       common);
@@ -184,7 +211,8 @@ int runRunCommand(const RunCommand& given) {
   } else {
     policy_args.insert(policy_args.end(), {"--store", command.store});
   }
-  if (!command.progress) policy_args.push_back("--no-progress");
+  // The terminal belongs to the person rating in it: the policy's progress line would garble it.
+  if (!command.progress || command.expert == "tty") policy_args.push_back("--no-progress");
   std::unique_ptr<Child> policy = launch("arl-policy", policy_args);
 
   int code = 0;

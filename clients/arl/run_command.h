@@ -1,6 +1,7 @@
 // `arl run [CONFIG] [--workers N] [--out DIR] [--set FRAGMENT]...`: the embedded default. Starts
-// arl-reward, N arl-sim-workers, the programmed arl-expert and arl-policy as separate processes
-// talking over DDS on this machine, waits for the experiment to finish, and stops them all.
+// arl-reward, N arl-sim-workers, an expert (programmed; or a person's web page or terminal; or
+// none, for an expert elsewhere) and arl-policy as separate processes talking over DDS on this
+// machine, waits for the experiment to finish, and stops them all.
 // A service that crashes is restarted on the experiment store (at most `restarts` times); the
 // expert leaving does not end the run: it waits for an expert and says so.
 // `arl run --resume DIR` continues the experiment in DIR's store with its own id and config.
@@ -24,6 +25,11 @@ struct RunCommand {
   std::string resume;  // an output directory of a stopped or crashed run: continue it
   int restarts = 5;    // restarts of a crashed service before the run gives up
   bool no_store = false;  // nothing durable (to measure what durability costs)
+  // Who rates: "programmed" (the paper's noisy expert), "web" (the rating page, served at
+  // `listen`), "tty" (this terminal) or "none" (an expert who joins from elsewhere).
+  std::string expert = "programmed";
+  std::string listen = "127.0.0.1:8080";
+  std::string expert_id;  // web / tty: the person's name in the record (default: $USER)
 };
 
 int runRunCommand(const RunCommand& command);

@@ -45,3 +45,25 @@ target_compile_definitions(bad_worker_test PRIVATE ARL_BIN_DIR="${ARL_BIN}"
 arl_warnings(bad_worker_test)
 add_dependencies(bad_worker_test arl arl-reward arl-policy arl-sim-worker arl-expert)
 gtest_discover_tests(bad_worker_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+# A person rating through the web page, played by headless Chromium; screenshots of every step
+# are kept in the build tree.
+add_test(NAME integration.web_expert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_expert_screens)
+set_tests_properties(integration.web_expert PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME integration.tty_expert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tty_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/tty_expert_panes)
+set_tests_properties(integration.tty_expert PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME integration.run_expert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/run_expert_screens)
+set_tests_properties(integration.run_expert PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME integration.web_token
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_token.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_token_screens)
+set_tests_properties(integration.web_token PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME integration.web_two_experts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_two_experts.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_two_experts_screens)
+set_tests_properties(integration.web_two_experts PROPERTIES LABELS integration TIMEOUT 300)

@@ -313,9 +313,10 @@ TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceNonSparse) {
   checkNeverAsksTwice(AcquisitionKind::kPI, false);
 }
 
-TEST(AcquisitionAlgorithmTest, NonFiniteExpertRatingThrows) {
+TEST(AcquisitionAlgorithmTest, InfiniteExpertRatingThrows) {
+  // (NaN is kCantJudge, below.)
   for (const double bad :
-       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+       {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
     AcquisitionAlgorithm algo =
         make(AcquisitionKind::kPI, fixedHyperparameters(), theta(1.0, 1.0, 0.1));
     EXPECT_THROW(algo.update(0, {1, 2}, {scalar(0.0), scalar(3.0)},
@@ -323,6 +324,29 @@ TEST(AcquisitionAlgorithmTest, NonFiniteExpertRatingThrows) {
                  std::invalid_argument);
     EXPECT_EQ(algo.model().size(), 0);  // the bad rating was not added
   }
+}
+
+TEST(AcquisitionAlgorithmTest, CantJudgeIsRatedButUninformative) {
+  // The standard algorithm with lambda = 0 asks about every unrated candidate until none is left.
+  AcquisitionOptions o = fixedHyperparameters();
+  o.sparse = false;
+  o.lambda = 0.0;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  std::map<std::uint64_t, int> asked;
+  const Expert expert = [&](std::uint64_t id, const Outcome&) {
+    // (A second question about episode 2 gets a rating, so that a broken algorithm ends.)
+    return ++asked[id] == 1 && id == 2 ? kCantJudge : 1.0;
+  };
+  const std::vector<Query> q =
+      algo.update(0, {1, 2, 3}, {scalar(0.0), scalar(5.0), scalar(10.0)}, expert);
+  EXPECT_EQ(asked[2], 1);  // never asked again
+  EXPECT_EQ(q.size(), 3u);
+  EXPECT_EQ(algo.model().size(), 2);  // no observation from the episode that was not judged
+  EXPECT_EQ(algo.queries(), 3);       // but it was asked: it counts against the budget
+  EXPECT_EQ(algo.stops().exhausted, 1);
+  algo.update(1, {4}, {scalar(2.5)}, expert);
+  EXPECT_EQ(asked[2], 1);
+  for (const Query& x : q) EXPECT_EQ(std::isnan(x.rating), x.episode_id == 2);
 }
 
 TEST(AcquisitionAlgorithmTest, RejectsMalformedInput) {

@@ -60,6 +60,7 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
       status_(participant, topics::kModelStatus, dds::TopicClass::kState),
+      book_(config.query().scale_min(), config.query().scale_max(), !options_.vanilla),
       journal_(store_dir, experiment_id_, config, store_options) {}
 
 void RewardService::run() {
@@ -204,6 +205,11 @@ arl::dds::RewardReply RewardService::answer(const arl::dds::RewardRequest& reque
     reply.query_episode_ids().push_back(q.episode_id);
     reply.query_ratings().push_back(q.rating);
     reply.query_sigma_ratios().push_back(q.sigma_ratio);
+    const RatingRecord* r = book_.ofEpisode(q.episode_id);
+    reply.query_expert_ids().push_back(r ? r->expert_id : "");
+    reply.query_client_kinds().push_back(r ? r->client_kind : "");
+    reply.query_expert_seconds().push_back(r ? r->expert_seconds : 0.0);
+    reply.query_prediction_visible().push_back(r ? r->prediction_visible : false);
   }
   const Hyperparameters& h = acquisition_.model().hyperparameters();
   reply.signal_std(h.signal_std);
@@ -239,7 +245,14 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
   q.seed(e.seed);
   q.scale_min(config_.query().scale_min());
   q.scale_max(config_.query().scale_max());
+  q.prediction_std(-1.0);
+  if (!options_.vanilla) {
+    const Prediction p = acquisition_.predict(e.outcome);
+    q.prediction_mean(p.mean[0]);
+    q.prediction_std(p.stddev()[0]);
+  }
   pending_ = q;
+  book_.open(q.query_id(), episode_id);
   publishModelStatus(1);
   queries_.write(q);
   auto announced = std::chrono::steady_clock::now();
@@ -281,30 +294,45 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       ack.verdict(arl::dds::RATING_INVALID);
       why << "expert_id has " << rating.expert_id().size() << " characters (at most "
           << kMaxExpertId << ")";
-    } else if (kept && kept->expert_id == rating.expert_id() && kept->rating == rating.rating()) {
+    } else if (kept && kept->expert_id == rating.expert_id() &&
+               (kept->rating == rating.rating() ||
+                (rating.cant_judge() && std::isnan(kept->rating)))) {
       // The expert's own rating again (its ack was lost, or it re-sent): it is kept, once.
       ack.verdict(arl::dds::RATING_ACCEPTED);
       why << "query " << rating.query_id() << ": this rating is already stored";
     } else if (rated_queries_.count(rating.query_id())) {
       ack.verdict(arl::dds::RATING_ALREADY_RATED);
-      why << "query " << rating.query_id() << " was already rated";
+      const RatingRecord* first = book_.ofQuery(rating.query_id());
+      const std::string who = first ? first->expert_id : (kept ? kept->expert_id : "");
+      ack.rated_by(who);
+      why << "query " << rating.query_id() << " was already rated"
+          << (who.empty() ? "" : " by " + who);
     } else if (!waiting_for || *waiting_for != rating.query_id() || accepted) {
       ack.verdict(arl::dds::RATING_UNKNOWN_QUERY);
       why << "query " << rating.query_id() << " is not pending";
-    } else if (!std::isfinite(rating.rating())) {
+    } else if (rating.cant_judge() && options_.vanilla) {
+      ack.verdict(arl::dds::RATING_NOT_ALLOWED);
+      why << "vanilla RL needs a rating of every rollout: \"can't judge\" is not allowed";
+    } else if (!rating.cant_judge() && !std::isfinite(rating.rating())) {
       ack.verdict(arl::dds::RATING_NOT_FINITE);
       why << "the rating is not a finite number";
-    } else if (rating.rating() < lo || rating.rating() > hi) {
+    } else if (!rating.cant_judge() && (rating.rating() < lo || rating.rating() > hi)) {
       ack.verdict(arl::dds::RATING_OUT_OF_RANGE);
       why << "rating " << rating.rating() << " outside [" << lo << ", " << hi << "]";
     } else {
+      arl::dds::ExpertRating stored = rating;
+      if (rating.cant_judge()) stored.rating(kCantJudge);
       try {
-        journal_.recordRating(pending_slot_, rating);  // committed before the ack is sent
+        journal_.recordRating(pending_slot_, stored);  // committed before the ack is sent
         crashPoint(journal_.ratings());
         ack.verdict(arl::dds::RATING_ACCEPTED);
         rated_queries_.insert(rating.query_id());
-        accepted = rating.rating();
+        accepted = stored.rating();
         stored_now = true;
+        // The provenance of the record (client, the expert's time, what was visible).
+        book_.submit(RatingSubmission{rating.query_id(), rating.expert_id(), rating.rating(),
+                                      rating.client_kind(), rating.expert_seconds(),
+                                      rating.prediction_visible(), rating.cant_judge()});
       } catch (const store::StoreError& e) {
         ack.verdict(arl::dds::RATING_NOT_STORED);
         why << "the rating could not be stored, send it again later: " << e.what();

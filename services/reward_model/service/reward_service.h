@@ -17,6 +17,7 @@
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 #include "services/experiment/experiment.h"
+#include "services/reward_model/service/rating_book.h"
 #include "services/reward_model/service/reward_journal.h"
 #include "services/reward_model/service/sender_budget.h"
 
@@ -75,6 +76,7 @@ class RewardService {
   std::map<std::uint32_t, Answered> answered_;  // by iteration
   std::map<std::uint64_t, std::uint64_t> query_of_episode_;
   std::set<std::uint64_t> rated_queries_;
+  RatingBook book_;  // the provenance of every accepted rating, and who rated a query
   std::optional<arl::dds::RewardQuery> pending_;
   RewardJournal journal_;
   RewardJournal::Slot pending_slot_;
