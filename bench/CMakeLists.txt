@@ -21,3 +21,8 @@ add_executable(dds_dispatch_bench dds_dispatch_bench.cc)
 target_link_libraries(dds_dispatch_bench PRIVATE arl_policy_service)
 arl_warnings(dds_dispatch_bench)
 add_dependencies(dds_dispatch_bench arl-sim-worker)
+
+# The grasping task's label mix under random parameters and the 5-NN separability of the forces.
+add_executable(grasp_labels grasp_labels.cc)
+target_link_libraries(grasp_labels PRIVATE arl_sim)
+arl_warnings(grasp_labels)

@@ -4,9 +4,10 @@ add_subdirectory(policy_search)
 add_subdirectory(experiment)
 
 # arl_config: protobuf text-format configs -> the libraries' option structs and tasks.
-add_library(arl_config STATIC common/config.cc)
+add_library(arl_config STATIC common/config.cc common/grasp_config.cc common/prior_ratings.cc)
 target_include_directories(arl_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(arl_config PUBLIC arl_proto arl_experiment arl_sim)
+target_link_libraries(arl_config PUBLIC arl_proto arl_experiment arl_sim
+                      PRIVATE nlohmann_json::nlohmann_json)
 arl_warnings(arl_config)
 
 # arl_dds: DDS participant, QoS presets and typed endpoints (the service shells' plumbing).
@@ -18,7 +19,7 @@ target_link_libraries(arl_dds PUBLIC arl_idl arl_sim fastrtps)
 arl_warnings(arl_dds)
 
 # arl_report: experiment directories (CSV, summary.json, SVG curves).
-add_library(arl_report STATIC common/report.cc)
+add_library(arl_report STATIC common/report.cc common/grasp_report.cc)
 target_include_directories(arl_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_report PUBLIC arl_config nlohmann_json::nlohmann_json)
 arl_warnings(arl_report)

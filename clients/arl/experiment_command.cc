@@ -16,6 +16,7 @@
 
 #include "clients/expert/programmed_expert.h"
 #include "services/common/config.h"
+#include "services/common/grasp_config.h"
 
 namespace arl {
 namespace {
@@ -30,13 +31,21 @@ SeedRun runSeed(const pb::ExperimentConfig& config, const std::function<void(int
   const std::unique_ptr<Task> task = makeTask(config.task());
   const ExperimentOptions options = toExperimentOptions(config);
   const ProgrammedExpert expert(config.expert().noise_std(), config.seed());
+  // A grasp hand whose joint fails mid-run (Fig. 10): episodes from after_episode on run on it.
+  std::unique_ptr<Task> broken;
+  if (config.task().has_grasp() && config.task().grasp().has_joint_failure()) {
+    broken = std::make_unique<GraspTask>(graspOptionsFor(
+        config.task().grasp(), config.task().grasp().joint_failure().after_episode()));
+  }
   SeedRun run;
   run.seed = config.seed();
   const auto t0 = Clock::now();
   const RolloutExecutor execute = [&](const Episode& e) {
     const auto s0 = Clock::now();
-    Rollout r = task->execute(e.omega, e.context, e.seed);
+    const Task& t = broken && graspJointFailed(config.task().grasp(), e.id) ? *broken : *task;
+    Rollout r = t.execute(e.omega, e.context, e.seed);
     run.simulation_seconds += secondsSince(s0);
+    run.rollout_ground_truth.push_back(r.ground_truth);
     return r;
   };
   const RatingSource rate = [&](const Episode& e, const Rollout& r) {

@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include "services/common/grasp_config.h"
+#include "services/common/prior_ratings.h"
 #include "sim/five_link_task.h"
 #include "sim/via_point_task.h"
 
@@ -155,10 +158,13 @@ void validateConfig(const pb::ExperimentConfig& c) {
     require(v.basis_functions() >= 2, "task.via_point.basis_functions", "must be >= 2");
     require(v.time_step() > 0.0 && v.time_step() < v.duration(), "task.via_point.time_step",
             "must be > 0 and below duration");
+  } else if (t.has_grasp()) {
+    validateGraspConfig(t.grasp());
   }
 }
 
 std::unique_ptr<Task> makeTask(const pb::TaskConfig& t) {
+  if (t.has_grasp()) return std::make_unique<GraspTask>(graspOptions(t.grasp()));
   if (t.has_via_point()) {
     const auto& v = t.via_point();
     ViaPointOptions o;
@@ -193,6 +199,9 @@ std::unique_ptr<Task> makeTask(const pb::TaskConfig& t) {
 }
 
 std::string taskName(const pb::ExperimentConfig& c) {
+  if (c.task().has_grasp()) {
+    return c.task().grasp().object() == pb::GRASP_PESTLE ? "grasp_pestle" : "grasp_box";
+  }
   if (c.task().has_via_point()) {
     const auto& v = c.task().via_point();
     const int k = v.points_size() > 0 ? v.points_size() / 2 : static_cast<int>(v.via_points());
@@ -287,6 +296,11 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
   a.bounds.max_length_scale = rm.max_length_scale();
   a.bounds.min_noise_std = rm.min_noise_std();
   a.bounds.max_noise_std = rm.max_noise_std();
+  if (q.no_queries()) {  // the threshold is never passed and nothing is forced
+    a.lambda = std::numeric_limits<double>::infinity();
+    a.initial_ratings = 0;
+  }
+  if (rm.has_prior_ratings()) o.prior_ratings = readPriorRatings(rm.prior_ratings(), outcome_dim);
   return o;
 }
 

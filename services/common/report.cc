@@ -11,6 +11,8 @@
 #include <google/protobuf/text_format.h>
 
 #include "services/common/config.h"
+#include "services/common/grasp_report.h"
+#include "services/common/prior_ratings.h"
 
 namespace arl {
 namespace {
@@ -234,12 +236,23 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
   for (const SeedRun& r : runs) {
     writeSeedCsv(dir + "/seed-" + std::to_string(r.seed) + ".csv", r);
     writeQueriesCsv(dir + "/queries-" + std::to_string(r.seed) + ".csv", r);
+    writeRatingsJsonl(dir + "/ratings-" + std::to_string(r.seed) + ".jsonl", r.result.queries,
+                      "programmed");
+    if (config.task().has_grasp()) {
+      writeLabelsCsv(dir + "/labels-" + std::to_string(r.seed) + ".csv", r,
+                     static_cast<int>(config.policy_search().rollouts_per_iteration()));
+    }
     simulation += r.simulation_seconds;
   }
   const std::string task = taskName(config);
   const std::string acquisition = acquisitionName(config);
   const nlohmann::json summary = summarize(task, acquisition, runs, wall_seconds);
   writeJson(dir + "/summary.json", summary);
+  if (config.task().has_grasp()) {
+    writeJson(
+        dir + "/grasp.json",
+        graspSummary(runs, static_cast<int>(config.policy_search().rollouts_per_iteration())));
+  }
   writeJson(dir + "/timing.json",
             {{"wall_seconds", wall_seconds},
              {"simulation_seconds", simulation},

@@ -18,6 +18,8 @@ struct SeedRun {
   ExperimentResult result;
   double simulation_seconds = 0.0;  // time spent inside the task's execute()
   double wall_seconds = 0.0;
+  // Ground truth of every rollout in episode order (filled by `arl experiment`; may be empty).
+  std::vector<double> rollout_ground_truth;
 };
 
 // One line of a plot: the mean over seeds, iteration by iteration.
@@ -41,7 +43,9 @@ void writeCurvesSvg(const std::string& path, const std::string& title,
 void writeJson(const std::string& path, const nlohmann::json& value);
 
 // Everything an experiment directory holds: seed-K.csv and queries-K.csv per seed,
-// summary.json, timing.json, curves.svg and config.txt (the effective configuration).
+// ratings-K.jsonl (the expert's answers, the transfer format of services/common/prior_ratings.h),
+// summary.json, timing.json, curves.svg and config.txt (the effective configuration); for the
+// grasping task also labels-K.csv and grasp.json (services/common/grasp_report.h).
 // Returns the summary.
 nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::ExperimentConfig& config,
                                       const std::vector<SeedRun>& runs, double wall_seconds,

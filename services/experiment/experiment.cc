@@ -26,8 +26,16 @@ PolicySearch makePolicySearch(const Task& task, const ExperimentOptions& options
 }
 
 AcquisitionAlgorithm makeAcquisitionAlgorithm(const Task& task, const ExperimentOptions& options) {
+  RewardModel model(task.outcomeDim(), options.hyperparameters, options.prior_mean);
+  for (const PriorRating& r : options.prior_ratings) model.addRating(r.outcome, r.rating);
+  const AcquisitionOptions& a = options.acquisition;
+  if (!options.prior_ratings.empty() && a.fit_hyperparameters &&
+      model.size() >= a.fit_after_ratings) {
+    model.fitHyperparameters(a.bounds, a.restarts,
+                             episodeSeed(options.seed, SeedStream::kModel, 2));
+  }
   return AcquisitionAlgorithm(
-      RewardModel(task.outcomeDim(), options.hyperparameters, options.prior_mean),
+      std::move(model),
       makeAcquisitionFunction(options.function, episodeSeed(options.seed, SeedStream::kModel, 0)),
       options.acquisition, episodeSeed(options.seed, SeedStream::kModel, 1));
 }

@@ -18,6 +18,12 @@
 
 namespace arl {
 
+// A rating from an earlier experiment that the reward model starts from (reward transfer).
+struct PriorRating {
+  Outcome outcome;
+  double rating = 0.0;
+};
+
 struct ExperimentOptions {
   std::uint64_t seed = 1;
   int total_rollouts = 800;
@@ -30,6 +36,8 @@ struct ExperimentOptions {
   PriorMean prior_mean = PriorMean::kZero;
   AcquisitionFunctionOptions function;
   AcquisitionOptions acquisition;
+  // D before the first iteration (Fig. 11); the hyperparameters are fitted to it if fitting is on.
+  std::vector<PriorRating> prior_ratings;
 };
 
 struct IterationRecord {

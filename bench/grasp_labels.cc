@@ -1,0 +1,68 @@
+// Measures the grasping task's label mix under random parameters (omega ~ N(0, I), the initial
+// policy's distribution) and whether the outcome (fingertip force magnitudes) separates the
+// classes: leave-one-out k-nearest-neighbour accuracy against the majority class's share.
+//   grasp_labels [samples=200] [box|pestle] [gain_scale] [shake_amplitude] [shake_frequency]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sim/grasp_task.h"
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 200;
+  arl::GraspOptions o;
+  if (argc > 2 && std::strcmp(argv[2], "pestle") == 0) o.object = arl::GraspObject::kPestle;
+  if (argc > 3) o.gain_scale = std::atof(argv[3]);
+  if (argc > 4) o.shake_amplitude = std::atof(argv[4]);
+  if (argc > 5) o.shake_frequency = std::atof(argv[5]);
+  const arl::GraspTask task(o);
+  std::mt19937_64 rng(12345);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Eigen::VectorXd> outcomes;
+  std::vector<int> labels;
+  int count[3] = {0, 0, 0};
+  double force[3][3] = {};
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd w(9);
+    for (int k = 0; k < 9; ++k) w[k] = normal(rng);
+    const arl::Rollout r = task.execute(w, Eigen::VectorXd(0), 0);
+    const int label = arl::graspLabel(r.ground_truth);
+    outcomes.push_back(r.outcome);
+    labels.push_back(label);
+    ++count[label + 1];
+    for (int f = 0; f < 3; ++f) force[label + 1][f] += r.outcome[f];
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s gain_scale %.2f shake %.3f m %.1f Hz, %d samples, %.3f s per rollout\n",
+              task.name().c_str(), o.gain_scale, o.shake_amplitude, o.shake_frequency, n,
+              seconds / n);
+  const char* names[3] = {"failed", "rotated", "upright"};
+  for (int c = 0; c < 3; ++c) {
+    std::printf("  %-8s %5.1f %%  mean forces", names[c], 100.0 * count[c] / n);
+    for (int f = 0; f < 3; ++f) std::printf(" %6.2f", count[c] ? force[c][f] / count[c] : 0.0);
+    std::printf(" N\n");
+  }
+  // Leave-one-out 5-NN on the force vectors.
+  int correct = 0;
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::pair<double, int>> d;
+    for (int j = 0; j < n; ++j) {
+      if (j != i) d.emplace_back((outcomes[i] - outcomes[j]).squaredNorm(), labels[j]);
+    }
+    std::partial_sort(d.begin(), d.begin() + 5, d.end());
+    int votes[3] = {0, 0, 0};
+    for (int k = 0; k < 5; ++k) ++votes[d[k].second + 1];
+    const int best = static_cast<int>(std::max_element(votes, votes + 3) - votes) - 1;
+    correct += best == labels[i];
+  }
+  std::printf("  5-NN accuracy %.3f, majority class %.3f\n", static_cast<double>(correct) / n,
+              static_cast<double>(*std::max_element(count, count + 3)) / n);
+  return 0;
+}

@@ -1,0 +1,24 @@
+// The grasping task's evaluation (Fig. 10, 11): the paper's labels -1 / 0 / 1 of each
+// iteration's rollouts, per seed (labels-K.csv) and summed up over seeds (grasp.json).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "services/common/report.h"
+
+namespace arl {
+
+struct LabelMix {
+  int failed = 0, rotated = 0, upright = 0;
+};
+
+// The label mix of every iteration's rollouts, from SeedRun::rollout_ground_truth.
+std::vector<LabelMix> iterationLabelMixes(const SeedRun& run, int rollouts_per_iteration);
+void writeLabelsCsv(const std::string& path, const SeedRun& run, int rollouts_per_iteration);
+// Per seed: the final iteration's mix and queries; over seeds: the mean share upright.
+nlohmann::json graspSummary(const std::vector<SeedRun>& runs, int rollouts_per_iteration);
+
+}  // namespace arl
