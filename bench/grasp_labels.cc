@@ -2,8 +2,12 @@
 // policy's distribution) and whether the outcome (fingertip force magnitudes) separates the
 // classes: leave-one-out k-nearest-neighbour accuracy against the majority class's share.
 //   grasp_labels [samples=200] [box|pestle] [gain_scale] [shake_amplitude] [shake_frequency]
+//                [local_std]
+// With local_std > 0, omega is drawn around a good grasp (25, 30, 30 degrees per finger) with
+// that std instead: the region a learner ends in, where "rotated" and "upright" meet.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -20,7 +24,16 @@ int main(int argc, char** argv) {
   if (argc > 3) o.gain_scale = std::atof(argv[3]);
   if (argc > 4) o.shake_amplitude = std::atof(argv[4]);
   if (argc > 5) o.shake_frequency = std::atof(argv[5]);
+  const double local_std = argc > 6 ? std::atof(argv[6]) : 0.0;
   const arl::GraspTask task(o);
+  Eigen::VectorXd centre = Eigen::VectorXd::Zero(9);
+  if (local_std > 0.0) {
+    Eigen::VectorXd q(9);
+    for (int f = 0; f < 3; ++f)
+      q.segment<3>(3 * f) << 25 * M_PI / 180, 30 * M_PI / 180, 30 * M_PI / 180;
+    centre = task.omegaFor(q);
+  }
+  const double spread = local_std > 0.0 ? local_std : 1.0;
   std::mt19937_64 rng(12345);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<Eigen::VectorXd> outcomes;
@@ -30,7 +43,7 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < n; ++i) {
     Eigen::VectorXd w(9);
-    for (int k = 0; k < 9; ++k) w[k] = normal(rng);
+    for (int k = 0; k < 9; ++k) w[k] = centre[k] + spread * normal(rng);
     const arl::Rollout r = task.execute(w, Eigen::VectorXd(0), 0);
     const int label = arl::graspLabel(r.ground_truth);
     outcomes.push_back(r.outcome);
@@ -64,5 +77,27 @@ int main(int argc, char** argv) {
   }
   std::printf("  5-NN accuracy %.3f, majority class %.3f\n", static_cast<double>(correct) / n,
               static_cast<double>(*std::max_element(count, count + 3)) / n);
+  // The same among the lifted grasps only: rotated against upright.
+  int lifted = 0, right = 0;
+  for (int i = 0; i < n; ++i) {
+    if (labels[i] < 0) continue;
+    std::vector<std::pair<double, int>> d;
+    for (int j = 0; j < n; ++j) {
+      if (j != i && labels[j] >= 0)
+        d.emplace_back((outcomes[i] - outcomes[j]).squaredNorm(), labels[j]);
+    }
+    if (d.size() < 5) continue;
+    std::partial_sort(d.begin(), d.begin() + 5, d.end());
+    int up = 0;
+    for (int k = 0; k < 5; ++k) up += d[k].second;
+    ++lifted;
+    right += (up >= 3 ? 1 : 0) == labels[i];
+  }
+  if (lifted > 0) {
+    const int major = std::max(count[1], count[2]);
+    std::printf("  lifted only: 5-NN rotated/upright accuracy %.3f, majority %.3f (%d grasps)\n",
+                static_cast<double>(right) / lifted,
+                static_cast<double>(major) / (count[1] + count[2]), lifted);
+  }
   return 0;
 }

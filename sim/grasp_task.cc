@@ -148,6 +148,10 @@ int graspLabel(double ground_truth) {
   return 1;
 }
 
+double handCodedGraspReward(const Outcome& forces, double target_total_force) {
+  return 1000.0 - 100.0 * std::abs(forces.sum() - target_total_force);
+}
+
 GraspTask::GraspTask(GraspOptions options) : options_(std::move(options)) {
   const auto& o = options_;
   for (int j = 0; j < kLinks; ++j) {

@@ -95,4 +95,8 @@ class GraspTask final : public Task {
 // -1 failed, 0 stable but rotated, 1 stable and upright, from a GraspTask ground truth.
 int graspLabel(double ground_truth);
 
+// The paper's naive hand-coded reward (Fig. 10): the total fingertip force magnitude should
+// reach a target, R = 1000 - 100 |sum_f o_f - target| (N), on the same features.
+double handCodedGraspReward(const Outcome& forces, double target_total_force);
+
 }  // namespace arl

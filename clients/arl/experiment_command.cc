@@ -49,6 +49,9 @@ SeedRun runSeed(const pb::ExperimentConfig& config, const std::function<void(int
     return r;
   };
   const RatingSource rate = [&](const Episode& e, const Rollout& r) {
+    if (config.expert().has_hand_coded_total_force()) {
+      return handCodedGraspReward(r.outcome, config.expert().hand_coded_total_force());
+    }
     return expert.rate(e.id, r.ground_truth);
   };
   int last_rollouts = 0, last_queries = 0;

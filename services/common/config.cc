@@ -161,6 +161,8 @@ void validateConfig(const pb::ExperimentConfig& c) {
   } else if (t.has_grasp()) {
     validateGraspConfig(t.grasp());
   }
+  require(!c.expert().has_hand_coded_total_force() || t.has_grasp(),
+          "expert.hand_coded_total_force", "applies to the grasping task only");
 }
 
 std::unique_ptr<Task> makeTask(const pb::TaskConfig& t) {

@@ -23,12 +23,21 @@ RolloutWorker::RolloutWorker(dds::Participant& participant, std::string worker_i
                 {"'" + worker_id_ + "'"}, dds::kWorkerFilterClass),
       results_(participant, topics::kRolloutResult, dds::TopicClass::kWork) {}
 
+RolloutWorker::RolloutWorker(dds::Participant& participant, std::string worker_id,
+                             std::string experiment_id, arl::dds::WorkerKind kind,
+                             std::vector<std::string> tasks, Executor executor)
+    : RolloutWorker(participant, std::move(worker_id), std::move(experiment_id)) {
+  kind_ = kind;
+  task_names_ = std::move(tasks);
+  executor_ = std::move(executor);
+}
+
 void RolloutWorker::announce() {
   arl::dds::WorkerStatus s;
   s.worker_id(worker_id_);
   s.experiment_id(experiment_id_);
-  s.kind(arl::dds::WORKER_SIM);
-  s.tasks({"five_link", "via_point"});
+  s.kind(kind_);
+  s.tasks(task_names_);
   s.capacity(1);
   s.outstanding(static_cast<uint32_t>(outstanding_));
   status_.write(s);
@@ -51,8 +60,9 @@ arl::dds::RolloutResult RolloutWorker::execute(const arl::dds::RolloutRequest& r
   try {
     const Task& t = task(request.task_config());
     const auto t0 = Clock::now();
-    const Rollout r =
-        t.execute(fromWire(request.omega()), fromWire(request.context_features()), request.seed());
+    const Rollout r = executor_ ? executor_(t, request)
+                                : t.execute(fromWire(request.omega()),
+                                            fromWire(request.context_features()), request.seed());
     result.simulation_seconds(std::chrono::duration<double>(Clock::now() - t0).count());
     result.outcome(toWire(r.outcome));
     result.trajectory(toWire(r.trajectory));

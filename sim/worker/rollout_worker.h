@@ -4,9 +4,11 @@
 // and a display trajectory. Tasks come with each request, so one worker serves any experiment.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
@@ -16,7 +18,15 @@ namespace arl {
 
 class RolloutWorker {
  public:
+  // How a request is executed: in ODE (the default: the task itself) or elsewhere, e.g. on a
+  // robot behind arl-hw-bridge. Throws to report an error in the result.
+  using Executor =
+      std::function<Rollout(const Task& task, const arl::dds::RolloutRequest& request)>;
+
   RolloutWorker(dds::Participant& participant, std::string worker_id, std::string experiment_id);
+  // A worker of another kind (WORKER_HARDWARE) with its own executor and task names.
+  RolloutWorker(dds::Participant& participant, std::string worker_id, std::string experiment_id,
+                arl::dds::WorkerKind kind, std::vector<std::string> tasks, Executor executor);
   void run();  // until shutdownRequested()
   int executed() const { return executed_; }
   double busySeconds() const { return busy_seconds_; }
@@ -32,6 +42,9 @@ class RolloutWorker {
   dds::Reader<arl::dds::RolloutRequest> requests_;
   dds::Writer<arl::dds::RolloutResult> results_;
   std::map<std::string, std::unique_ptr<Task>> tasks_;  // by task_config text
+  arl::dds::WorkerKind kind_ = arl::dds::WORKER_SIM;
+  std::vector<std::string> task_names_{"five_link", "via_point", "grasp"};
+  Executor executor_;
   int outstanding_ = 0;
   int executed_ = 0;
   double busy_seconds_ = 0.0;  // executing requests, conversions and replies included

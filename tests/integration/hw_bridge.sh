@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# The hardware bridge end to end: arl-hw-bridge (a WORKER_HARDWARE rollout worker) driving the
+# reference robot adapter arl-sim-robot over TCP on loopback gives the five-link experiment the
+# in-process runner gives (summary and CSVs identical); and every fault ends in a retry or a
+# clear error, never a hang: a dropped connection and a stalled step mid-run are retried and
+# the result is unchanged; a trajectory beyond the declared velocity limit is refused with the
+# reason before anything moves; a signal stops the robot.
+source "$(dirname "$0")/lib.sh" "$@"
+CFG="$SRC/configs/five_link_pi.txtpb"
+SHORT="total_rollouts: 200"
+"$BIN/arl" experiment "$CFG" --set "$SHORT" --out "$WORK/inproc" --no-progress > /dev/null
+
+# run_bridge NAME ROBOT_ARGS...: one experiment over DDS whose only worker is the bridge.
+run_bridge() {
+  local name=$1; shift
+  local e="hw-$name"
+  rm -f "$WORK/$name.port"
+  start robot-$name "$BIN/arl-sim-robot" --port 0 --port-file "$WORK/$name.port" "$@"
+  wait_for "$WORK/$name.port" "[0-9]" 10
+  local port; port=$(cat "$WORK/$name.port")
+  start reward-$name "$BIN/arl-reward" --domain $DOMAIN --experiment $e "$CFG" --set "$SHORT"
+  start expert-$name "$BIN/arl-expert" programmed --domain $DOMAIN --experiment $e "$CFG" --set "$SHORT"
+  start bridge-$name "$BIN/arl-hw-bridge" --domain $DOMAIN --worker-id $e-hw --experiment $e \
+    --robot 127.0.0.1:$port --step-timeout-ms 1000
+  # timeout: a hung run fails the test instead of hanging it.
+  timeout 240 "$BIN/arl-policy" --domain $DOMAIN --experiment $e "$CFG" --set "$SHORT" \
+    --out "$WORK/$name" --min-workers 1 --no-progress > "$WORK/policy-$name.log" 2>&1
+}
+# stop_run NAME: ends the run's reward and expert services (the robot and bridge stay up).
+stop_run() {
+  local n=${1//-/_}
+  eval "kill \$PID_reward_$n \$PID_expert_$n" 2>/dev/null || true
+}
+
+run_bridge clean || fail "arl-policy failed through the bridge"
+same_summary "$WORK/inproc/summary.json" "$WORK/clean/summary.json"
+cmp "$WORK/inproc/seed-1.csv" "$WORK/clean/seed-1.csv" || fail "CSV differs through the bridge"
+cmp "$WORK/inproc/queries-1.csv" "$WORK/clean/queries-1.csv" || fail "queries differ through the bridge"
+stop_run clean
+
+# Faults mid-run: the connection drops in episode 37, episode 81 stalls (no report at all).
+run_bridge faults --drop-at-episode 37 --stall-at-episode 81 || fail "arl-policy failed with faults"
+same_summary "$WORK/inproc/summary.json" "$WORK/faults/summary.json"
+cmp "$WORK/inproc/seed-1.csv" "$WORK/faults/seed-1.csv" || fail "CSV differs after the faults"
+grep -q "episode 37: the peer closed the connection; reconnecting" "$WORK/bridge-faults.log" ||
+  fail "the dropped connection was not reported and retried"
+grep -q "episode 81: the robot reported nothing for 1000 ms" "$WORK/bridge-faults.log" ||
+  fail "the stalled step was not detected"
+stop_run faults
+
+# A robot whose declared velocity limit every trajectory exceeds: refused before moving, the
+# reason reaches the policy service, and the run ends with an error (not a hang).
+if run_bridge limits --velocity-max 0.001; then fail "a run beyond the limits succeeded"; fi
+grep -q "refused before moving, episode 0: velocity limit: joint" "$WORK/policy-limits.log" ||
+  { cat "$WORK/policy-limits.log"; fail "the limit refusal did not name its reason"; }
+kill -TERM "$PID_robot_limits"; sleep 0.5
+grep -q "executed 0 rollouts" "$WORK/robot-limits.log" || fail "the robot moved despite the refusal"
+
+# SIGTERM to the bridge stops it: the emergency stop is reported and the process exits.
+kill -TERM "$PID_bridge_limits"
+for _ in $(seq 50); do kill -0 "$PID_bridge_limits" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$PID_bridge_limits" 2>/dev/null && fail "the bridge did not exit on SIGTERM"
+grep -q "EMERGENCY STOP: signal" "$WORK/bridge-limits.log" || fail "no emergency stop on SIGTERM"
+echo "hw_bridge: 4 passed, 0 failed"

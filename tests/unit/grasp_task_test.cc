@@ -1,0 +1,170 @@
+// Tests the grasping task in ODE (sim/grasp_task): determinism, physics sanity (a closed grasp
+// lifts the box and the pestle, an open hand leaves them on the table), the Fig. 3 grading and
+// its labels, a failed joint, and the task's configuration.
+#include <cmath>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "services/common/config.h"
+#include "services/common/grasp_config.h"
+#include "sim/grasp_task.h"
+
+namespace arl {
+namespace {
+
+constexpr double kDeg = 3.141592653589793 / 180.0;
+
+// The same three joint targets (degrees) on every finger.
+Eigen::VectorXd perFinger(const GraspTask& task, double q1, double q2, double q3) {
+  Eigen::VectorXd q(9);
+  for (int f = 0; f < 3; ++f) q.segment<3>(3 * f) << q1 * kDeg, q2 * kDeg, q3 * kDeg;
+  return task.omegaFor(q);
+}
+
+TEST(GraspTaskTest, Dimensions) {
+  const GraspTask task{GraspOptions{}};
+  EXPECT_EQ(task.parameterDim(), 9);
+  EXPECT_EQ(task.outcomeDim(), 3);
+  EXPECT_EQ(task.name(), "grasp_box");
+  EXPECT_THROW(task.execute(Eigen::VectorXd::Zero(8), Eigen::VectorXd(0), 0),
+               std::invalid_argument);
+}
+
+TEST(GraspTaskTest, JointTargetsStayInRangeAndInvert) {
+  const GraspTask task{GraspOptions{}};
+  Eigen::VectorXd w(9);
+  w << -30, -1, 0, 1, 30, 2, -2, 0.5, 5;
+  const Eigen::VectorXd q = task.jointTargets(w);
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_GE(q[i], task.options().joint_min[i % 3]);
+    EXPECT_LE(q[i], task.options().joint_max[i % 3]);
+  }
+  const Eigen::VectorXd inner = task.jointTargets(Eigen::VectorXd::Constant(9, 0.7));
+  EXPECT_TRUE(task.jointTargets(task.omegaFor(inner)).isApprox(inner, 1e-12));
+}
+
+TEST(GraspTaskTest, ClosedGraspLiftsTheBoxUpright) {
+  const GraspTask task{GraspOptions{}};
+  GraspState s;
+  const Rollout r = task.simulate(perFinger(task, 25, 30, 30), &s);
+  EXPECT_NEAR(s.lift, 0.10, 0.01);  // lifted with the wrist, and held through the shake
+  EXPECT_LT(s.rotation, task.options().upright_degrees);
+  EXPECT_EQ(graspLabel(r.ground_truth), 1);
+  for (int f = 0; f < 3; ++f) EXPECT_GT(r.outcome[f], 2.0) << "finger " << f;
+  // The thumb opposes two fingers: its force balances theirs.
+  EXPECT_NEAR(r.outcome[2], r.outcome[0] + r.outcome[1], 0.25 * r.outcome[2]);
+}
+
+TEST(GraspTaskTest, OpenHandLeavesTheBoxOnTheTable) {
+  const GraspTask task{GraspOptions{}};
+  GraspState s;
+  const Rollout r = task.simulate(perFinger(task, -5, 5, 5), &s);
+  EXPECT_LT(std::abs(s.lift), 0.005);
+  EXPECT_EQ(r.outcome.norm(), 0.0);  // no finger touches the box
+  EXPECT_EQ(graspLabel(r.ground_truth), -1);
+}
+
+TEST(GraspTaskTest, ClosedGraspLiftsThePestle) {
+  GraspOptions o;
+  o.object = GraspObject::kPestle;
+  const GraspTask task{o};
+  EXPECT_EQ(task.name(), "grasp_pestle");
+  GraspState s;
+  const Rollout r = task.simulate(perFinger(task, 25, 30, 30), &s);
+  EXPECT_GT(s.lift, 0.09);
+  EXPECT_EQ(graspLabel(r.ground_truth), 1);
+  GraspState open;
+  EXPECT_EQ(graspLabel(task.simulate(perFinger(task, -5, 5, 5), &open).ground_truth), -1);
+}
+
+TEST(GraspTaskTest, DeterministicAcrossRunsAndThreads) {
+  const GraspTask task{GraspOptions{}};
+  Eigen::VectorXd w(9);
+  w << 0.3, -0.2, 0.9, 1.1, 0.1, -0.4, 0.6, 0.2, 0.0;
+  const Rollout a = task.execute(w, Eigen::VectorXd(0), 7);
+  Rollout b, c;
+  std::thread t1([&] { b = task.execute(w, Eigen::VectorXd(0), 7); });
+  std::thread t2([&] { c = task.execute(w, Eigen::VectorXd(0), 7); });
+  t1.join();
+  t2.join();
+  for (const Rollout* r : {&b, &c}) {
+    EXPECT_EQ(a.outcome, r->outcome);  // bit for bit
+    EXPECT_EQ(a.ground_truth, r->ground_truth);
+    EXPECT_EQ(a.trajectory.joint_angles, r->trajectory.joint_angles);
+    EXPECT_EQ(a.trajectory.end_effector, r->trajectory.end_effector);
+  }
+}
+
+TEST(GraspTaskTest, GradeFollowsFigure3) {
+  const GraspTask task{GraspOptions{}};
+  // Failed: not lifted, or dropped.
+  EXPECT_EQ(task.grade({0.0, 0.0}), -1000.0);
+  EXPECT_EQ(graspLabel(task.grade({0.04, 0.0})), -1);
+  EXPECT_GT(task.grade({0.04, 0.0}), task.grade({0.01, 0.0}));
+  // Stable but rotated, falling with the rotation.
+  EXPECT_EQ(graspLabel(task.grade({0.1, 30.0})), 0);
+  EXPECT_GT(task.grade({0.1, 20.0}), task.grade({0.1, 60.0}));
+  EXPECT_EQ(graspLabel(task.grade({0.1, 170.0})), 0);
+  // Stable and upright.
+  EXPECT_EQ(task.grade({0.1, 0.0}), 1000.0);
+  EXPECT_EQ(graspLabel(task.grade({0.1, 9.9})), 1);
+  EXPECT_GT(task.grade({0.1, 1.0}), task.grade({0.1, 8.0}));
+  // Every upright grade beats every rotated one, which beats every failed one.
+  EXPECT_GT(task.grade({0.1, 9.99}), task.grade({0.1, 10.01}) + 300.0);
+  EXPECT_GT(task.grade({0.1, 89.0}), task.grade({0.049, 0.0}) + 300.0);
+}
+
+TEST(GraspTaskTest, LimpThumbJointBreaksTheBoxGrasp) {
+  GraspOptions o;
+  o.failure = JointFailure{2, 2, JointFailureMode::kLimp};
+  const GraspTask broken{o};
+  const GraspTask intact{GraspOptions{}};
+  const Eigen::VectorXd w = perFinger(intact, 25, 30, 30);
+  EXPECT_EQ(graspLabel(intact.execute(w, Eigen::VectorXd(0), 0).ground_truth), 1);
+  EXPECT_EQ(graspLabel(broken.execute(w, Eigen::VectorXd(0), 0).ground_truth), -1);
+}
+
+TEST(GraspConfigTest, ParsesIntoTheTask) {
+  const pb::ExperimentConfig c = parseConfig(
+      "task { grasp { object: GRASP_PESTLE gain_scale: 0.7 joint_failure { finger: 1 joint: 0 "
+      "mode: JOINT_STUCK after_episode: 60 } } }",
+      "test");
+  validateConfig(c);
+  EXPECT_EQ(taskName(c), "grasp_pestle");
+  const std::unique_ptr<Task> task = makeTask(c.task());
+  EXPECT_EQ(task->name(), "grasp_pestle");
+  EXPECT_EQ(task->outcomeDim(), 3);
+  EXPECT_FALSE(graspJointFailed(c.task().grasp(), 59));
+  EXPECT_TRUE(graspJointFailed(c.task().grasp(), 60));
+  EXPECT_FALSE(graspOptionsFor(c.task().grasp(), 59).failure.has_value());
+  const GraspOptions broken = graspOptionsFor(c.task().grasp(), 60);
+  ASSERT_TRUE(broken.failure.has_value());
+  EXPECT_EQ(broken.failure->finger, 1);
+  EXPECT_EQ(broken.failure->joint, 0);
+  EXPECT_EQ(broken.failure->mode, JointFailureMode::kStuck);
+  EXPECT_DOUBLE_EQ(broken.gain_scale, 0.7);
+  // The task travels to workers as text and comes back the same.
+  EXPECT_EQ(parseTaskConfig(taskConfigText(c.task())).DebugString(), c.task().DebugString());
+}
+
+TEST(GraspConfigTest, BadFieldsNameThemselves) {
+  auto error = [](const std::string& text) {
+    try {
+      validateConfig(parseConfig(text, "test"));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("task { grasp { gain_scale: 0 } }").find("task.grasp.gain_scale"),
+            std::string::npos);
+  EXPECT_NE(error("task { grasp { upright_degrees: 95 } }").find("task.grasp.upright_degrees"),
+            std::string::npos);
+  EXPECT_NE(error("task { grasp { joint_failure { finger: 3 } } }")
+                .find("task.grasp.joint_failure.finger"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace arl
