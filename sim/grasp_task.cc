@@ -149,7 +149,7 @@ int graspLabel(double ground_truth) {
 }
 
 double handCodedGraspReward(const Outcome& forces, double target_total_force) {
-  return 1000.0 - 100.0 * std::abs(forces.sum() - target_total_force);
+  return 1000.0 - 100.0 * std::abs(forces.head(3).sum() - target_total_force);
 }
 
 GraspTask::GraspTask(GraspOptions options) : options_(std::move(options)) {
@@ -431,6 +431,10 @@ Rollout GraspTask::simulate(const Eigen::VectorXd& omega, GraspState* state) con
     state->rotation = std::acos(std::clamp(a0.dot(a1), -1.0, 1.0)) * 180.0 / kPi;
   }
   out.ground_truth = grade(*state);
+  if (o.outcome_rotation) {
+    out.outcome.conservativeResize(4);
+    out.outcome[3] = state->rotation / 10.0;
+  }
   out.trajectory.duration = end;
   const int frames = std::min(kFrames, steps + 1);
   out.trajectory.joint_angles.resize(frames, 9);

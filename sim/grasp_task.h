@@ -2,7 +2,8 @@
 // fingers and an opposing thumb, three hinge joints each) on a wrist that closes on an object
 // lying on a table, lifts it 10 cm and shakes it (the perturbation of Fig. 3), then holds it.
 //   omega (9)    : the finger joint targets, squashed into each joint's range by a logistic
-//   outcome (3)  : fingertip force magnitudes, one per finger: |sum of the object's contact
+//   outcome (3)  : fingertip force magnitudes, one per finger (and, optionally, a fourth
+//                  feature: the object's final rotation / 10 degrees): |sum of the object's contact
 //                  forces on that finger's links| (ODE contact feedback), mean over the last
 //                  0.4 s of the hold. The paper computes them from joint torques through the
 //                  hand's kinematics; in simulation the contact forces are the direct measure.
@@ -61,6 +62,10 @@ struct GraspOptions {
   double time_step = 0.001;       // s
   double upright_degrees = 10.0;  // rotation (box) or axis tilt (pestle) still upright
   std::optional<JointFailure> failure;
+  // A departure from the paper (docs/RESULTS.md, Grasping): a fourth outcome feature, the
+  // object's final rotation in units of 10 degrees, as a camera on the scene would measure it.
+  // Forces alone separate "rotated" from "upright" only weakly.
+  bool outcome_rotation = false;
 };
 
 // The object's final state, from which the ground truth is graded.
@@ -74,7 +79,7 @@ class GraspTask final : public Task {
   explicit GraspTask(GraspOptions options);
   std::string name() const override;
   int parameterDim() const override { return 9; }
-  int outcomeDim() const override { return 3; }
+  int outcomeDim() const override { return options_.outcome_rotation ? 4 : 3; }
   Rollout execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
                   std::uint64_t seed) const override;
 
@@ -96,7 +101,7 @@ class GraspTask final : public Task {
 int graspLabel(double ground_truth);
 
 // The paper's naive hand-coded reward (Fig. 10): the total fingertip force magnitude should
-// reach a target, R = 1000 - 100 |sum_f o_f - target| (N), on the same features.
+// reach a target, R = 1000 - 100 |sum_f o_f - target| (N), on the forces o_0..o_2.
 double handCodedGraspReward(const Outcome& forces, double target_total_force);
 
 }  // namespace arl

@@ -39,6 +39,7 @@ GraspOptions graspOptions(const pb::GraspConfig& g) {
   o.shake_duration = g.shake_duration();
   o.lift_height = g.lift_height();
   o.upright_degrees = g.upright_degrees();
+  o.outcome_rotation = g.outcome_rotation();
   if (g.has_object_mass()) {
     o.box_mass = g.object_mass();
     o.pestle_mass = g.object_mass();
