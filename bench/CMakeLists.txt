@@ -26,3 +26,8 @@ add_dependencies(dds_dispatch_bench arl-sim-worker)
 add_executable(grasp_labels grasp_labels.cc)
 target_link_libraries(grasp_labels PRIVATE arl_sim)
 arl_warnings(grasp_labels)
+
+# The hardware bridge's added latency per rollout (run bench/hw_bridge_latency.sh).
+add_executable(hw_bridge_latency hw_bridge_latency.cc)
+target_link_libraries(hw_bridge_latency PRIVATE arl_bridge)
+arl_warnings(hw_bridge_latency)

@@ -1,7 +1,7 @@
 # Integration tests: the real executables as separate processes over Fast DDS on this machine.
 include(GoogleTest)
 set(ARL_BIN ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
-foreach(test equivalence worker_failure isolation hw_bridge)
+foreach(test equivalence worker_failure isolation hw_bridge transfer)
   add_test(NAME integration.${test}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR})
   set_tests_properties(integration.${test} PROPERTIES LABELS integration TIMEOUT 300)
