@@ -390,11 +390,12 @@ Rollout GraspTask::simulate(const Eigen::VectorXd& omega, GraspState* state) con
         if (failed && o.failure->mode == JointFailureMode::kStuck) {
           vel = 0.0;  // locked where it is: at the open pose
           fmax = 100.0;
-        } else if (!failed) {
+        } else if (!failed || o.failure->mode == JointFailureMode::kWeak) {
+          const double weak = failed ? 0.25 : 1.0;
           const double e = ramp * q_target[f * kLinks + l] - dJointGetHingeAngle(h);
           vel = std::clamp(15.0 * e, -6.0, 6.0);
-          fmax = std::min(thumb * o.gain_scale * o.max_torque[l],
-                          0.02 + thumb * o.gain_scale * o.kp[l] * std::abs(e));
+          fmax = weak * std::min(thumb * o.gain_scale * o.max_torque[l],
+                                 0.02 + thumb * o.gain_scale * o.kp[l] * std::abs(e));
         }
         dJointSetHingeParam(h, dParamVel, vel);
         dJointSetHingeParam(h, dParamFMax, fmax);

@@ -28,6 +28,7 @@ enum class GraspObject { kBox, kPestle };
 enum class JointFailureMode {
   kStuck,  // held at the open pose: the joint does not move
   kLimp,   // no torque: the joint swings freely
+  kWeak,   // its motor gives a quarter of its torque (gain and limit)
 };
 
 struct JointFailure {

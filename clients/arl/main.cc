@@ -7,6 +7,7 @@
 
 #include "clients/arl/experiment_command.h"
 #include "clients/arl/run_command.h"
+#include "services/common/dds/emergency_stop.h"
 #include "services/common/dds/participant.h"
 
 int main(int argc, char** argv) {
@@ -50,8 +51,25 @@ int main(int argc, char** argv) {
   plot->add_option("--out", plot_out, "SVG file to write")->capture_default_str();
   plot->add_option("--title", title, "Figure title");
 
+  int estop_domain = 0;
+  std::string estop_experiment, estop_reason = "operator";
+  CLI::App* estop = app.add_subcommand(
+      "estop", "Emergency stop: every arl-hw-bridge of the experiment stops its robot");
+  estop->add_option("--domain", estop_domain, "DDS domain id")->capture_default_str();
+  estop->add_option("--experiment", estop_experiment, "Experiment id (default: every robot)");
+  estop->add_option("--reason", estop_reason, "Why")->capture_default_str();
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*estop) {
+      arl::dds::Participant participant(estop_domain, "arl-estop");
+      const bool heard = arl::dds::publishEmergencyStop(participant, estop_experiment, "arl estop",
+                                                        estop_reason, std::chrono::seconds(3));
+      std::cout << (heard ? "emergency stop sent"
+                          : "emergency stop sent; no bridge has matched yet")
+                << "\n";
+      arl::dds::exitProcess(0);
+    }
     if (*exp) return arl::runExperimentCommand(experiment);
     if (*plot) return arl::runPlotCommand(dirs, plot_out, title);
     if (*runc) return arl::runRunCommand(run);

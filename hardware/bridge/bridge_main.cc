@@ -14,6 +14,7 @@
 #include "hardware/bridge/robot_client.h"
 #include "services/common/convert.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/topics.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
 #include "sim/worker/rollout_worker.h"
@@ -59,7 +60,11 @@ int main(int argc, char** argv) {
               << client.info().robot_id() << " (" << client.info().joints() << " joints) at "
               << robot << "\n";
 
-    // A signal stops the robot at once, even in the middle of a rollout.
+    arl::dds::Participant participant(domain, "arl-hw-bridge/" + worker_id, 2.0);
+    arl::dds::Reader<arl::dds::EmergencyStop> stops(participant, arl::topics::kEmergencyStop,
+                                                    arl::dds::TopicClass::kState);
+    // A signal or an EmergencyStop sample (from the policy service, an expert client or
+    // `arl estop`) stops the robot at once, even in the middle of a rollout.
     std::atomic<bool> done{false};
     std::thread watcher([&] {
       while (!done) {
@@ -67,11 +72,18 @@ int main(int argc, char** argv) {
           client.emergencyStop("signal");
           return;
         }
+        for (const auto& s : stops.take()) {
+          if (!s.valid()) continue;
+          if (!s.data.experiment_id().empty() && !experiment.empty() &&
+              s.data.experiment_id() != experiment) {
+            continue;
+          }
+          client.emergencyStop(s.data.source() + ": " + s.data.reason());
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
     });
 
-    arl::dds::Participant participant(domain, "arl-hw-bridge/" + worker_id, 2.0);
     std::vector<std::string> tasks(client.info().tasks().begin(), client.info().tasks().end());
     arl::RolloutWorker worker(participant, worker_id, experiment, arl::dds::WORKER_HARDWARE, tasks,
                               [&](const arl::Task&, const arl::dds::RolloutRequest& r) {
@@ -82,6 +94,8 @@ int main(int argc, char** argv) {
     worker.run();
     done = true;
     watcher.join();
+    // The worker may notice the signal before the watcher does: stop the robot either way.
+    if (arl::shutdownRequested()) client.emergencyStop("signal");
     std::cout << worker_id << ": executed " << worker.executed() << " rollouts, busy "
               << worker.busySeconds() << " s, " << client.retried() << " re-executed, "
               << client.reconnections() << " reconnections\n";

@@ -55,9 +55,10 @@ GraspOptions graspOptionsFor(const pb::GraspConfig& g, std::uint64_t episode_id)
   GraspOptions o = graspOptions(g);
   if (graspJointFailed(g, episode_id)) {
     const auto& f = g.joint_failure();
-    o.failure = JointFailure{
-        static_cast<int>(f.finger()), static_cast<int>(f.joint()),
-        f.mode() == pb::JOINT_STUCK ? JointFailureMode::kStuck : JointFailureMode::kLimp};
+    const JointFailureMode mode = f.mode() == pb::JOINT_STUCK  ? JointFailureMode::kStuck
+                                  : f.mode() == pb::JOINT_WEAK ? JointFailureMode::kWeak
+                                                               : JointFailureMode::kLimp;
+    o.failure = JointFailure{static_cast<int>(f.finger()), static_cast<int>(f.joint()), mode};
   }
   return o;
 }

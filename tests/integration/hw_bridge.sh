@@ -61,4 +61,25 @@ kill -TERM "$PID_bridge_limits"
 for _ in $(seq 50); do kill -0 "$PID_bridge_limits" 2>/dev/null || break; sleep 0.1; done
 kill -0 "$PID_bridge_limits" 2>/dev/null && fail "the bridge did not exit on SIGTERM"
 grep -q "EMERGENCY STOP: signal" "$WORK/bridge-limits.log" || fail "no emergency stop on SIGTERM"
-echo "hw_bridge: 4 passed, 0 failed"
+
+# `arl estop` over DDS (what the policy service or an expert client publishes): the bridge stops
+# its robot and refuses every rollout from then on, with the reason.
+start robot-estop "$BIN/arl-sim-robot" --port 0 --port-file "$WORK/estop.port"
+wait_for "$WORK/estop.port" "[0-9]" 10
+start bridge-estop "$BIN/arl-hw-bridge" --domain $DOMAIN --worker-id hw-estop-hw \
+  --experiment hw-estop --robot 127.0.0.1:$(cat "$WORK/estop.port")
+wait_for "$WORK/bridge-estop.log" "connected to robot" 10
+timeout 30 "$BIN/arl" estop --domain $DOMAIN --experiment hw-estop --reason "hand in the cell" \
+  > "$WORK/estop.log" 2>&1 || fail "arl estop failed"
+wait_for "$WORK/bridge-estop.log" "EMERGENCY STOP: arl estop: hand in the cell" 10
+start reward-estop "$BIN/arl-reward" --domain $DOMAIN --experiment hw-estop "$CFG" --set "$SHORT"
+start expert-estop "$BIN/arl-expert" programmed --domain $DOMAIN --experiment hw-estop "$CFG" --set "$SHORT"
+if timeout 120 "$BIN/arl-policy" --domain $DOMAIN --experiment hw-estop "$CFG" --set "$SHORT" \
+  --out "$WORK/estop" --min-workers 1 --no-progress > "$WORK/policy-estop.log" 2>&1; then
+  fail "a run after the emergency stop succeeded"
+fi
+grep -q "emergency stop is in force (arl estop: hand in the cell)" "$WORK/policy-estop.log" ||
+  fail "rollouts after the emergency stop were not refused with the reason"
+grep -q "executed 0 rollouts" <(kill -TERM "$PID_robot_estop"; sleep 0.5; cat "$WORK/robot-estop.log") ||
+  fail "the robot moved after the emergency stop"
+echo "hw_bridge: 5 passed, 0 failed"

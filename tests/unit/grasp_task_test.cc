@@ -125,6 +125,19 @@ TEST(GraspTaskTest, LimpThumbJointBreaksTheBoxGrasp) {
   EXPECT_EQ(graspLabel(broken.execute(w, Eigen::VectorXd(0), 0).ground_truth), -1);
 }
 
+TEST(GraspTaskTest, WeakThumbJointBreaksTheBoxGraspAndIsConfigurable) {
+  const pb::ExperimentConfig c = parseConfig(
+      "task { grasp { joint_failure { finger: 2 joint: 2 mode: JOINT_WEAK after_episode: 1 } } }",
+      "test");
+  const GraspOptions o = graspOptionsFor(c.task().grasp(), 1);
+  ASSERT_TRUE(o.failure.has_value());
+  EXPECT_EQ(o.failure->mode, JointFailureMode::kWeak);
+  const GraspTask broken{o};
+  EXPECT_EQ(graspLabel(broken.execute(perFinger(broken, 25, 30, 30), Eigen::VectorXd(0), 0)
+                           .ground_truth),
+            -1);
+}
+
 TEST(GraspConfigTest, ParsesIntoTheTask) {
   const pb::ExperimentConfig c = parseConfig(
       "task { grasp { object: GRASP_PESTLE gain_scale: 0.7 joint_failure { finger: 1 joint: 0 "

@@ -14,5 +14,6 @@ inline constexpr const char* kExpertRating = "arl/expert_rating";
 inline constexpr const char* kRatingAck = "arl/rating_ack";
 inline constexpr const char* kExperimentStatus = "arl/experiment_status";
 inline constexpr const char* kModelStatus = "arl/model_status";
+inline constexpr const char* kEmergencyStop = "arl/emergency_stop";
 
 }  // namespace arl::topics

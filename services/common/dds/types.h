@@ -24,6 +24,7 @@ ARL_DDS_PUBSUB(ExpertRating)
 ARL_DDS_PUBSUB(RatingAck)
 ARL_DDS_PUBSUB(ExperimentStatus)
 ARL_DDS_PUBSUB(ModelStatus)
+ARL_DDS_PUBSUB(EmergencyStop)
 #undef ARL_DDS_PUBSUB
 
 }  // namespace arl::dds
