@@ -28,7 +28,7 @@ namespace {
 const std::set<std::string> kTestedDdsTypes = {
     "DisplayTrajectory", "WorkerStatus",     "RolloutRequest", "RolloutResult",
     "RewardRequest",     "RewardReply",      "RewardQuery",    "ExpertRating",
-    "RatingAck",         "ExperimentStatus", "ModelStatus"};
+    "RatingAck",         "ExperimentStatus", "ModelStatus",    "EmergencyStop"};
 
 // Serialises `in` with its PubSubType into a payload of the size the type asks for, then
 // deserialises it into a fresh sample.
@@ -291,6 +291,17 @@ TEST(DdsMessagesTest, ModelStatus) {
   EXPECT_EQ(out.log_marginal_likelihood(), -57.25);
 }
 
+TEST(DdsMessagesTest, EmergencyStop) {
+  dds::EmergencyStop in;
+  in.experiment_id("exp-42");
+  in.source("arl estop");
+  in.reason("hand in the cell");
+  const dds::EmergencyStop out = cdrRoundTrip<dds::EmergencyStopPubSubType>(in);
+  EXPECT_EQ(out.experiment_id(), "exp-42");
+  EXPECT_EQ(out.source(), "arl estop");
+  EXPECT_EQ(out.reason(), "hand in the cell");
+}
+
 TEST(DdsMessagesTest, EmptySampleRoundTrips) {
   const dds::RolloutResult out = cdrRoundTrip<dds::RolloutResultPubSubType>(dds::RolloutResult{});
   EXPECT_TRUE(out.outcome().empty());
@@ -331,7 +342,7 @@ std::set<std::string> idlStructs() {
 
 TEST(DdsMessagesTest, EveryIdlStructIsRoundTripped) {
   const std::set<std::string> declared = idlStructs();
-  EXPECT_EQ(declared.size(), 11u);
+  EXPECT_EQ(declared.size(), 12u);
   EXPECT_EQ(declared, kTestedDdsTypes);
 }
 
