@@ -28,3 +28,12 @@ target_link_libraries(ack_latency PRIVATE arl_dds)
 target_compile_definitions(ack_latency PRIVATE ARL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 arl_warnings(ack_latency)
 add_dependencies(ack_latency arl-reward)
+# The grasping task's label mix under random parameters and the 5-NN separability of the forces.
+add_executable(grasp_labels grasp_labels.cc)
+target_link_libraries(grasp_labels PRIVATE arl_sim)
+arl_warnings(grasp_labels)
+
+# The hardware bridge's added latency per rollout (run bench/hw_bridge_latency.sh).
+add_executable(hw_bridge_latency hw_bridge_latency.cc)
+target_link_libraries(hw_bridge_latency PRIVATE arl_bridge)
+arl_warnings(hw_bridge_latency)

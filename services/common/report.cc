@@ -13,6 +13,8 @@
 #include <google/protobuf/text_format.h>
 
 #include "services/common/config.h"
+#include "services/common/grasp_report.h"
+#include "services/common/prior_ratings.h"
 
 namespace arl {
 namespace {
@@ -277,11 +279,21 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
     for (const SeedRun& r : runs) {
       writeSeedCsv(stage("seed-" + std::to_string(r.seed) + ".csv"), r);
       writeQueriesCsv(stage("queries-" + std::to_string(r.seed) + ".csv"), r);
+      writeRatingsJsonl(stage("ratings-" + std::to_string(r.seed) + ".jsonl"), r.result.queries,
+                        "programmed");
+      if (config.task().has_grasp()) {
+        writeLabelsCsv(stage("labels-" + std::to_string(r.seed) + ".csv"), r,
+                       static_cast<int>(config.policy_search().rollouts_per_iteration()));
+      }
       simulation += r.simulation_seconds;
     }
     const std::string task = taskName(config);
     const std::string acquisition = acquisitionName(config);
     summary = summarize(task, acquisition, runs, wall_seconds);
+    if (config.task().has_grasp()) {
+      writeJson(stage("grasp.json"),
+                graspSummary(runs, static_cast<int>(config.policy_search().rollouts_per_iteration())));
+    }
     writeJson(stage("timing.json"), {{"wall_seconds", wall_seconds},
                                      {"simulation_seconds", simulation},
                                      {"jobs", jobs},
@@ -308,8 +320,11 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
   for (const auto& [temporary, final_name] : staged) current.insert(final_name);
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    const bool per_seed = (name.rfind("seed-", 0) == 0 || name.rfind("queries-", 0) == 0) &&
-                          e.path().extension() == ".csv";
+    const std::string ext = e.path().extension().string();
+    const bool per_seed = ((name.rfind("seed-", 0) == 0 || name.rfind("queries-", 0) == 0 ||
+                            name.rfind("labels-", 0) == 0) &&
+                           ext == ".csv") ||
+                          (name.rfind("ratings-", 0) == 0 && ext == ".jsonl");
     if (per_seed && !current.count(e.path().string())) fs::remove(e.path());
   }
   return summary;

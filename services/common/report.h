@@ -18,6 +18,8 @@ struct SeedRun {
   ExperimentResult result;
   double simulation_seconds = 0.0;  // time spent inside the task's execute()
   double wall_seconds = 0.0;
+  // Ground truth of every rollout in episode order (filled by `arl experiment`; may be empty).
+  std::vector<double> rollout_ground_truth;
 };
 
 // One line of a plot: the mean over seeds, iteration by iteration.
@@ -45,7 +47,9 @@ void writeJson(const std::string& path, const nlohmann::json& value);
 void prepareOutputDirectory(const std::string& dir);
 
 // Everything an experiment directory holds: seed-K.csv and queries-K.csv per seed,
-// summary.json, timing.json, curves.svg and config.txt (the effective configuration).
+// ratings-K.jsonl (the expert's answers, the transfer format of services/common/prior_ratings.h),
+// summary.json, timing.json, curves.svg and config.txt (the effective configuration); for the
+// grasping task also labels-K.csv and grasp.json (services/common/grasp_report.h).
 // Written atomically as a set (temporary names, renamed once all are complete; summary.json
 // last), and per-seed files of an earlier run that are not part of this one are removed.
 // Returns the summary.

@@ -20,6 +20,11 @@ namespace arl {
 
 // The expert id and client kind of the programmed expert's ratings in the record.
 inline constexpr const char* kProgrammedExpertId = "programmed";
+// A rating from an earlier experiment that the reward model starts from (reward transfer).
+struct PriorRating {
+  Outcome outcome;
+  double rating = 0.0;
+};
 
 struct ExperimentOptions {
   std::uint64_t seed = 1;
@@ -33,6 +38,8 @@ struct ExperimentOptions {
   PriorMean prior_mean = PriorMean::kZero;
   AcquisitionFunctionOptions function;
   AcquisitionOptions acquisition;
+  // D before the first iteration (Fig. 11); the hyperparameters are fitted to it if fitting is on.
+  std::vector<PriorRating> prior_ratings;
 };
 
 struct IterationRecord {
