@@ -2,6 +2,7 @@
 add_library(arl_sim STATIC
   dmp.cc
   five_link_task.cc
+  ode_world.cc
   grasp_task.cc
   via_point_task.cc)
 target_include_directories(arl_sim PUBLIC ${PROJECT_SOURCE_DIR})

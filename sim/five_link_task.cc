@@ -1,54 +1,15 @@
 #include "sim/five_link_task.h"
 
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 
-#include <ode/ode.h>
+#include "sim/ode_world.h"
 
 namespace arl {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
-
-// ODE needs one global initialisation per process and per-thread data on each thread using it.
-void ensureOde() {
-  static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
-  thread_local const bool allocated = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
-  if (!allocated) throw std::runtime_error("ODE: could not allocate per-thread data");
-}
-
-// One simulation: a world with its own joint group and its own self-threaded stepping
-// implementation (ODE's default one is process-global, so worlds on two threads would share it).
-class OdeWorld {
- public:
-  OdeWorld()
-      : threading_(dThreadingAllocateSelfThreadedImplementation()),
-        world_(dWorldCreate()),
-        joints_(dJointGroupCreate(0)) {
-    if (!threading_ || !world_ || !joints_) throw std::runtime_error("ODE: allocation failed");
-    dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_),
-                                         threading_);
-  }
-  ~OdeWorld() {
-    dJointGroupDestroy(joints_);
-    dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
-    dWorldDestroy(world_);
-    dThreadingFreeImplementation(threading_);
-  }
-  OdeWorld(const OdeWorld&) = delete;
-  OdeWorld& operator=(const OdeWorld&) = delete;
-
-  dWorldID world() const { return world_; }
-  dJointGroupID joints() const { return joints_; }
-
- private:
-  dThreadingImplementationID threading_;
-  dWorldID world_;
-  dJointGroupID joints_;
-};
 
 }  // namespace
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include <ode/ode.h>
+#include "sim/ode_world.h"
 
 namespace arl {
 namespace {
@@ -28,53 +28,29 @@ constexpr double kLift = 0.5;    // lift duration
 constexpr double kHold = 0.5;    // after the shake
 constexpr double kWindow = 0.4;  // features: mean over the last kWindow
 
-void ensureOde() {
-  static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
-  thread_local const bool allocated = dAllocateODEDataForThread(dAllocateMaskAll) != 0;
-  if (!allocated) throw std::runtime_error("ODE: could not allocate per-thread data");
-}
-
 // What a geom is, kept in its user data, for the collision filter and the force sums.
 struct GeomTag {
   enum Kind { kTable, kPalm, kFinger, kObject } kind = kTable;
   int finger = -1;
 };
 
-// One simulation: world, space, contact group and its own stepping implementation (ODE's
-// default threading implementation is process-global).
+// One simulation: an ODE world (whose joint group holds this step's contacts) and a space.
 class GraspWorld {
  public:
-  GraspWorld()
-      : threading_(dThreadingAllocateSelfThreadedImplementation()),
-        world_(dWorldCreate()),
-        space_(dSimpleSpaceCreate(nullptr)),  // simple space: a fixed, reproducible pair order
-        contacts_(dJointGroupCreate(0)) {
-    if (!threading_ || !world_ || !space_ || !contacts_) {
-      throw std::runtime_error("ODE: allocation failed");
-    }
-    dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_),
-                                         threading_);
+  GraspWorld() : space_(dSimpleSpaceCreate(nullptr)) {  // simple: a fixed, reproducible pair order
+    if (!space_) throw std::runtime_error("ODE: allocation failed");
   }
-  ~GraspWorld() {
-    dJointGroupDestroy(contacts_);
-    dSpaceDestroy(space_);  // destroys its geoms
-    dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
-    dWorldDestroy(world_);
-    dThreadingFreeImplementation(threading_);
-  }
+  ~GraspWorld() { dSpaceDestroy(space_); }  // destroys its geoms
   GraspWorld(const GraspWorld&) = delete;
   GraspWorld& operator=(const GraspWorld&) = delete;
 
-  dWorldID world() const { return world_; }
+  dWorldID world() const { return ode_.world(); }
   dSpaceID space() const { return space_; }
-  dJointGroupID contacts() const { return contacts_; }
+  dJointGroupID contacts() const { return ode_.joints(); }
 
  private:
-  dThreadingImplementationID threading_;
-  dWorldID world_;
+  OdeWorld ode_;
   dSpaceID space_;
-  dJointGroupID contacts_;
 };
 
 struct Contacts {
