@@ -52,7 +52,8 @@ SeedRun runSeed(const pb::ExperimentConfig& config, const std::function<void(int
     if (config.expert().has_hand_coded_total_force()) {
       return handCodedGraspReward(r.outcome, config.expert().hand_coded_total_force());
     }
-    return expert.rate(e.id, r.ground_truth);
+    return expert.rateOnScale(e.id, r.ground_truth, config.query().scale_min(),
+                              config.query().scale_max());
   };
   int last_rollouts = 0, last_queries = 0;
   run.result = runExperiment(*task, options, execute, rate, [&](const IterationRecord& rec) {

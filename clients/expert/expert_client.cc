@@ -90,9 +90,9 @@ RatingPolicy programmedRatings(double noise_std, std::uint64_t experiment_seed) 
     // corresponding trajectory": the same omega and seed give the same rollout.
     const Task& task = *it->second;
     const std::optional<double> truth = task.groundTruth(fromWire(q.outcome()));
-    if (truth) return expert.rate(q.episode_id(), *truth);
+    if (truth) return expert.rateOnScale(q.episode_id(), *truth, q.scale_min(), q.scale_max());
     const Rollout r = task.execute(fromWire(q.omega()), Eigen::VectorXd(0), q.seed());
-    return expert.rate(q.episode_id(), r.ground_truth);
+    return expert.rateOnScale(q.episode_id(), r.ground_truth, q.scale_min(), q.scale_max());
   };
 }
 

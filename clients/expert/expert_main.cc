@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   arl::addServiceOptions(*programmed, options);
   std::string expert_id;
   bool any_experiment = false;
-  programmed->add_option("--expert-id", expert_id, "Name in ratings (default: programmed-<pid>)");
+  programmed->add_option("--expert-id", expert_id, "Name in ratings (default: programmed)");
   programmed->add_flag("--any-experiment", any_experiment,
                        "Rate the queries of every experiment on the domain");
 
@@ -110,7 +110,9 @@ int main(int argc, char** argv) {
     if (*web) arl::dds::exitProcess(runWeb(person));
     if (*tty) arl::dds::exitProcess(runTty(tty_person));
     const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
-    if (expert_id.empty()) expert_id = "programmed-" + std::to_string(getpid());
+    // One name for the paper's programmed expert wherever it runs, so that the record of a run
+    // over DDS equals the in-process one (queries-K.csv names the expert).
+    if (expert_id.empty()) expert_id = arl::kProgrammedExpertId;
     arl::dds::Participant participant(options.domain, "arl-expert/" + expert_id);
     arl::ExpertClient client(participant, expert_id, any_experiment ? "" : options.experiment);
     client.run(arl::programmedRatings(config.expert().noise_std(), config.seed()));

@@ -1,5 +1,6 @@
 #include "clients/expert/programmed_expert.h"
 
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,11 @@ double ProgrammedExpert::rate(std::uint64_t episode_id, double ground_truth) con
   std::mt19937_64 rng(episodeSeed(seed_, SeedStream::kExpert, episode_id));
   std::normal_distribution<double> noise(0.0, noise_std_);
   return ground_truth + noise(rng);
+}
+
+double ProgrammedExpert::rateOnScale(std::uint64_t episode_id, double ground_truth,
+                                     double scale_min, double scale_max) const {
+  return std::min(std::max(rate(episode_id, ground_truth), scale_min), scale_max);
 }
 
 }  // namespace arl

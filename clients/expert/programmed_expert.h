@@ -11,6 +11,10 @@ class ProgrammedExpert {
  public:
   ProgrammedExpert(double noise_std, std::uint64_t experiment_seed);
   double rate(std::uint64_t episode_id, double ground_truth) const;
+  // The same rating, as a person would give it on a bar from `scale_min` to `scale_max`: a noisy
+  // rating beyond an end is given at that end (the reward service refuses one outside).
+  double rateOnScale(std::uint64_t episode_id, double ground_truth, double scale_min,
+                     double scale_max) const;
   double noiseStd() const { return noise_std_; }
 
  private:

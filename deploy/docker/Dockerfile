@@ -8,11 +8,11 @@ ARG BASE=arl-base:bookworm
 FROM ${BASE}
 
 # The run-time libraries of the executables (a no-op on arl-base, where they are present).
-RUN if ! dpkg -s libfastrtps2.9 libode8 libnlopt-cxx0 libprotobuf32 libsqlite3-0 fastdds-tools \
+RUN if ! dpkg -s libfastrtps2.9 libode8 libnlopt-cxx0 libprotobuf32 libsqlite3-0 libcpp-httplib0.11 fastdds-tools \
         > /dev/null 2>&1; then \
       apt-get update && \
       apt-get install -y --no-install-recommends libfastrtps2.9 libode8 libnlopt-cxx0 \
-        libprotobuf32 libsqlite3-0 fastdds-tools && \
+        libprotobuf32 libsqlite3-0 libcpp-httplib0.11 fastdds-tools && \
       rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin; \
     fi
 

@@ -17,7 +17,7 @@ fi
 
 # What the executables link (ldd of build/bin/*) plus the Discovery Server (fastdds-tools).
 # libfastrtps2.9 brings libfastcdr1, libfoonathan-memory, libtinyxml2 and libssl3.
-include=libfastrtps2.9,libode8,libnlopt-cxx0,libprotobuf32,libsqlite3-0,fastdds-tools,ca-certificates
+include=libfastrtps2.9,libode8,libnlopt-cxx0,libprotobuf32,libsqlite3-0,libcpp-httplib0.11,fastdds-tools,ca-certificates
 
 ROOTFS=$(mktemp -d "${TMPDIR:-/tmp}/arl-rootfs.XXXXXX")
 trap 'rm -rf "$ROOTFS"' EXIT

@@ -291,8 +291,9 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
     const std::string acquisition = acquisitionName(config);
     summary = summarize(task, acquisition, runs, wall_seconds);
     if (config.task().has_grasp()) {
-      writeJson(stage("grasp.json"),
-                graspSummary(runs, static_cast<int>(config.policy_search().rollouts_per_iteration())));
+      writeJson(
+          stage("grasp.json"),
+          graspSummary(runs, static_cast<int>(config.policy_search().rollouts_per_iteration())));
     }
     writeJson(stage("timing.json"), {{"wall_seconds", wall_seconds},
                                      {"simulation_seconds", simulation},

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 namespace arl::store {
 namespace {
@@ -263,12 +265,13 @@ std::int64_t ExperimentStore::recordRating(const StoredRating& r) {
             "INSERT INTO ratings (query_id, rating, expert_id, client_kind, received_unix_ns, "
             "expert_ns, kind) VALUES (?, ?, ?, ?, ?, ?, ?)")
       .bind(1, static_cast<std::int64_t>(r.query_id))
-      .bind(2, r.rating)
+      // "Can't judge" has no value (NaN, which SQLite would store as NULL): its own kind instead.
+      .bind(2, std::isnan(r.rating) ? 0.0 : r.rating)
       .bind(3, r.expert_id)
       .bind(4, r.client_kind)
       .bind(5, r.received_unix_ns)
       .bind(6, r.expert_ns)
-      .bind(7, r.kind)
+      .bind(7, std::isnan(r.rating) ? std::string(kCantJudgeKind) : r.kind)
       .run();
   const std::int64_t id = sqlite3_last_insert_rowid(db_.raw());
   t.commit();
@@ -294,6 +297,7 @@ std::vector<StoredRating> ExperimentStore::ratings() {
     r.received_unix_ns = s.integer(7);
     r.expert_ns = s.integer(8);
     r.kind = s.text(9);
+    if (r.kind == kCantJudgeKind) r.rating = std::numeric_limits<double>::quiet_NaN();
     if (!s.isNull(10)) {
       const auto e = parse<pb::EpisodeRecord>(s.text(10), "episodes");
       r.outcome.assign(e.outcome().begin(), e.outcome().end());

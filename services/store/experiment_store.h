@@ -45,6 +45,9 @@ struct StoredQuery {
   std::int64_t asked_unix_ns = 0;
 };
 
+// The kind of a "can't judge" event: no value, never asked again, no observation.
+inline constexpr const char* kCantJudgeKind = "cant_judge";
+
 struct StoredRating {
   std::int64_t rating_id = 0;
   std::uint64_t query_id = 0;
@@ -54,8 +57,8 @@ struct StoredRating {
   std::string expert_id;
   std::string client_kind;  // empty if the client did not say
   std::int64_t received_unix_ns = 0;
-  std::int64_t expert_ns = 0;  // from the query's first announcement to the rating's arrival
-  std::string kind = "rating";
+  std::int64_t expert_ns = 0;   // from the query's first announcement to the rating's arrival
+  std::string kind = "rating";  // a NaN rating ("can't judge") is stored as kCantJudgeKind
   std::vector<double> outcome;
 };
 

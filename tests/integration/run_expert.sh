@@ -8,7 +8,7 @@ source "$(dirname "$0")/lib.sh" "$@"
 SHOTS=${3:-$WORK/shots}
 rm -rf "$SHOTS"
 CFG="$SRC/configs/via1_budget10.txtpb"
-SET='query { budget: 4 initial_ratings: 3 scale_min: 0 scale_max: 1000 }'
+SET='query { budget: 4 initial_ratings: 3 scale_min: 0 scale_max: 1000 } reward_model { signal_std: 0.1 }'  # prior 0 +- 100: a 795 is a surprise
 
 # A wrong --expert: a clear error, exit 2, no output directory.
 if "$BIN/arl" run "$CFG" --expert robot --domain $DOMAIN --out "$WORK/bad" > "$WORK/bad.log" 2>&1; then

@@ -8,7 +8,7 @@ source "$(dirname "$0")/lib.sh" "$@"
 PANES=${3:-$WORK/panes}
 rm -rf "$PANES"; mkdir -p "$PANES"
 CFG="$SRC/configs/via1_budget10.txtpb"
-SET='query { budget: 4 initial_ratings: 3 scale_min: 0 scale_max: 1000 }'
+SET='query { budget: 4 initial_ratings: 3 scale_min: 0 scale_max: 1000 } reward_model { signal_std: 0.1 }'  # prior 0 +- 100: a 795 is a surprise
 E=tty-test
 TMUX_SOCK="arl-tty-$$"
 tmx() { tmux -L "$TMUX_SOCK" "$@"; }

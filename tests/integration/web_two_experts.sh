@@ -7,7 +7,7 @@ source "$(dirname "$0")/lib.sh" "$@"
 SHOTS=${3:-$WORK/shots}
 rm -rf "$SHOTS"
 CFG="$SRC/configs/via1_budget10.txtpb"
-SET='query { budget: 3 initial_ratings: 2 scale_min: 0 scale_max: 1000 }'
+SET='query { budget: 3 initial_ratings: 2 scale_min: 0 scale_max: 1000 } reward_model { signal_std: 0.1 }'  # prior 0 +- 100: a 795 is a surprise
 E=two-experts
 start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CFG" --set "$SET"
 start worker "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w1 --experiment $E

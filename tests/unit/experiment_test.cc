@@ -2,6 +2,7 @@
 #include "services/experiment/experiment.h"
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -199,6 +200,23 @@ SeedRun fakeRun(std::uint64_t seed, std::vector<IterationRecord> iterations) {
   run.result.final_true_reward = run.result.iterations.back().true_reward;
   run.wall_seconds = 99.0;  // per-seed time is not in the summary
   return run;
+}
+
+// On a bounded rating bar the programmed expert gives a noisy rating beyond an end at that end,
+// as a person would: in-process and over DDS alike (the reward service refuses one outside).
+TEST(ProgrammedExpertTest, RatingsOnABoundedScaleStayOnIt) {
+  const ProgrammedExpert expert(20.0, 3);
+  int clamped = 0;
+  for (std::uint64_t e = 0; e < 200; ++e) {
+    const double free = expert.rate(e, 995.0);
+    const double bar = expert.rateOnScale(e, 995.0, 0.0, 1000.0);
+    EXPECT_GE(bar, 0.0);
+    EXPECT_LE(bar, 1000.0);
+    EXPECT_EQ(bar, std::min(free, 1000.0));
+    clamped += free > 1000.0;
+  }
+  EXPECT_GT(clamped, 20);  // the case was exercised
+  EXPECT_EQ(expert.rateOnScale(7, -50.0, -10.0, 10.0), -10.0);
 }
 
 TEST(ReportTest, SummarizeTwoSeedsByHand) {

@@ -87,6 +87,10 @@ std::string verdictWords(const AckEvent& a) {
       return "out of range";
     case arl::dds::RATING_NOT_ALLOWED:
       return "not allowed";
+    case arl::dds::RATING_NOT_STORED:
+      return "not stored (the reward service could not save it): submit it again";
+    case arl::dds::RATING_INVALID:
+      return "invalid (malformed)";
   }
   return "refused";
 }

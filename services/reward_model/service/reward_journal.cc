@@ -36,7 +36,7 @@ RewardJournal::RewardJournal(const std::string& dir, const std::string& experime
     next_query_id_ = std::max(next_query_id_, q.query_id + 1);
   }
   for (store::StoredRating& r : store_->ratings()) {
-    if (r.kind == "rating") ratings_[r.query_id] = std::move(r);
+    if (r.kind == "rating" || r.kind == store::kCantJudgeKind) ratings_[r.query_id] = std::move(r);
   }
   replies_ = store_->replies();
 }
@@ -138,6 +138,7 @@ void RewardJournal::recordRating(const Slot& query, const dds::ExpertRating& rat
   r.query_id = query.query_id;
   r.rating = rating.rating();
   r.expert_id = rating.expert_id();
+  r.client_kind = rating.client_kind();
   r.received_unix_ns = nowNs();
   r.expert_ns = r.received_unix_ns - query.asked_unix_ns;
   if (store_) r.rating_id = store_->recordRating(r);
