@@ -28,8 +28,11 @@ CONFIG="$SRC/configs/via1_budget5.txtpb"
 # capture NAME ENV...: `arl run` inside the host namespace with ENV, captured on the LAN side.
 capture() {
   local name=$1; shift
-  # Started directly (not through a shell function) so that $! is tcpdump itself.
-  "${ROOT[@]}" ip netns exec "$NS_lan" tcpdump -i "$veth_lan" -n -U -w "$WORK/$name.pcap" udp \
+  # Started directly (not through a shell function) so that $! is tcpdump itself. Immediate
+  # mode: without it the kernel hands packets over in blocks retired by a 1 s timeout, and a
+  # run shorter than that is lost when tcpdump is stopped (an empty capture that proves nothing).
+  "${ROOT[@]}" ip netns exec "$NS_lan" tcpdump -i "$veth_lan" -n -U --immediate-mode \
+    -w "$WORK/$name.pcap" udp \
     > "$WORK/tcpdump-$name.log" 2>&1 &
   local tcpdump=$!
   PIDS+=("$tcpdump")
