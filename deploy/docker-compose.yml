@@ -1,13 +1,19 @@
 # One ARL experiment across containers: a Fast DDS Discovery Server (Docker's bridge networks carry
 # no multicast), the reward service, the policy service, N rollout workers and the programmed
 # expert, each in its own container on one compose network. UDP only (no shared memory across
-# containers); the policy writes the experiment directory to the `outputs` volume.
+# containers); the policy writes the experiment directory to the `outputs` volume, and the reward
+# and policy services keep the experiment store (SQLite) in it, so a restarted service resumes.
+# A person rates through `expert-web` (profile `web`: `--profile web up`, and `--scale expert=0`
+# for no programmed expert), its page published on the host's loopback, port ARL_WEB_PORT.
 #   start:   ARL_EXPERIMENT=e1 docker-compose -f deploy/docker-compose.yml -p e1 up -d --scale worker=4
 #   collect: deploy/docker/collect.sh e1 results/e1   (waits for the policy, copies the outputs)
 #   stop:    docker-compose -f deploy/docker-compose.yml -p e1 down -v
+#   a person rates: ARL_WEB_TOKEN_FILE=$PWD/token docker-compose ... --profile web up -d --scale expert=0
 # Settings (environment): ARL_IMAGE, ARL_EXPERIMENT, ARL_CONFIG (a path inside the image, or under
 # /data), ARL_SET (one text-format fragment), ARL_MIN_WORKERS, ARL_DOMAIN, ARL_SUBNET. The image is
-# made by deploy/docker/build-image.sh. See docs/DEPLOY.md.
+# made by deploy/docker/build-image.sh. Rating page: ARL_WEB_PORT (8080), ARL_WEB_TOKEN_FILE (a file of
+# at least 16 characters, mounted read-only: the page is reachable beyond the container's
+# loopback, so it needs the token), ARL_EXPERT_ID. See docs/DEPLOY.md.
 version: "2.4"
 
 x-arl: &arl
@@ -31,10 +37,13 @@ services:
     command: ["fast-discovery-server", "-i", "0", "-l", "0.0.0.0", "-p", "11811"]
     stop_signal: SIGINT  # the server leaves on SIGINT; SIGTERM would wait for the kill
 
+  # Ratings are acknowledged once committed to the store: `docker restart` loses none.
   reward:
     <<: *arl
     command: ["arl-reward", "--domain", "${ARL_DOMAIN:-0}", "--experiment", "${ARL_EXPERIMENT:-arl}",
-              "${ARL_CONFIG:-/opt/arl/configs/five_link_pi.txtpb}", "--set", "${ARL_SET:-}"]
+              "${ARL_CONFIG:-/opt/arl/configs/five_link_pi.txtpb}", "--set", "${ARL_SET:-}",
+              "--store", "/data/${ARL_EXPERIMENT:-arl}/store"]
+    volumes: ["outputs:/data"]
 
   policy:
     <<: *arl
@@ -54,6 +63,16 @@ services:
     command: ["arl-expert", "programmed", "--domain", "${ARL_DOMAIN:-0}", "--experiment",
               "${ARL_EXPERIMENT:-arl}", "${ARL_CONFIG:-/opt/arl/configs/five_link_pi.txtpb}",
               "--set", "${ARL_SET:-}"]
+
+  # A person rates through the page at http://127.0.0.1:${ARL_WEB_PORT}/?token=... on the host.
+  expert-web:
+    <<: *arl
+    profiles: [web]
+    command: ["arl-expert", "web", "--domain", "${ARL_DOMAIN:-0}", "--experiment",
+              "${ARL_EXPERIMENT:-arl}", "--expert-id", "${ARL_EXPERT_ID:-expert}",
+              "--listen", "0.0.0.0:8080", "--token-file", "/run/arl/web-token"]
+    ports: ["127.0.0.1:${ARL_WEB_PORT:-8080}:8080"]
+    volumes: ["${ARL_WEB_TOKEN_FILE:-./web-token}:/run/arl/web-token:ro"]
 
 volumes:
   outputs:
