@@ -18,7 +18,7 @@ packages=(
   clang-format
   bc python3                                 # benchmark scripts
   docker.io docker-compose debootstrap       # images and the compose tests (deploy/docker/)
-  iproute2 tcpdump                           # network-namespace tests (tests/netns/)
+  iproute2 tcpdump nftables                  # network-namespace tests (tests/netns/)
   libcpp-httplib-dev                         # arl-expert web: HTTP server, Server-Sent Events
   chromium chromium-driver python3-selenium curl  # the rating page's tests (a real browser)
 )

@@ -5,8 +5,11 @@
 #   1. the result is the in-process one (summary.json, CSVs);
 #   2. the reward service's link cut (`ip link set down`) for 10 s mid-run: its participant's lease
 #      expires everywhere, the policy re-sends its reward request once the link is back, and the
-#      experiment ends with the same result.
-# (tc netem loss/delay is not tested: this machine's kernel has no sch_netem.)
+#      experiment ends with the same result;
+#   3. a lossy LAN: 20 % of the UDP packets into and out of the reward service's and the expert's
+#      hosts dropped at random for the whole run (nftables in their namespaces, counted); reliable
+#      DDS retransmits and the experiment ends with the same result.
+# (tc netem delay is not tested: this machine's kernel has no sch_netem; nftables gives the loss.)
 source "$(dirname "$0")/../integration/lib.sh" "$@"
 source "$(dirname "$0")/netns_lib.sh"
 
@@ -65,3 +68,21 @@ kill -0 "$PID_cut_policy" 2>/dev/null || fail "cut: the policy finished while th
 in_ns sw ip link set "$PORT_reward" up
 finish cut
 echo "netns: the reward service's link down for 10 s mid-run, result = in-process"
+
+# lossy HOST PERCENT: drops PERCENT % of the UDP packets HOST receives and sends, counted.
+lossy() {
+  in_ns "$1" nft -f - <<NFT || fail "nft in $1"
+table inet arl_loss {
+  chain in { type filter hook input priority 0; udp dport 1-65535 numgen random mod 100 < $2 counter drop; }
+  chain out { type filter hook output priority 0; udp dport 1-65535 numgen random mod 100 < $2 counter drop; }
+}
+NFT
+}
+dropped() { in_ns "$1" nft list table inet arl_loss | awk '/packets/ {for (i = 1; i < NF; i++) if ($i == "packets") n += $(i + 1)} END {print n + 0}'; }
+lossy reward 20
+lossy expert 20
+experiment lossy
+finish lossy
+d_reward=$(dropped reward); d_expert=$(dropped expert)
+[ "$d_reward" -gt 0 ] && [ "$d_expert" -gt 0 ] || fail "lossy: no packet was dropped (reward $d_reward, expert $d_expert)"
+echo "netns: 20 % UDP loss at the reward service and the expert ($d_reward and $d_expert packets dropped), result = in-process"
