@@ -6,7 +6,10 @@
 #   2. the reward service's link cut (`ip link set down`) for 10 s mid-run: its participant's lease
 #      expires everywhere, the policy re-sends its reward request once the link is back, and the
 #      experiment ends with the same result;
-#   3. a lossy LAN: 20 % of the UDP packets into and out of the reward service's and the expert's
+#   3. a worker partitioned away: worker 1's link down for 8 s mid-run; its lease expires, the
+#      policy re-assigns its episodes to worker 2, and whatever worker 1 sends once it is back is
+#      a late result that changes nothing: the same result;
+#   4. a lossy LAN: 20 % of the UDP packets into and out of the reward service's and the expert's
 #      hosts dropped at random for the whole run (nftables in their namespaces, counted); reliable
 #      DDS retransmits and the experiment ends with the same result.
 # (tc netem delay is not tested: this machine's kernel has no sch_netem; nftables gives the loss.)
@@ -68,6 +71,17 @@ kill -0 "$PID_cut_policy" 2>/dev/null || fail "cut: the policy finished while th
 in_ns sw ip link set "$PORT_reward" up
 finish cut
 echo "netns: the reward service's link down for 10 s mid-run, result = in-process"
+
+experiment partition
+wait_busy "$PID_partition_w1"
+in_ns sw ip link set "$PORT_w1" down
+sleep 8
+kill -0 "$PID_partition_policy" 2>/dev/null || fail "partition: the policy finished while worker 1 was away"
+in_ns sw ip link set "$PORT_w1" up
+finish partition
+grep -q "worker partition-w1 lost; re-assigning" "$WORK/partition-policy.log" ||
+  { tail "$WORK/partition-policy.log"; fail "partition: the policy did not notice worker 1 leave"; }
+echo "netns: worker 1 partitioned away for 8 s mid-run, its episodes re-assigned, result = in-process"
 
 # lossy HOST PERCENT: drops PERCENT % of the UDP packets HOST receives and sends, counted.
 lossy() {
