@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libfastrtps-dev fastddsgen fastdds-tools   # Fast DDS 2.9.1, IDL code generator, CLI
+  cyclonedds-dev cyclonedds-tools             # a second DDS implementation: the Cyclone DDS client test
   libeigen3-dev                              # linear algebra
   libode-dev                                 # rigid-body simulation
   libnlopt-cxx-dev                           # L-BFGS for GP hyperparameters and the REPS dual

@@ -28,7 +28,7 @@ void ExpertClient::run(const RatingPolicy& rate) {
   while (!shutdownRequested()) {
     waiter.wait(20ms);
     for (const auto& q : queries_.take()) {
-      if (!q.valid()) continue;  // disposed: answered already
+      if (!q.valid() || q.data.closed()) continue;  // answered already
       const arl::dds::RewardQuery& query = q.data;
       if (!experiment_id_.empty() && query.experiment_id() != experiment_id_) continue;
       const auto key = std::make_pair(query.experiment_id(), query.query_id());

@@ -33,10 +33,14 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
     std::lock_guard<std::mutex> lock(mutex_);
     bool any = false;
     for (const auto& q : queries) {
-      if (!q.valid()) {
-        // Disposed or unregistered: answered, or its reward service is gone.
+      if (!q.valid() || q.data.closed()) {
+        // Closed, disposed or unregistered: answered, or its reward service is gone.
         const auto k = keys_.find(q.info.instance_handle);
         if (k != keys_.end() && pending_.erase(k->second)) any = true;
+        if (q.valid()) {
+          const Key key{q.data.experiment_id(), q.data.query_id()};
+          if (pending_.erase(key)) any = true;
+        }
         continue;
       }
       const arl::dds::RewardQuery& query = q.data;

@@ -73,6 +73,16 @@ std::vector<T> takeValid(dds::Reader<T>& r, std::chrono::milliseconds timeout,
   return out;
 }
 
+// The open queries among the next samples (a closed one is an answered query's last sample).
+std::vector<arl::dds::RewardQuery> takeOpen(dds::Reader<arl::dds::RewardQuery>& r,
+                                            std::chrono::milliseconds timeout) {
+  std::vector<arl::dds::RewardQuery> open;
+  for (auto& q : takeValid(r, timeout)) {
+    if (!q.closed()) open.push_back(q);
+  }
+  return open;
+}
+
 arl::dds::RewardRequest request(std::uint32_t iteration, std::uint64_t request_id,
                                 const std::vector<double>& distances) {
   arl::dds::RewardRequest r;
@@ -118,7 +128,7 @@ TEST_F(RewardServiceTest, AcknowledgesEveryVerdictAndRepliesIdempotently) {
     return a.empty() ? arl::dds::RatingAck() : a.front();
   };
 
-  const auto first = takeValid(queries, 20s);
+  const auto first = takeOpen(queries, 20s);
   ASSERT_EQ(first.size(), 1u);
   const std::uint64_t q1 = first.front().query_id();
   EXPECT_EQ(first.front().outcome().size(), 1u);
@@ -133,11 +143,13 @@ TEST_F(RewardServiceTest, AcknowledgesEveryVerdictAndRepliesIdempotently) {
   EXPECT_EQ(rate(q1, 950.0).verdict(), arl::dds::RATING_ACCEPTED);
   EXPECT_EQ(rate(q1, 960.0).verdict(), arl::dds::RATING_ALREADY_RATED);
 
-  // The second warm-start query, then the reply (only after the query loop).
+  // The second warm-start query, then the reply (only after the query loop). (The answered q1's
+  // closing sample is usually replaced by its dispose in this reader's KEEP_LAST 1 history: the
+  // Cyclone DDS client test is the one that depends on it.)
   std::vector<arl::dds::RewardQuery> second;
   const auto deadline = Clock::now() + 20s;
   while (second.empty() && Clock::now() < deadline) {
-    for (const auto& q : takeValid(queries, 200ms)) {
+    for (const auto& q : takeOpen(queries, 200ms)) {
       if (q.query_id() != q1) second.push_back(q);
     }
   }
@@ -146,7 +158,7 @@ TEST_F(RewardServiceTest, AcknowledgesEveryVerdictAndRepliesIdempotently) {
   // Answer any further query the loop makes.
   std::vector<arl::dds::RewardReply> reply;
   while (reply.empty() && Clock::now() < deadline + 20s) {
-    for (const auto& q : takeValid(queries, 100ms)) {
+    for (const auto& q : takeOpen(queries, 100ms)) {
       if (q.query_id() != q1 && q.query_id() != second.front().query_id())
         rate(q.query_id(), 940.0);
     }
@@ -166,7 +178,7 @@ TEST_F(RewardServiceTest, AcknowledgesEveryVerdictAndRepliesIdempotently) {
   EXPECT_EQ(again.front().request_id(), 2u);
   EXPECT_EQ(again.front().mean(), reply.front().mean());
   EXPECT_EQ(again.front().ratings(), ratings_after);
-  EXPECT_TRUE(takeValid(queries, 500ms).empty());
+  EXPECT_TRUE(takeOpen(queries, 500ms).empty());
 
   // The same iteration for other episodes is not a retry: an error, and the stored reply kept.
   arl::dds::RewardRequest clash = request(0, 4, {0.2, 0.1, 0.3});

@@ -168,7 +168,7 @@ TEST_F(RewardStoreTest, AcksAfterCommitAndResumesThePendingQueryAfterKill9) {
     const auto deadline = Clock::now() + 20s;
     while (Clock::now() < deadline) {
       for (const auto& q : takeValid(queries, 100ms)) {
-        if (!known.count(q.query_id())) return q;
+        if (!q.closed() && !known.count(q.query_id())) return q;
       }
     }
     ADD_FAILURE() << "no new query";
@@ -232,7 +232,7 @@ TEST_F(RewardStoreTest, AcksAfterCommitAndResumesThePendingQueryAfterKill9) {
   ASSERT_TRUE(requests.write(request(0, 2, {0.5, 0.4, 0.3})));  // the policy's re-send
   while (reply.empty() && Clock::now() < deadline) {
     for (const auto& q : takeValid(queries, 100ms)) {
-      if (seen.insert(q.query_id()).second) {
+      if (!q.closed() && seen.insert(q.query_id()).second) {
         EXPECT_GT(q.query_id(), q2.query_id());
         rate(q.query_id(), 940.0);
       }

@@ -260,6 +260,10 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
   waiter.attach(ratings_.raw());
   while (!shutdownRequested()) {
     if (const std::optional<double> r = drainRatings(q.query_id())) {
+      // Both: the closing sample for every DDS implementation, the dispose for Fast DDS's
+      // TRANSIENT_LOCAL history (a late joiner must not be shown an answered query).
+      q.closed(true);
+      queries_.write(q);
       queries_.dispose(q);
       queries_.unregister(q);
       pending_.reset();
