@@ -1,5 +1,6 @@
 #include "services/experiment/experiment.h"
 
+#include <cmath>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -59,7 +60,8 @@ double evaluatePolicyMean(const Task& task, const GaussianPolicy& policy) {
 
 ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,
                                const RolloutExecutor& execute, const RatingSource& rate,
-                               const ProgressCallback& progress) {
+                               const ProgressCallback& progress,
+                               const AmendmentSource& amendments) {
   if (task.contextDim() != 0) {
     throw std::invalid_argument("runExperiment: contextual tasks are not supported yet");
   }
@@ -103,6 +105,20 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
     }
     rollouts_done += static_cast<int>(episodes.size());
 
+    if (amendments) {
+      for (const Amendment& a : amendments(it)) {
+        if (!options.vanilla) {
+          acquisition.amend(a);
+        } else if (!a.withdraw && std::isfinite(a.rating) && ratings.count(a.episode_id)) {
+          ratings[a.episode_id] = a.rating;
+        } else {
+          throw std::invalid_argument(
+              "runExperiment: vanilla RL cannot apply this amendment of "
+              "episode " +
+              std::to_string(a.episode_id));
+        }
+      }
+    }
     IterationRecord record;
     record.iteration = it;
     std::vector<double> rewards;

@@ -76,6 +76,9 @@ using RolloutExecutor = std::function<Rollout(const Episode&)>;
 // The expert's rating of an executed episode (the programmed expert reads its ground truth).
 using RatingSource = std::function<double(const Episode&, const Rollout&)>;
 using ProgressCallback = std::function<void(const IterationRecord&)>;
+// The expert's amendments that take effect from `iteration` on (applied before its query loop;
+// the reward service applies a live amendment at the same point, so a replay is exact).
+using AmendmentSource = std::function<std::vector<Amendment>(int iteration)>;
 
 GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options);
 
@@ -91,6 +94,7 @@ double evaluatePolicyMean(const Task& task, const GaussianPolicy& policy);
 
 ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,
                                const RolloutExecutor& execute, const RatingSource& rate,
-                               const ProgressCallback& progress = nullptr);
+                               const ProgressCallback& progress = nullptr,
+                               const AmendmentSource& amendments = nullptr);
 
 }  // namespace arl

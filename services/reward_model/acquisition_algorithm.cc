@@ -31,6 +31,48 @@ double AcquisitionAlgorithm::incumbent() const {
   return model_.predict(model_.outcomes()).mean.maxCoeff();
 }
 
+void AcquisitionAlgorithm::fitAfterRating() {
+  if (options_.fit_hyperparameters && model_.size() >= options_.fit_after_ratings &&
+      model_.size() > 0) {
+    const RewardModel::FitResult fit =
+        model_.fitHyperparameters(options_.bounds, options_.restarts,
+                                  seed_ + static_cast<std::uint64_t>(fits_++), options_.prior);
+    not_positive_definite_ += fit.not_positive_definite;
+  }
+}
+
+void AcquisitionAlgorithm::amend(const Amendment& a) {
+  const auto candidate = std::find(candidate_ids_.begin(), candidate_ids_.end(), a.episode_id);
+  const std::size_t c = static_cast<std::size_t>(candidate - candidate_ids_.begin());
+  if (candidate == candidate_ids_.end() || !rated_[c]) {
+    throw std::invalid_argument("AcquisitionAlgorithm::amend: episode " +
+                                std::to_string(a.episode_id) + " has no answer to amend");
+  }
+  if (!a.withdraw && !std::isnan(a.rating) && !std::isfinite(a.rating)) {
+    throw std::invalid_argument("AcquisitionAlgorithm::amend: the amended rating of episode " +
+                                std::to_string(a.episode_id) + " is not finite");
+  }
+  const auto observed = std::find(observed_ids_.begin(), observed_ids_.end(), a.episode_id);
+  const int prior = model_.size() - static_cast<int>(observed_ids_.size());
+  const int index = prior + static_cast<int>(observed - observed_ids_.begin());
+  const bool had_value = observed != observed_ids_.end();
+  const bool has_value = !a.withdraw && !std::isnan(a.rating);
+  if (had_value && has_value) {
+    model_.replaceRating(index, a.rating);
+  } else if (had_value) {
+    model_.removeRating(index);
+    observed_ids_.erase(observed);
+  } else if (has_value) {  // "can't judge" amended to a rating
+    model_.addRating(candidates_.col(static_cast<Eigen::Index>(c)), a.rating);
+    observed_ids_.push_back(a.episode_id);
+  }
+  if (a.withdraw) {
+    rated_[c] = false;
+    --queries_;
+  }
+  if (had_value || has_value) fitAfterRating();
+}
+
 int AcquisitionAlgorithm::allowance(int iteration, int asked_this_iteration) const {
   int left = std::numeric_limits<int>::max();
   if (options_.budget > 0) {
@@ -143,15 +185,11 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
                                   std::to_string(episode) + " is not finite");
     }
     model_.addRating(o, rating);
+    observed_ids_.push_back(episode);
     rated_[static_cast<std::size_t>(nominee)] = true;
     ++queries_;
     asked.push_back(Query{episode, iteration, shown, rating, ratio});
-    if (options_.fit_hyperparameters && model_.size() >= options_.fit_after_ratings) {
-      const RewardModel::FitResult fit =
-          model_.fitHyperparameters(options_.bounds, options_.restarts,
-                                    seed_ + static_cast<std::uint64_t>(fits_++), options_.prior);
-      not_positive_definite_ += fit.not_positive_definite;
-    }
+    fitAfterRating();
     // Portfolios learn from the posterior that includes the new rating (Hoffman et al.).
     if (!warm_start) function_->observe(model_.predict(candidates_));
   }

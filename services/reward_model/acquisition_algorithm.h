@@ -71,6 +71,15 @@ struct StopCounts {
 // the candidate then counts as rated, so it is never asked again, but adds no observation.
 inline const double kCantJudge = std::numeric_limits<double>::quiet_NaN();
 
+// An expert's correction of an answer already given (the rating's amendment or undo). It is
+// applied between iterations, before the next update(), so that a replay applying it at the
+// same point gets the same bits.
+struct Amendment {
+  std::uint64_t episode_id = 0;
+  double rating = 0.0;    // the new rating, or kCantJudge
+  bool withdraw = false;  // undo: the answer is taken back, as if never asked (not counted)
+};
+
 // Returns the expert's rating of the episode whose outcome is shown (or kCantJudge).
 using Expert = std::function<double(std::uint64_t episode_id, const Outcome& outcome)>;
 
@@ -83,6 +92,13 @@ class AcquisitionAlgorithm {
   // queries made, in the order they were asked.
   std::vector<Query> update(int iteration, const std::vector<std::uint64_t>& episode_ids,
                             const std::vector<Outcome>& outcomes, const Expert& expert);
+
+  // Replaces the observation of an answered episode (the next update() and predict() see the
+  // new value); the hyperparameters are fitted again as after a new rating. An undo removes
+  // the observation and marks the candidate unrated, so the loop may ask about it again; the
+  // withdrawn query no longer counts against the budget. Throws std::invalid_argument if the
+  // episode was never answered (or is already withdrawn).
+  void amend(const Amendment& amendment);
 
   // mu(o), sigma(o) for outcomes as columns (in the tasks' units; normalised here).
   Prediction predict(const Eigen::MatrixXd& outcomes) const {
@@ -104,6 +120,7 @@ class AcquisitionAlgorithm {
 
  private:
   double incumbent() const;
+  void fitAfterRating();
   int allowance(int iteration, int asked_this_iteration) const;
 
   RewardModel model_;
@@ -113,6 +130,9 @@ class AcquisitionAlgorithm {
   Eigen::MatrixXd candidates_;  // d x c, every outcome seen so far
   std::vector<std::uint64_t> candidate_ids_;
   std::vector<bool> rated_;
+  // The episode of each observation added by update(), in the model's order after the ratings
+  // the model started with (prior ratings), which have no episode.
+  std::vector<std::uint64_t> observed_ids_;
   int queries_ = 0;
   StopCounts stops_;
   int fits_ = 0;

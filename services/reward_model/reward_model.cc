@@ -164,6 +164,31 @@ void RewardModel::addRating(const Outcome& outcome, double rating) {
   }
 }
 
+void RewardModel::replaceRating(int i, double rating) {
+  if (i < 0 || i >= size()) {
+    throw std::invalid_argument("RewardModel::replaceRating: no rating " + std::to_string(i) +
+                                " among " + std::to_string(size()));
+  }
+  if (!std::isfinite(rating)) {
+    throw std::invalid_argument("RewardModel::replaceRating: rating is not finite");
+  }
+  ratings_[i] = rating;
+  solveAlpha();
+}
+
+void RewardModel::removeRating(int i) {
+  if (i < 0 || i >= size()) {
+    throw std::invalid_argument("RewardModel::removeRating: no rating " + std::to_string(i) +
+                                " among " + std::to_string(size()));
+  }
+  const Eigen::Index n = ratings_.size(), tail = n - i - 1;
+  outcomes_.middleCols(i, tail) = outcomes_.rightCols(tail).eval();
+  outcomes_.conservativeResize(Eigen::NoChange, n - 1);
+  ratings_.segment(i, tail) = ratings_.tail(tail).eval();
+  ratings_.conservativeResize(n - 1);
+  refactorise();
+}
+
 void RewardModel::setHyperparameters(const Hyperparameters& hyperparameters) {
   hyperparameters.validate(outcome_dim_);
   const Hyperparameters previous = hyperparameters_;

@@ -45,6 +45,11 @@ class RewardModel {
   // Adds (o, R) to D: an O(n^2) Cholesky row append. Throws on a wrong dimension or a
   // non-finite value, leaving the model unchanged.
   void addRating(const Outcome& outcome, double rating);
+  // An expert's amendment of the i-th rating (0-based, in the order added): the new value
+  // replaces the old one (K is unchanged, only alpha is solved again: O(n^2)).
+  void replaceRating(int i, double rating);
+  // An expert's undo of the i-th rating: the observation leaves D (K refactorised, O(n^3)).
+  void removeRating(int i);
 
   // Replaces theta and refactorises K (O(n^3)).
   void setHyperparameters(const Hyperparameters& hyperparameters);

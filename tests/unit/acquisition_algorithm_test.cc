@@ -549,5 +549,97 @@ TEST(AcquisitionAlgorithmTest, HyperpriorKeepsAnEarlyFitAwayFromTheBounds) {
   EXPECT_LT(map.length_scales[0], std::exp(3.0)) << map.toString();
 }
 
+// ---------- amend / undo (an expert's correction of an answer already given) ----------
+
+// An amendment replaces the observation: the model afterwards is the model that had been given
+// the corrected rating in the first place (same K, same alpha), and the query count is unchanged.
+TEST(AcquisitionAlgorithmTest, AmendmentReplacesTheObservation) {
+  const AcquisitionOptions o = fixedHyperparameters();
+  AcquisitionAlgorithm amended = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  amended.update(0, {100, 101}, {scalar(0.0), scalar(5.0)}, twoCandidateExpert);
+  ASSERT_EQ(amended.model().size(), 1);
+  const double before = amended.predict(scalar(0.0)).mean[0];
+  EXPECT_NEAR(before, 10.0 / 1.01, 1e-9);
+  amended.amend(Amendment{100, 4.0, false});
+  EXPECT_EQ(amended.model().size(), 1);
+  EXPECT_EQ(amended.model().ratings()[0], 4.0);
+  EXPECT_EQ(amended.queries(), 1);
+  // The same as a model that was told 4 from the start.
+  AcquisitionAlgorithm direct = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  direct.update(0, {100, 101}, {scalar(0.0), scalar(5.0)},
+                [](std::uint64_t, const Outcome& x) { return x[0] == 0.0 ? 4.0 : 0.0; });
+  for (const double x : {0.0, 0.5, 2.0, 5.0}) {
+    EXPECT_NEAR(amended.predict(scalar(x)).mean[0], direct.predict(scalar(x)).mean[0], 1e-12) << x;
+    EXPECT_NEAR(amended.predict(scalar(x)).variance[0], direct.predict(scalar(x)).variance[0],
+                1e-12);
+  }
+  EXPECT_NEAR(amended.predict(scalar(0.0)).mean[0], 4.0 / 1.01, 1e-9);
+}
+
+// Undo withdraws the observation and the answer: the candidate is unrated again (the next loop
+// may ask about it; it does here, since it is the argmax), and the query no longer counts.
+TEST(AcquisitionAlgorithmTest, UndoWithdrawsTheObservationAndTheQueryMayBeAskedAgain) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.budget = 1;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  algo.update(0, {100, 101}, {scalar(0.0), scalar(5.0)}, twoCandidateExpert);
+  ASSERT_EQ(algo.queries(), 1);
+  algo.amend(Amendment{100, 0.0, true});
+  EXPECT_EQ(algo.model().size(), 0);
+  EXPECT_EQ(algo.queries(), 0);
+  EXPECT_NEAR(algo.predict(scalar(0.0)).mean[0], 0.0, 1e-12);
+  // The budget of 1 was refunded: the episode is asked about again, and answered 7 this time.
+  std::vector<std::uint64_t> seen;
+  const std::vector<Query> asked = algo.update(1, {}, {}, [&](std::uint64_t id, const Outcome&) {
+    seen.push_back(id);
+    return 7.0;
+  });
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(asked[0].episode_id, 100u);
+  EXPECT_EQ(algo.model().size(), 1);
+  EXPECT_NEAR(algo.predict(scalar(0.0)).mean[0], 7.0 / 1.01, 1e-9);
+  // Taking back a rating that is not there is refused.
+  EXPECT_THROW(algo.amend(Amendment{101, 1.0, false}), std::invalid_argument);
+  EXPECT_THROW(algo.amend(Amendment{999, 1.0, false}), std::invalid_argument);
+}
+
+// "Can't judge" <-> a rating: the observation appears or leaves, the candidate stays answered.
+TEST(AcquisitionAlgorithmTest, AmendmentToAndFromCantJudge) {
+  const AcquisitionOptions o = fixedHyperparameters();
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+  algo.update(0, {100, 101}, {scalar(0.0), scalar(5.0)}, twoCandidateExpert);
+  algo.amend(Amendment{100, kCantJudge, false});
+  EXPECT_EQ(algo.model().size(), 0);
+  EXPECT_EQ(algo.queries(), 1);
+  algo.amend(Amendment{100, 3.0, false});
+  ASSERT_EQ(algo.model().size(), 1);
+  EXPECT_EQ(algo.model().ratings()[0], 3.0);
+  EXPECT_THROW(algo.amend(Amendment{100, std::numeric_limits<double>::infinity(), false}),
+               std::invalid_argument);
+}
+
+// With hyperparameter fitting on, an amendment is followed by a fit, as a new rating is; the
+// same amendments at the same point give the same bits (a replay is exact).
+TEST(AcquisitionAlgorithmTest, AmendmentsAreDeterministic) {
+  AcquisitionOptions o;
+  o.initial_ratings = 3;
+  auto run = [&](bool amend) {
+    AcquisitionAlgorithm algo = make(AcquisitionKind::kPI, o, theta(1.0, 1.0, 0.1));
+    const auto expert = [](std::uint64_t, const Outcome& x) { return std::sin(x[0]) * 5; };
+    const std::vector<Query> asked =
+        algo.update(0, {1, 2, 3, 4}, {scalar(0.0), scalar(1.0), scalar(2.5), scalar(4.0)}, expert);
+    EXPECT_EQ(asked.size(), 3u);
+    const Outcome at = asked[0].outcome;
+    if (amend) algo.amend(Amendment{asked[0].episode_id, asked[0].rating - 3.0, false});
+    algo.update(1, {5, 6}, {scalar(0.5), scalar(3.0)}, expert);
+    return std::make_pair(algo.predict(at).mean[0], algo.model().hyperparameters());
+  };
+  const auto a = run(true), b = run(true), plain = run(false);
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second.length_scales[0], b.second.length_scales[0]);
+  EXPECT_EQ(a.second.signal_std, b.second.signal_std);
+  EXPECT_LT(a.first, plain.first);  // the observation there moved down by 3
+}
+
 }  // namespace
 }  // namespace arl

@@ -526,3 +526,39 @@ TEST(RewardModelTest, InvalidConstructionAndPredictionThrow) {
 
 }  // namespace
 }  // namespace arl
+
+namespace arl {
+
+// Amend / undo at the model level: replacing a rating equals having been given the new one;
+// removing one equals never having had it (K refactorised without that row and column).
+TEST(RewardModelTest, ReplaceAndRemoveRatingMatchAFreshModel) {
+  const Hyperparameters h = Hyperparameters::isotropic(1.5, 0.8, 0.2);
+  const auto o = [](double x, double y) { return Eigen::Vector2d(x, y); };
+  RewardModel edited(2, h, PriorMean::kDataMean);
+  edited.addRating(o(0, 0), 1.0);
+  edited.addRating(o(1, 0), 2.0);
+  edited.addRating(o(0, 1), 3.0);
+  edited.replaceRating(1, -4.0);
+  edited.removeRating(0);
+  RewardModel fresh(2, h, PriorMean::kDataMean);
+  fresh.addRating(o(1, 0), -4.0);
+  fresh.addRating(o(0, 1), 3.0);
+  ASSERT_EQ(edited.size(), 2);
+  Eigen::MatrixXd at(2, 3);
+  at << 0, 1, 0.5, 0, 0, 0.5;
+  const Prediction a = edited.predict(at), b = fresh.predict(at);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(a.mean[i], b.mean[i], 1e-12) << i;
+    EXPECT_NEAR(a.variance[i], b.variance[i], 1e-12) << i;
+  }
+  EXPECT_NEAR(edited.logMarginalLikelihood(), fresh.logMarginalLikelihood(), 1e-10);
+  EXPECT_THROW(edited.replaceRating(2, 1.0), std::invalid_argument);
+  EXPECT_THROW(edited.replaceRating(0, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(edited.removeRating(-1), std::invalid_argument);
+  edited.removeRating(1);
+  edited.removeRating(0);
+  EXPECT_EQ(edited.size(), 0);
+  EXPECT_NEAR(edited.predict(at).mean[0], 0.0, 1e-12);
+}
+
+}  // namespace arl
