@@ -1,5 +1,6 @@
 #include "clients/arl/store_commands.h"
 
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -88,13 +89,27 @@ int runReplayCommand(const std::string& dir) {
   for (const auto& [id, r] : s.results()) {
     outcomes[id] = Eigen::Map<const Eigen::VectorXd>(r.outcome().data(), r.outcome_size());
   }
-  std::map<std::uint64_t, double> ratings;
+  // The answers in the order they were given, per episode (an episode whose rating was taken
+  // back may be asked again), and the corrections at the iteration they took effect.
+  std::map<std::uint64_t, std::deque<double>> ratings;
   std::vector<std::uint64_t> rated_order;
+  std::map<int, std::vector<Amendment>> amendments;
+  std::size_t corrections = 0;
   for (const store::StoredRating& r : s.ratings()) {
-    if (r.kind != "rating") continue;
-    ratings[r.episode_id] = r.rating;
+    if (store::isAmendmentKind(r.kind)) {
+      amendments[static_cast<int>(r.applies_from_iteration)].push_back(
+          Amendment{r.episode_id, r.rating, r.kind == store::kUndoKind});
+      ++corrections;
+      continue;
+    }
+    if (r.kind != "rating" && r.kind != store::kCantJudgeKind) continue;
+    ratings[r.episode_id].push_back(r.rating);
     rated_order.push_back(r.episode_id);
   }
+  const AmendmentSource amend = [&](int iteration) {
+    const auto it = amendments.find(iteration);
+    return it == amendments.end() ? std::vector<Amendment>{} : it->second;
+  };
   int executed = 0;
   const RolloutExecutor execute = [&](const Episode& e) {
     Rollout r;
@@ -110,18 +125,20 @@ int runReplayCommand(const std::string& dir) {
   std::vector<std::uint64_t> asked;
   const RatingSource rate = [&](const Episode& e, const Rollout&) {
     const auto it = ratings.find(e.id);
-    if (it == ratings.end()) {
+    if (it == ratings.end() || it->second.empty()) {
       throw std::runtime_error("the replay asks the expert about episode " + std::to_string(e.id) +
                                ", which the store has no rating for: the store and this build's "
                                "algorithm disagree");
     }
     asked.push_back(e.id);
-    return it->second;
+    const double r = it->second.front();
+    it->second.pop_front();
+    return r;
   };
   SeedRun run;
   run.seed = config.seed();
   try {
-    run.result = runExperiment(*task, options, execute, rate);
+    run.result = runExperiment(*task, options, execute, rate, nullptr, amend);
   } catch (const std::runtime_error& e) {
     std::cout << "replay of " << info->experiment_id << ": DIFFERENT from the record: " << e.what()
               << "\n";
@@ -133,6 +150,7 @@ int runReplayCommand(const std::string& dir) {
   bool same = replayed == recorded;
   std::cout << "replay of " << info->experiment_id << ": " << rated_order.size()
             << " stored ratings, " << asked.size() << " asked by the replay";
+  if (corrections > 0) std::cout << ", " << corrections << " amendment(s) applied";
   if (asked != rated_order) {
     same = false;
     std::cout << " (in another order or set than stored)";

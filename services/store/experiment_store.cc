@@ -85,10 +85,21 @@ ALTER TABLE ratings ADD COLUMN kind TEXT NOT NULL DEFAULT 'rating';
 ALTER TABLE ratings ADD COLUMN amends_rating_id INTEGER REFERENCES ratings (rating_id);
 CREATE UNIQUE INDEX ratings_one_per_query ON ratings (query_id) WHERE kind = 'rating';
 )sql",
+    // 3: when an amendment takes effect (so a restart replays it at the same point), and no
+    // rating event is amended twice.
+    R"sql(
+ALTER TABLE ratings ADD COLUMN applies_from_iteration INTEGER NOT NULL DEFAULT 0;
+CREATE UNIQUE INDEX ratings_amended_once ON ratings (amends_rating_id)
+  WHERE amends_rating_id IS NOT NULL;
+)sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);
 
 }  // namespace
+
+bool isAmendmentKind(const std::string& kind) {
+  return kind == kAmendmentKind || kind == kAmendCantJudgeKind || kind == kUndoKind;
+}
 
 std::string storeFile(const std::string& dir) {
   return (std::filesystem::path(dir) / "experiment.sqlite").string();
@@ -260,19 +271,34 @@ std::uint64_t ExperimentStore::maxQueryId() {
 }
 
 std::int64_t ExperimentStore::recordRating(const StoredRating& r) {
+  const bool amendment = isAmendmentKind(r.kind);
+  if (amendment != (r.amends_rating_id > 0)) {
+    throw StoreError("a rating event of kind '" + r.kind + "' " +
+                         (amendment ? "must name" : "cannot name") + " the rating it amends",
+                     0);
+  }
+  // "Can't judge" has no value (NaN, which SQLite would store as NULL): its own kind instead.
+  std::string kind = r.kind;
+  if (std::isnan(r.rating) && kind == "rating") kind = kCantJudgeKind;
+  if (std::isnan(r.rating) && kind == kAmendmentKind) kind = kAmendCantJudgeKind;
   Transaction t(db_);
-  Statement(db_,
-            "INSERT INTO ratings (query_id, rating, expert_id, client_kind, received_unix_ns, "
-            "expert_ns, kind) VALUES (?, ?, ?, ?, ?, ?, ?)")
-      .bind(1, static_cast<std::int64_t>(r.query_id))
-      // "Can't judge" has no value (NaN, which SQLite would store as NULL): its own kind instead.
+  Statement insert(db_,
+                   "INSERT INTO ratings (query_id, rating, expert_id, client_kind, "
+                   "received_unix_ns, expert_ns, kind, amends_rating_id, applies_from_iteration) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  insert.bind(1, static_cast<std::int64_t>(r.query_id))
       .bind(2, std::isnan(r.rating) ? 0.0 : r.rating)
       .bind(3, r.expert_id)
       .bind(4, r.client_kind)
       .bind(5, r.received_unix_ns)
       .bind(6, r.expert_ns)
-      .bind(7, std::isnan(r.rating) ? std::string(kCantJudgeKind) : r.kind)
-      .run();
+      .bind(7, kind);
+  if (amendment) {
+    insert.bind(8, r.amends_rating_id);
+  } else {
+    insert.bindNull(8);
+  }
+  insert.bind(9, std::int64_t{r.applies_from_iteration}).run();
   const std::int64_t id = sqlite3_last_insert_rowid(db_.raw());
   t.commit();
   return id;
@@ -282,7 +308,8 @@ std::vector<StoredRating> ExperimentStore::ratings() {
   std::vector<StoredRating> out;
   Statement s(db_,
               "SELECT r.rating_id, r.query_id, q.episode_id, q.iteration, r.rating, r.expert_id, "
-              "r.client_kind, r.received_unix_ns, r.expert_ns, r.kind, e.record "
+              "r.client_kind, r.received_unix_ns, r.expert_ns, r.kind, e.record, "
+              "COALESCE(r.amends_rating_id, 0), r.applies_from_iteration "
               "FROM ratings r JOIN queries q ON q.query_id = r.query_id "
               "LEFT JOIN episodes e ON e.episode_id = q.episode_id ORDER BY r.rating_id");
   while (s.step()) {
@@ -297,7 +324,11 @@ std::vector<StoredRating> ExperimentStore::ratings() {
     r.received_unix_ns = s.integer(7);
     r.expert_ns = s.integer(8);
     r.kind = s.text(9);
-    if (r.kind == kCantJudgeKind) r.rating = std::numeric_limits<double>::quiet_NaN();
+    if (r.kind == kCantJudgeKind || r.kind == kAmendCantJudgeKind || r.kind == kUndoKind) {
+      r.rating = std::numeric_limits<double>::quiet_NaN();
+    }
+    r.amends_rating_id = s.integer(11);
+    r.applies_from_iteration = static_cast<std::uint32_t>(s.integer(12));
     if (!s.isNull(10)) {
       const auto e = parse<pb::EpisodeRecord>(s.text(10), "episodes");
       r.outcome.assign(e.outcome().begin(), e.outcome().end());

@@ -26,7 +26,9 @@ namespace arl::store {
 //      rollout_results, policy_checkpoints
 //   2  ratings: kind ('rating', 'amendment', 'cant_judge') and amends_rating_id, and at most
 //      one kind='rating' row per query (a unique partial index)
-constexpr int kSchemaVersion = 2;
+//   3  ratings: applies_from_iteration (the reward model's iteration from which an amendment is
+//      used), and a rating event is amended at most once (a unique partial index)
+constexpr int kSchemaVersion = 3;
 
 // The store file of an experiment whose store directory is `dir`.
 std::string storeFile(const std::string& dir);
@@ -47,6 +49,11 @@ struct StoredQuery {
 
 // The kind of a "can't judge" event: no value, never asked again, no observation.
 inline constexpr const char* kCantJudgeKind = "cant_judge";
+// Amend / undo: rating events that name the event they replace (amends_rating_id).
+inline constexpr const char* kAmendmentKind = "amendment";                  // a new value
+inline constexpr const char* kAmendCantJudgeKind = "amendment_cant_judge";  // now "can't judge"
+inline constexpr const char* kUndoKind = "undo";  // withdrawn: the rating is taken back
+bool isAmendmentKind(const std::string& kind);
 
 struct StoredRating {
   std::int64_t rating_id = 0;
@@ -60,6 +67,8 @@ struct StoredRating {
   std::int64_t expert_ns = 0;   // from the query's first announcement to the rating's arrival
   std::string kind = "rating";  // a NaN rating ("can't judge") is stored as kCantJudgeKind
   std::vector<double> outcome;
+  std::int64_t amends_rating_id = 0;         // an amendment: the rating event it replaces
+  std::uint32_t applies_from_iteration = 0;  // an amendment: used from this iteration on
 };
 
 struct ExperimentInfo {
@@ -96,7 +105,9 @@ class ExperimentStore {
   std::uint64_t maxQueryId();
   // Commits the rating (the caller acknowledges it only after this returns); returns its id.
   // Throws StoreError if not stored; a second kind='rating' row for a query violates the
-  // unique index and throws too.
+  // unique index and throws too, and so does a second amendment of the same rating event.
+  // An amendment (kind kAmendmentKind, NaN rating: kAmendCantJudgeKind) or kUndoKind names
+  // amends_rating_id.
   std::int64_t recordRating(const StoredRating& rating);
   std::vector<StoredRating> ratings();  // by rating id, with the episode's outcome
   void recordReply(const pb::RewardReplyRecord& reply);

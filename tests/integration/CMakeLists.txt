@@ -67,3 +67,11 @@ add_test(NAME integration.web_two_experts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_two_experts.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_two_experts_screens)
 set_tests_properties(integration.web_two_experts PROPERTIES LABELS integration TIMEOUT 300)
+
+# Amend / undo against a real arl-reward on a store (restart included).
+add_executable(reward_amend_test reward_amend_test.cc)
+target_link_libraries(reward_amend_test PRIVATE arl_dds arl_store GTest::gtest_main)
+target_compile_definitions(reward_amend_test PRIVATE ARL_BIN_DIR="${ARL_BIN}")
+arl_warnings(reward_amend_test)
+add_dependencies(reward_amend_test arl-reward)
+gtest_discover_tests(reward_amend_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)

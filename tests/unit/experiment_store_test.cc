@@ -131,7 +131,7 @@ TEST_F(StoreTest, MigratesVersionOneInPlace) {
         "VALUES (7, 123.5, 'old-expert', 9)");
   }
   ExperimentStore s(file_);
-  EXPECT_EQ(s.schemaVersion(), 2);
+  EXPECT_EQ(s.schemaVersion(), kSchemaVersion);
   const std::vector<StoredRating> ratings = s.ratings();
   ASSERT_EQ(ratings.size(), 1u);
   EXPECT_EQ(ratings[0].rating, 123.5);

@@ -94,6 +94,10 @@ void PolicyService::publishStatus(int iteration, int rollouts, int queries, doub
   s.rollouts(static_cast<uint32_t>(rollouts));
   s.total_rollouts(config_.total_rollouts());
   s.queries(static_cast<uint32_t>(queries));
+  // What the expert's page shows as "left in the budget" (vanilla RL rates every rollout).
+  s.query_budget(config_.acquisition() == pb::VANILLA
+                     ? config_.total_rollouts()
+                     : static_cast<uint32_t>(config_.query().budget()));
   s.mean_predicted_reward(predicted);
   s.workers(dispatcher_.liveWorkers());
   s.finished(finished);

@@ -1,6 +1,7 @@
 #include "services/reward_model/service/reward_journal.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -33,10 +34,16 @@ RewardJournal::RewardJournal(const std::string& dir, const std::string& experime
   }
   for (const store::StoredQuery& q : store_->queries()) {
     unreplayed_[q.iteration].push_back(q);
+    episode_of_[q.query_id] = q.episode_id;
     next_query_id_ = std::max(next_query_id_, q.query_id + 1);
   }
   for (store::StoredRating& r : store_->ratings()) {
-    if (r.kind == "rating" || r.kind == store::kCantJudgeKind) ratings_[r.query_id] = std::move(r);
+    versions_[r.query_id].push_back(r);  // by rating id: each amendment after what it amends
+    if (store::isAmendmentKind(r.kind)) {
+      stored_amendments_.push_back(r);
+    } else if (r.kind == "rating" || r.kind == store::kCantJudgeKind) {
+      ratings_[r.query_id] = std::move(r);
+    }
   }
   replies_ = store_->replies();
 }
@@ -127,6 +134,7 @@ RewardJournal::Slot RewardJournal::openQuery(std::uint32_t iteration, std::uint6
     return slot;  // stored and unrated: re-opened under its own id
   }
   Slot slot{next_query_id_++, nowNs(), std::nullopt};
+  episode_of_[slot.query_id] = episode_id;
   if (store_)
     store_->recordQuery(
         store::StoredQuery{slot.query_id, episode_id, iteration, slot.asked_unix_ns});
@@ -141,8 +149,44 @@ void RewardJournal::recordRating(const Slot& query, const dds::ExpertRating& rat
   r.client_kind = rating.client_kind();
   r.received_unix_ns = nowNs();
   r.expert_ns = r.received_unix_ns - query.asked_unix_ns;
-  if (store_) r.rating_id = store_->recordRating(r);
+  r.episode_id = episodeOf(r.query_id);
+  r.iteration = 0;
+  r.rating_id = store_ ? store_->recordRating(r) : next_memory_rating_id_++;
+  versions_[r.query_id].push_back(r);
   ratings_[r.query_id] = std::move(r);
+}
+
+const std::vector<store::StoredRating>& RewardJournal::versionsOf(std::uint64_t query_id) const {
+  static const std::vector<store::StoredRating> none;
+  const auto it = versions_.find(query_id);
+  return it == versions_.end() ? none : it->second;
+}
+
+std::uint64_t RewardJournal::episodeOf(std::uint64_t query_id) const {
+  const auto it = episode_of_.find(query_id);
+  return it == episode_of_.end() ? 0 : it->second;
+}
+
+const store::StoredRating& RewardJournal::recordAmendment(const dds::ExpertRating& rating,
+                                                          const std::string& kind,
+                                                          std::uint32_t applies_from) {
+  std::vector<store::StoredRating>& chain = versions_.at(rating.query_id());
+  store::StoredRating r;
+  r.query_id = rating.query_id();
+  r.episode_id = episodeOf(r.query_id);
+  r.rating = kind == store::kUndoKind ? std::nan("") : rating.rating();
+  r.expert_id = rating.expert_id();
+  r.client_kind = rating.client_kind();
+  r.received_unix_ns = nowNs();
+  // The expert's time of a correction: from the version it replaces to its arrival.
+  r.expert_ns = r.received_unix_ns - chain.back().received_unix_ns;
+  r.kind =
+      std::isnan(r.rating) && kind == store::kAmendmentKind ? store::kAmendCantJudgeKind : kind;
+  r.amends_rating_id = chain.back().rating_id;
+  r.applies_from_iteration = applies_from;
+  r.rating_id = store_ ? store_->recordRating(r) : next_memory_rating_id_++;
+  chain.push_back(std::move(r));
+  return chain.back();
 }
 
 const store::StoredRating* RewardJournal::ratingOf(std::uint64_t query_id) const {

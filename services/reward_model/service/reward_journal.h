@@ -51,6 +51,21 @@ class RewardJournal {
   const store::StoredRating* ratingOf(std::uint64_t query_id) const;
   std::size_t ratings() const { return ratings_.size(); }  // stored (or kept) ratings
 
+  // Amend / undo. The versions of a query's rating, oldest first (the first rating is version
+  // 1, each amendment the next); empty if the query has no rating.
+  const std::vector<store::StoredRating>& versionsOf(std::uint64_t query_id) const;
+  std::uint32_t versionOf(std::uint64_t query_id) const {
+    return static_cast<std::uint32_t>(versionsOf(query_id).size());
+  }
+  // The episode a stored query asked about (0 if the query is unknown).
+  std::uint64_t episodeOf(std::uint64_t query_id) const;
+  // Commits a correction of the query's current version (kind: kAmendmentKind or kUndoKind;
+  // a NaN rating is "can't judge"), used from `applies_from` on; throws store::StoreError.
+  const store::StoredRating& recordAmendment(const dds::ExpertRating& rating,
+                                             const std::string& kind, std::uint32_t applies_from);
+  // The amendments the store held when opened, in the order they were stored.
+  const std::vector<store::StoredRating>& storedAmendments() const { return stored_amendments_; }
+
  private:
   std::string experiment_id_;
   std::string file_;
@@ -59,6 +74,10 @@ class RewardJournal {
   std::map<std::uint64_t, store::StoredRating> ratings_;                // by query id
   std::map<std::uint32_t, pb::RewardReplyRecord> replies_;
   std::uint64_t next_query_id_ = 1;
+  std::map<std::uint64_t, std::vector<store::StoredRating>> versions_;  // by query id
+  std::map<std::uint64_t, std::uint64_t> episode_of_;                   // query id -> episode
+  std::vector<store::StoredRating> stored_amendments_;
+  std::int64_t next_memory_rating_id_ = 1;  // rating ids without a store
 };
 
 }  // namespace arl

@@ -127,6 +127,8 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request, bool r
     }
     // Stored before the episodes are used: a restart replays exactly what was received.
     if (!replaying) journal_.recordRequest(request);
+    current_iteration_ = request.iteration();
+    applyAmendments(request.iteration());
     std::vector<std::uint64_t> new_ids;
     std::vector<Outcome> new_outcomes;
     for (std::size_t i = 0; i < n; ++i) {
@@ -294,6 +296,8 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       ack.verdict(arl::dds::RATING_INVALID);
       why << "expert_id has " << rating.expert_id().size() << " characters (at most "
           << kMaxExpertId << ")";
+    } else if (rating.amends_version() > 0) {
+      stored_now = handleAmendment(rating, ack, why);
     } else if (kept && kept->expert_id == rating.expert_id() &&
                (kept->rating == rating.rating() ||
                 (rating.cant_judge() && std::isnan(kept->rating)))) {
@@ -341,6 +345,8 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       }
     }
     ack.reason(why.str());
+    ack.amends_version(rating.amends_version());
+    ack.version(journal_.versionOf(rating.query_id()));
     if (!stored_now && !budget_.allow(senderOf(r.info), std::chrono::steady_clock::now())) {
       continue;  // a flood from one sender: dropped unacknowledged, counted below
     }
@@ -360,8 +366,101 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
   return accepted;
 }
 
+bool RewardService::handleAmendment(const arl::dds::ExpertRating& rating, arl::dds::RatingAck& ack,
+                                    std::ostringstream& why) {
+  const std::uint64_t q = rating.query_id();
+  const std::vector<store::StoredRating>& versions = journal_.versionsOf(q);
+  const std::uint32_t current = static_cast<std::uint32_t>(versions.size());
+  const std::uint32_t named = rating.amends_version();
+  const bool cant_judge = rating.cant_judge() && !rating.withdraw();
+  const auto same = [&](const store::StoredRating& r) {  // the same correction again?
+    return r.expert_id == rating.expert_id() &&
+           (rating.withdraw()
+                ? r.kind == store::kUndoKind
+                : r.kind != store::kUndoKind &&
+                      (cant_judge ? std::isnan(r.rating) : r.rating == rating.rating()));
+  };
+  const double lo = config_.query().scale_min(), hi = config_.query().scale_max();
+  if (versions.empty()) {
+    ack.verdict(arl::dds::RATING_NOTHING_TO_AMEND);
+    why << "query " << q << " has no stored rating to amend (unknown, or not rated yet)";
+  } else if (versions.front().expert_id != rating.expert_id()) {
+    ack.verdict(arl::dds::RATING_NOT_YOURS);
+    ack.rated_by(versions.front().expert_id);
+    why << "query " << q << " was rated by '" << versions.front().expert_id
+        << "': only that expert may amend it";
+  } else if (named < current && same(versions[named])) {
+    // The expert's own correction again (its ack was lost, or it re-sent): kept once.
+    ack.verdict(rating.withdraw() ? arl::dds::RATING_WITHDRAWN : arl::dds::RATING_AMENDED);
+    why << "query " << q << ": this correction is already stored as version " << named + 1;
+  } else if (named != current) {
+    ack.verdict(arl::dds::RATING_STALE_VERSION);
+    why << "query " << q << " has rating version " << current << ", not " << named
+        << (named < current ? " (that version was already amended)" : "")
+        << ": amend the current version";
+  } else if (versions.back().kind == store::kUndoKind) {
+    ack.verdict(arl::dds::RATING_STALE_VERSION);
+    why << "the rating of query " << q
+        << " was taken back (undo); rate the episode again when it is asked";
+  } else if (options_.vanilla && (rating.withdraw() || cant_judge)) {
+    ack.verdict(arl::dds::RATING_NOT_ALLOWED);
+    why << "vanilla RL needs a rating of every rollout: it cannot be "
+        << (rating.withdraw() ? "taken back" : "changed to \"can't judge\"");
+  } else if (!rating.withdraw() && !cant_judge && !std::isfinite(rating.rating())) {
+    ack.verdict(arl::dds::RATING_NOT_FINITE);
+    why << "the amended rating is not a finite number";
+  } else if (!rating.withdraw() && !cant_judge && (rating.rating() < lo || rating.rating() > hi)) {
+    ack.verdict(arl::dds::RATING_OUT_OF_RANGE);
+    why << "rating " << rating.rating() << " outside [" << lo << ", " << hi << "]";
+  } else {
+    const std::uint32_t from = current_iteration_ + 1;
+    arl::dds::ExpertRating corrected = rating;
+    if (cant_judge) corrected.rating(kCantJudge);
+    try {
+      const store::StoredRating& r = journal_.recordAmendment(
+          corrected, rating.withdraw() ? store::kUndoKind : store::kAmendmentKind, from);
+      amendments_[from].push_back(Amendment{r.episode_id, r.rating, rating.withdraw()});
+    } catch (const store::StoreError& e) {
+      ack.verdict(arl::dds::RATING_NOT_STORED);
+      why << "the correction could not be stored, send it again later: " << e.what();
+      return false;
+    }
+    ack.verdict(rating.withdraw() ? arl::dds::RATING_WITHDRAWN : arl::dds::RATING_AMENDED);
+    why << "query " << q << ": version " << current << " replaced by version " << current + 1
+        << (rating.withdraw() ? " (undo: withdrawn"
+            : cant_judge      ? " (can't judge"
+                              : " (")
+        << (rating.withdraw() || cant_judge ? "" : "rating " + std::to_string(rating.rating()))
+        << "); the model uses it from iteration " << from;
+    return true;
+  }
+  return false;
+}
+
+void RewardService::applyAmendments(std::uint32_t iteration) {
+  while (!amendments_.empty() && amendments_.begin()->first <= iteration) {
+    for (const Amendment& a : amendments_.begin()->second) {
+      try {
+        if (!options_.vanilla) {
+          acquisition_.amend(a);
+        } else if (vanilla_ratings_.count(a.episode_id) && !a.withdraw) {
+          vanilla_ratings_[a.episode_id] = a.rating;
+        }
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "[arl-reward] amendment of episode " << a.episode_id
+                  << " not applied: " << e.what() << "\n";
+      }
+    }
+    amendments_.erase(amendments_.begin());
+  }
+}
+
 void RewardService::replay() {
   const std::vector<arl::dds::RewardRequest> stored = journal_.storedRequests();
+  for (const store::StoredRating& r : journal_.storedAmendments()) {
+    amendments_[r.applies_from_iteration].push_back(
+        Amendment{r.episode_id, r.rating, r.kind == store::kUndoKind});
+  }
   if (journal_.durable()) {
     std::cerr << "[arl-reward] store " << journal_.file() << ": " << stored.size()
               << " stored iteration(s) to replay\n";

@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "arl.pb.h"
@@ -52,6 +53,13 @@ class RewardService {
   // Acknowledges every rating in the reader; returns the accepted rating of `waiting_for`.
   std::optional<double> drainRatings(std::optional<std::uint64_t> waiting_for);
   void publishModelStatus(int pending);
+  // Amend / undo: the verdict on a correction (ExpertRating.amends_version > 0), stored and
+  // scheduled for the next iteration when accepted (returns true then).
+  bool handleAmendment(const arl::dds::ExpertRating& rating, arl::dds::RatingAck& ack,
+                       std::ostringstream& why);
+  // Applies the corrections scheduled up to `iteration`, before its query loop (and so at the
+  // same point when a restart replays the store).
+  void applyAmendments(std::uint32_t iteration);
 
   dds::Participant& participant_;
   std::string experiment_id_;
@@ -78,6 +86,8 @@ class RewardService {
   std::set<std::uint64_t> rated_queries_;
   RatingBook book_;  // the provenance of every accepted rating, and who rated a query
   std::optional<arl::dds::RewardQuery> pending_;
+  std::uint32_t current_iteration_ = 0;  // the latest iteration whose query loop began
+  std::map<std::uint32_t, std::vector<Amendment>> amendments_;  // not applied yet, by iteration
   RewardJournal journal_;
   RewardJournal::Slot pending_slot_;
   static constexpr double kRejectedPerSecond = 50.0;
