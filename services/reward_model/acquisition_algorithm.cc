@@ -68,21 +68,22 @@ void AcquisitionAlgorithm::amend(const Amendment& a) {
   }
   if (a.withdraw) {
     rated_[c] = false;
-    --queries_;
+    ++withdrawn_;  // asked all the same (queries() counts it), but no longer spends the budget
   }
   if (had_value || has_value) fitAfterRating();
 }
 
 int AcquisitionAlgorithm::allowance(int iteration, int asked_this_iteration) const {
   int left = std::numeric_limits<int>::max();
+  const int spent = queries_ - withdrawn_;
   if (options_.budget > 0) {
-    left = options_.budget - queries_;
+    left = options_.budget - spent;
     if (options_.budget_iterations > 0) {
       // Cumulative share of the budget up to and including this iteration.
       const int k = std::min(iteration + 1, options_.budget_iterations);
       const int share = static_cast<int>(
           std::ceil(static_cast<double>(options_.budget) * k / options_.budget_iterations));
-      left = std::min(left, share - queries_);
+      left = std::min(left, share - spent);
     }
   }
   if (options_.max_per_iteration > 0) {

@@ -96,7 +96,8 @@ class AcquisitionAlgorithm {
   // Replaces the observation of an answered episode (the next update() and predict() see the
   // new value); the hyperparameters are fitted again as after a new rating. An undo removes
   // the observation and marks the candidate unrated, so the loop may ask about it again; the
-  // withdrawn query no longer counts against the budget. Throws std::invalid_argument if the
+  // withdrawn query no longer counts against the budget (queries() still counts it: it was
+  // asked). Throws std::invalid_argument if the
   // episode was never answered (or is already withdrawn).
   void amend(const Amendment& amendment);
 
@@ -133,7 +134,8 @@ class AcquisitionAlgorithm {
   // The episode of each observation added by update(), in the model's order after the ratings
   // the model started with (prior ratings), which have no episode.
   std::vector<std::uint64_t> observed_ids_;
-  int queries_ = 0;
+  int queries_ = 0;    // questions put to the expert (an undone one included)
+  int withdrawn_ = 0;  // of which taken back (undo): they no longer count against the budget
   StopCounts stops_;
   int fits_ = 0;
   int not_positive_definite_ = 0;

@@ -293,7 +293,7 @@ TEST_F(RewardAmendTest, AmendReplacesTheObservationKeepsBothAndSurvivesARestart)
   const arl::dds::RewardReply r3 = replyOf(3);
   ASSERT_EQ(r3.mean().size(), 3u);
   EXPECT_EQ(r3.queries(), 1u);
-  EXPECT_EQ(r3.ratings(), 2u);  // 100 and 600: the withdrawn rating no longer counts
+  EXPECT_EQ(r3.ratings(), 3u);  // questions asked: the withdrawn one was asked too
   if (again.episode_id() == qa.episode_id()) {
     EXPECT_LT(std::abs(r3.mean()[a] - 600.0), 30.0) << r3.mean()[a];
   } else {

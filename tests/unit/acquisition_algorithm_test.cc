@@ -577,7 +577,8 @@ TEST(AcquisitionAlgorithmTest, AmendmentReplacesTheObservation) {
 }
 
 // Undo withdraws the observation and the answer: the candidate is unrated again (the next loop
-// may ask about it; it does here, since it is the argmax), and the query no longer counts.
+// may ask about it; it does here, since it is the argmax), and the query no longer spends the
+// budget.
 TEST(AcquisitionAlgorithmTest, UndoWithdrawsTheObservationAndTheQueryMayBeAskedAgain) {
   AcquisitionOptions o = fixedHyperparameters();
   o.budget = 1;
@@ -586,7 +587,7 @@ TEST(AcquisitionAlgorithmTest, UndoWithdrawsTheObservationAndTheQueryMayBeAskedA
   ASSERT_EQ(algo.queries(), 1);
   algo.amend(Amendment{100, 0.0, true});
   EXPECT_EQ(algo.model().size(), 0);
-  EXPECT_EQ(algo.queries(), 0);
+  EXPECT_EQ(algo.queries(), 1);  // it was asked: the count of questions stays
   EXPECT_NEAR(algo.predict(scalar(0.0)).mean[0], 0.0, 1e-12);
   // The budget of 1 was refunded: the episode is asked about again, and answered 7 this time.
   std::vector<std::uint64_t> seen;
@@ -597,6 +598,7 @@ TEST(AcquisitionAlgorithmTest, UndoWithdrawsTheObservationAndTheQueryMayBeAskedA
   ASSERT_EQ(asked.size(), 1u);
   EXPECT_EQ(asked[0].episode_id, 100u);
   EXPECT_EQ(algo.model().size(), 1);
+  EXPECT_EQ(algo.queries(), 2);
   EXPECT_NEAR(algo.predict(scalar(0.0)).mean[0], 7.0 / 1.01, 1e-9);
   // Taking back a rating that is not there is refused.
   EXPECT_THROW(algo.amend(Amendment{101, 1.0, false}), std::invalid_argument);

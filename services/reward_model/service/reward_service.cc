@@ -426,12 +426,15 @@ bool RewardService::handleAmendment(const arl::dds::ExpertRating& rating, arl::d
       return false;
     }
     ack.verdict(rating.withdraw() ? arl::dds::RATING_WITHDRAWN : arl::dds::RATING_AMENDED);
-    why << "query " << q << ": version " << current << " replaced by version " << current + 1
-        << (rating.withdraw() ? " (undo: withdrawn"
-            : cant_judge      ? " (can't judge"
-                              : " (")
-        << (rating.withdraw() || cant_judge ? "" : "rating " + std::to_string(rating.rating()))
-        << "); the model uses it from iteration " << from;
+    why << "query " << q << ": version " << current << " replaced by version " << current + 1;
+    if (rating.withdraw()) {
+      why << " (undo: withdrawn)";
+    } else if (cant_judge) {
+      why << " (can't judge)";
+    } else {
+      why << " (rating " << rating.rating() << ")";
+    }
+    why << "; the model uses it from iteration " << from;
     return true;
   }
   return false;
