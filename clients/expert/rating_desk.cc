@@ -1,5 +1,6 @@
 #include "clients/expert/rating_desk.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -66,6 +67,8 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
       const Key key{a.data.experiment_id(), a.data.query_id()};
       const auto s = sent_.find(key);
       if (s == sent_.end() || s->second.acknowledged) continue;  // not ours, or a re-sent copy
+      // The ack of an earlier rating of this query (a late copy) is not this one's.
+      if (a.data.amends_version() != s->second.rating.amends_version()) continue;
       s->second.acknowledged = true;  // any verdict is final for that rating
       AckEvent e;
       e.sequence = next_ack_++;
@@ -76,6 +79,21 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
       e.verdict = a.data.verdict();
       e.reason = a.data.reason();
       e.rated_by = a.data.rated_by();
+      e.amends_version = a.data.amends_version();
+      e.withdraw = s->second.rating.withdraw();
+      e.version = a.data.version();
+      if (storedVerdict(e.verdict)) {
+        OwnRating& own = own_[key];
+        if (own.versions.empty()) own.query = s->second.query;
+        // An "already stored" answer to a re-sent copy adds no version.
+        const std::size_t version =
+            std::max<std::size_t>(e.version, own.versions.empty() ? 1 : own.versions.size());
+        if (own.versions.size() < version) {
+          own.versions.resize(version);
+          own.versions.back() = OwnRating::Version{e.rating, e.cant_judge, e.withdraw};
+        }
+        own.order = next_order_++;
+      }
       if (e.verdict == arl::dds::RATING_ACCEPTED || e.verdict == arl::dds::RATING_ALREADY_RATED ||
           e.verdict == arl::dds::RATING_UNKNOWN_QUERY ||
           e.verdict == arl::dds::RATING_NOT_ALLOWED) {
@@ -115,6 +133,85 @@ std::optional<PendingQuery> RatingDesk::find(const std::string& experiment_id,
   return it->second;
 }
 
+bool storedVerdict(arl::dds::RatingVerdict v) {
+  return v == arl::dds::RATING_ACCEPTED || v == arl::dds::RATING_AMENDED ||
+         v == arl::dds::RATING_WITHDRAWN;
+}
+
+std::optional<std::string> RatingDesk::amend(const std::string& experiment_id,
+                                             std::uint64_t query_id, double rating, bool cant_judge,
+                                             bool withdraw) {
+  arl::dds::ExpertRating r;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Key key{experiment_id, query_id};
+    const auto own = own_.find(key);
+    if (own == own_.end()) {
+      return "query " + std::to_string(query_id) + " of experiment '" + experiment_id +
+             "' has no accepted rating of yours to amend";
+    }
+    if (own->second.withdrawn()) {
+      return "your rating of query " + std::to_string(query_id) + " was already taken back";
+    }
+    const auto s = sent_.find(key);
+    if (s != sent_.end() && !s->second.acknowledged) {
+      return "a rating of query " + std::to_string(query_id) +
+             " is on its way; wait for its acknowledgement";
+    }
+    if (!withdraw && !cant_judge && !std::isfinite(rating)) return "the rating is not a number";
+    r.experiment_id(experiment_id);
+    r.query_id(query_id);
+    r.expert_id(expert_id_);
+    r.rating(withdraw || cant_judge ? 0.0 : rating);
+    r.client_kind(client_kind_);
+    r.cant_judge(cant_judge && !withdraw);
+    r.amends_version(static_cast<std::uint32_t>(own->second.versions.size()));
+    r.withdraw(withdraw);
+    sent_[key] = Sent{r, false, own->second.query};
+  }
+  if (!ratings_.write(r)) {
+    return "the amendment of query " + std::to_string(query_id) + " could not be sent now";
+  }
+  return std::nullopt;
+}
+
+std::pair<std::optional<std::pair<std::string, std::uint64_t>>, std::string>
+RatingDesk::undoLast() {
+  std::optional<Key> last;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::uint64_t latest = 0;
+    for (const auto& [k, own] : own_) {
+      if (!own.withdrawn() && own.order > latest) {
+        latest = own.order;
+        last = k;
+      }
+    }
+  }
+  if (!last) return {std::nullopt, "nothing to undo: no rating of yours stands"};
+  if (auto error = amend(last->first, last->second, 0.0, false, true)) {
+    return {std::nullopt, *error};
+  }
+  return {last, ""};
+}
+
+std::vector<OwnRating> RatingDesk::history() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<OwnRating> out;
+  for (const auto& [k, own] : own_) out.push_back(own);
+  std::sort(out.begin(), out.end(),
+            [](const OwnRating& a, const OwnRating& b) { return a.order > b.order; });
+  return out;
+}
+
+std::optional<OwnRating> RatingDesk::own(const std::string& experiment_id,
+                                         std::uint64_t query_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = own_.find(Key{experiment_id, query_id});
+  if (it == own_.end()) return std::nullopt;
+  return it->second;
+}
+
 std::optional<std::string> RatingDesk::submit(const PersonRating& r) {
   arl::dds::ExpertRating rating;
   {
@@ -137,7 +234,7 @@ std::optional<std::string> RatingDesk::submit(const PersonRating& r) {
     rating.expert_seconds(r.expert_seconds);
     rating.prediction_visible(r.prediction_visible);
     rating.cant_judge(r.cant_judge);
-    sent_[key] = Sent{rating, false};
+    sent_[key] = Sent{rating, false, pending_.at(key)};
   }
   if (!ratings_.write(rating)) {
     // Still recorded as sent: the query's next announcement brings it again.

@@ -39,6 +39,26 @@ struct AckEvent {
   arl::dds::RatingVerdict verdict = arl::dds::RATING_ACCEPTED;
   std::string reason;
   std::string rated_by;
+  std::uint32_t amends_version = 0;  // > 0: the answer to an amendment (withdraw: an undo)
+  bool withdraw = false;
+  std::uint32_t version = 0;  // the query's rating version the reward service now holds
+};
+
+// True for the verdicts that mean "stored": a rating, an amendment, an undo.
+bool storedVerdict(arl::dds::RatingVerdict v);
+
+// One of this expert's ratings as the desk remembers it (the page's and terminal's history,
+// and what amend / undo act on): each accepted version, latest last.
+struct OwnRating {
+  struct Version {
+    double rating = 0.0;
+    bool cant_judge = false;
+    bool withdrawn = false;  // undo
+  };
+  PendingQuery query;             // as it was shown (the viewer can show it again)
+  std::vector<Version> versions;  // versions.size() is the reward service's version number
+  std::uint64_t order = 0;        // when it was last changed: undo takes the latest
+  bool withdrawn() const { return !versions.empty() && versions.back().withdrawn; }
 };
 
 // A query answered by some expert (this one or another), as its accepted RatingAck said.
@@ -71,6 +91,15 @@ class RatingDesk {
   std::optional<PendingQuery> find(const std::string& experiment_id, std::uint64_t query_id) const;
   // Sends a rating. Returns an error sentence, or nothing once it is written.
   std::optional<std::string> submit(const PersonRating& r);
+  // Amend / undo one of this expert's accepted ratings (the latest version the reward service
+  // acknowledged is the one named). Returns an error sentence, or nothing once it is written.
+  std::optional<std::string> amend(const std::string& experiment_id, std::uint64_t query_id,
+                                   double rating, bool cant_judge, bool withdraw = false);
+  // Undoes this expert's latest rating that still stands; returns its key, or an error.
+  std::pair<std::optional<std::pair<std::string, std::uint64_t>>, std::string> undoLast();
+  // This expert's ratings, latest change first.
+  std::vector<OwnRating> history() const;
+  std::optional<OwnRating> own(const std::string& experiment_id, std::uint64_t query_id) const;
   // The latest queries answered by anyone (oldest first): lets a page say who rated the query
   // it was showing.
   std::vector<Answered> answered() const;
@@ -94,6 +123,7 @@ class RatingDesk {
   struct Sent {
     arl::dds::ExpertRating rating;
     bool acknowledged = false;
+    PendingQuery query;  // as shown, for the history
   };
   void changed();  // with mutex_ held
 
@@ -118,6 +148,8 @@ class RatingDesk {
   std::deque<AckEvent> acks_seen_;  // the latest few hundred
   std::deque<Answered> answered_;   // the latest few hundred
   std::map<std::string, arl::dds::ExperimentStatus> experiments_;
+  std::map<Key, OwnRating> own_;
+  std::uint64_t next_order_ = 1;
 };
 
 }  // namespace arl

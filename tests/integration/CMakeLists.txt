@@ -75,3 +75,8 @@ target_compile_definitions(reward_amend_test PRIVATE ARL_BIN_DIR="${ARL_BIN}")
 arl_warnings(reward_amend_test)
 add_dependencies(reward_amend_test arl-reward)
 gtest_discover_tests(reward_amend_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 120)
+# Amend and undo through the page (headless Chromium), the store's record and `arl replay`.
+add_test(NAME integration.web_amend
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_amend.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_amend_screens)
+set_tests_properties(integration.web_amend PROPERTIES LABELS integration TIMEOUT 300)

@@ -2,7 +2,8 @@
 # A person rates a whole experiment in the terminal client, driven through tmux (send-keys,
 # capture-pane) against real arl-reward, arl-policy and worker processes: a bad number is
 # re-prompted with the reason, skip keeps the query in the queue, a good number is accepted and
-# stored with the expert id, the client kind and the expert's time.
+# stored with the expert id, the client kind and the expert's time; a rating is amended (`a N`),
+# listed with its versions (`h`) and undone (`u`).
 # Usage: tty_expert.sh BIN SRC [PANES_DIR] (the captured panes are kept there).
 source "$(dirname "$0")/lib.sh" "$@"
 PANES=${3:-$WORK/panes}
@@ -47,6 +48,15 @@ until [ "$(count '== Query 1 - episode')" -ge 2 ]; do sleep 0.1; done
 sleep 0.5
 send "600"; expect "Accepted: 600 stored for query 1"
 pane | grep -q "Accepted: 600 stored for query 1 (round trip [0-9]* ms)" || fail "no round trip shown"
+# Amend the rating just given (a VALUE), see it in the history (h), then undo it (u): each
+# answered by the reward service with the rating's new version.
+send "a 1500"; expect "1500 is outside the scale 0 .. 1000."
+send "a 650"; expect "Amended: query 1 is now 650 (version 2); the model uses it from its next iteration"
+send "h"; expect "600 -> 650  (amended)"
+send "u"; expect "Undone: your rating of query 1 is withdrawn (version 3)"
+send "u"; expect "Not undone: nothing to undo: no rating of yours stands."
+send "a 700"; expect "Nothing to amend: no rating of yours stands."
+send "h"; expect "600 -> 650 -> withdrawn  (amended)"
 expect "== Query 2 - episode"
 send "c"; expect "Can't judge: recorded for query 2"
 cj=$(pane | grep -o "Can't judge: recorded for query 2; episode [0-9]*" | grep -o '[0-9]*$')

@@ -76,7 +76,7 @@ void TtyExpert::prompt() {
   if (!current_) return;
   out_ << "Rating " << number(current_->query.scale_min()) << " .. "
        << number(current_->query.scale_max())
-       << " (s skip, c can't judge, r redraw, ? help, q quit) > " << std::flush;
+       << " (s skip, c can't judge, u undo, a N amend, r redraw, ? help, q quit) > " << std::flush;
 }
 
 void TtyExpert::handle(const std::string& raw) {
@@ -88,10 +88,14 @@ void TtyExpert::handle(const std::string& raw) {
   if (line == "?") {
     out_ << "  A number (Enter) rates the query shown; s skips it (it stays in the queue);\n"
             "  c: can't judge (it is not asked again and adds nothing to the model);\n"
-            "  r redraws; q quits. (u, undo, needs amendments, which are not built yet.)\n";
+            "  r redraws; q quits; h lists your ratings;\n"
+            "  u takes back (undoes) your latest rating that stands; a VALUE amends it to VALUE,\n"
+            "  a c to \"can't judge\" (the model uses a correction from its next iteration).\n";
     return prompt();
   }
   if (line == "u") return undo();
+  if (line == "h") return history();
+  if (line == "a" || line.rfind("a ", 0) == 0) return amendLast(trim(line.substr(1)));
   if (!current_) {
     if (!line.empty()) out_ << "  Nothing to rate yet.\n" << std::flush;
     return;
@@ -159,7 +163,81 @@ void TtyExpert::rate(double value, bool cant_judge) {
 }
 
 void TtyExpert::undo() {
-  out_ << "  Undo needs the reward service's amendments, which this version does not have yet.\n";
+  const auto sent = Clock::now();
+  const auto [key, error] = desk_.undoLast();
+  if (!key) {
+    out_ << "  Not undone: " << error << ".\n";
+    return prompt();
+  }
+  reportCorrection(*key, sent);
+}
+
+void TtyExpert::amendLast(const std::string& what) {
+  const std::vector<OwnRating> mine = desk_.history();
+  const auto last =
+      std::find_if(mine.begin(), mine.end(), [](const OwnRating& r) { return !r.withdrawn(); });
+  if (last == mine.end()) {
+    out_ << "  Nothing to amend: no rating of yours stands.\n";
+    return prompt();
+  }
+  const arl::dds::RewardQuery& q = last->query.query;
+  const bool cant_judge = what == "c";
+  const std::optional<double> v = cant_judge ? std::optional<double>(0.0) : parseNumber(what);
+  if (!v) {
+    out_ << "  Amend with 'a VALUE' (or 'a c' for can't judge); '" << what
+         << "' is not a number.\n";
+    return prompt();
+  }
+  if (!cant_judge && (*v < q.scale_min() || *v > q.scale_max())) {
+    out_ << "  " << number(*v) << " is outside the scale " << number(q.scale_min()) << " .. "
+         << number(q.scale_max()) << ".\n";
+    return prompt();
+  }
+  const auto sent = Clock::now();
+  if (const auto error = desk_.amend(q.experiment_id(), q.query_id(), *v, cant_judge)) {
+    out_ << "  Not amended: " << *error << ".\n";
+    return prompt();
+  }
+  reportCorrection(Key{q.experiment_id(), q.query_id()}, sent);
+}
+
+void TtyExpert::reportCorrection(const Key& key, const Clock::time_point& sent) {
+  const std::optional<AckEvent> ack = awaitAck(key);
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+  if (!ack) {
+    out_ << "  No answer from the reward service about query " << key.second << " yet.\n";
+  } else if (ack->verdict == arl::dds::RATING_WITHDRAWN) {
+    out_ << "  Undone: your rating of query " << key.second << " is withdrawn (version "
+         << ack->version << "); the learner may ask about the episode again (round trip "
+         << std::fixed << std::setprecision(0) << ms << " ms)\n"
+         << std::defaultfloat;
+  } else if (ack->verdict == arl::dds::RATING_AMENDED) {
+    out_ << "  Amended: query " << key.second << " is now "
+         << (ack->cant_judge ? std::string("can't judge") : number(ack->rating)) << " (version "
+         << ack->version << "); the model uses it from its next iteration (round trip "
+         << std::fixed << std::setprecision(0) << ms << " ms)\n"
+         << std::defaultfloat;
+  } else {
+    out_ << "  Not changed: " << ack->reason << ".\n";
+  }
+  prompt();
+}
+
+void TtyExpert::history() {
+  const std::vector<OwnRating> mine = desk_.history();
+  if (mine.empty()) out_ << "  No ratings yet.\n";
+  for (const OwnRating& r : mine) {
+    out_ << "  query " << r.query.query.query_id() << " (episode " << r.query.query.episode_id()
+         << "):";
+    for (std::size_t i = 0; i < r.versions.size(); ++i) {
+      const OwnRating::Version& v = r.versions[i];
+      out_ << (i ? " -> " : " ")
+           << (v.withdrawn    ? std::string("withdrawn")
+               : v.cant_judge ? std::string("can't judge")
+                              : number(v.rating));
+    }
+    out_ << (r.versions.size() > 1 ? "  (amended)" : "") << "\n";
+  }
   prompt();
 }
 

@@ -1,8 +1,9 @@
 // arl-expert tty: the rating flow in a terminal (works over ssh). Each query is drawn in text
 // (the outcome the model rates and the rollout), then a prompt takes a rating, validated here
 // and re-asked on bad input; `s` skips (the query stays in the queue), `c` says "can't judge"
-// (never asked again, no observation), `r` redraws, `?` helps, `q` quits. (`u`, undo, says that
-// amendments are not built yet.) Line-based, so that any terminal can have it.
+// (never asked again, no observation), `r` redraws, `?` helps, `q` quits; `u` takes back the
+// latest rating that stands (undo), `a VALUE` (or `a c`) amends it, `h` lists this session's
+// ratings with their versions. Line-based, so that any terminal can have it.
 #pragma once
 
 #include <map>
@@ -29,6 +30,10 @@ class TtyExpert {
   void handle(const std::string& line);
   void rate(double value, bool cant_judge = false);
   void undo();
+  void amendLast(const std::string& what);
+  void history();
+  // Sends nothing itself: waits for and prints the answer to an amendment or undo just sent.
+  void reportCorrection(const Key& key, const std::chrono::steady_clock::time_point& sent);
   // Waits for the ack of the rating just sent; prints it in words.
   std::optional<AckEvent> awaitAck(const Key& key);
 

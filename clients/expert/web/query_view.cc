@@ -91,8 +91,37 @@ std::string verdictWords(const AckEvent& a) {
       return "not stored (the reward service could not save it): submit it again";
     case arl::dds::RATING_INVALID:
       return "invalid (malformed)";
+    case arl::dds::RATING_AMENDED:
+      return "amended";
+    case arl::dds::RATING_WITHDRAWN:
+      return "withdrawn (undone)";
+    case arl::dds::RATING_NOT_YOURS:
+      return a.rated_by.empty() ? "not yours to amend"
+                                : "not yours to amend (rated by " + a.rated_by + ")";
+    case arl::dds::RATING_STALE_VERSION:
+      return "already amended (stale version)";
+    case arl::dds::RATING_NOTHING_TO_AMEND:
+      return "nothing to amend";
   }
   return "refused";
+}
+
+nlohmann::json ownView(const OwnRating& r) {
+  const arl::dds::RewardQuery& q = r.query.query;
+  nlohmann::json versions = nlohmann::json::array();
+  for (const OwnRating::Version& v : r.versions) {
+    versions.push_back({{"rating", v.cant_judge || v.withdrawn ? nlohmann::json(nullptr)
+                                                               : nlohmann::json(v.rating)},
+                        {"cant_judge", v.cant_judge},
+                        {"withdrawn", v.withdrawn}});
+  }
+  return {{"experiment_id", q.experiment_id()},
+          {"query_id", q.query_id()},
+          {"episode_id", q.episode_id()},
+          {"iteration", q.iteration()},
+          {"scale_min", q.scale_min()},
+          {"scale_max", q.scale_max()},
+          {"versions", versions}};
 }
 
 nlohmann::json ackView(const AckEvent& a) {
@@ -101,7 +130,10 @@ nlohmann::json ackView(const AckEvent& a) {
           {"query_id", a.query_id},
           {"rating", a.cant_judge ? nlohmann::json(nullptr) : nlohmann::json(a.rating)},
           {"cant_judge", a.cant_judge},
-          {"accepted", a.verdict == arl::dds::RATING_ACCEPTED},
+          {"accepted", storedVerdict(a.verdict)},
+          {"amendment", a.amends_version > 0},
+          {"withdraw", a.withdraw},
+          {"version", a.version},
           {"words", verdictWords(a)},
           {"reason", a.reason},
           {"rated_by", a.rated_by}};

@@ -12,6 +12,8 @@ namespace arl {
 
 nlohmann::json queryView(const PendingQuery& p);
 nlohmann::json ackView(const AckEvent& a);
+// One of the expert's own ratings with its versions (the page's history, amend and undo).
+nlohmann::json ownView(const OwnRating& r);
 // The verdict in plain words ("accepted", "already rated by alice", ...).
 std::string verdictWords(const AckEvent& a);
 

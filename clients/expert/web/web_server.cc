@@ -3,6 +3,8 @@
 #include <httplib.h>
 
 #include <cmath>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -52,13 +54,56 @@ std::string stateEvent(const RatingDesk& desk) {
                            {"rollouts", s.rollouts()},
                            {"total_rollouts", s.total_rollouts()},
                            {"queries", s.queries()},
+                           {"query_budget", s.query_budget()},
                            {"mean_predicted_reward", s.mean_predicted_reward()},
                            {"finished", s.finished()}});
   }
-  const json state{{"expert_id", desk.expertId()}, {"experiments", experiments},
-                   {"answered", answered},         {"experiment_filter", desk.experimentFilter()},
-                   {"queries", queries},           {"acks", acks}};
+  json history = json::array();
+  const std::vector<OwnRating> own = desk.history();
+  for (std::size_t i = 0; i < own.size() && i < 50; ++i) history.push_back(ownView(own[i]));
+  const json state{{"expert_id", desk.expertId()},
+                   {"experiments", experiments},
+                   {"history", history},
+                   {"answered", answered},
+                   {"experiment_filter", desk.experimentFilter()},
+                   {"queries", queries},
+                   {"acks", acks}};
   return "event: state\ndata: " + state.dump() + "\n\n";
+}
+
+// The fields of an amendment request: which query, and the new value (or "can't judge").
+struct AmendBody {
+  std::string experiment_id;
+  std::uint64_t query_id = 0;
+  double rating = 0.0;
+  bool cant_judge = false;
+};
+
+std::optional<std::string> parseAmend(const std::string& text, AmendBody& out) {
+  json body;
+  try {
+    body = json::parse(text);
+  } catch (const json::exception&) {
+    return "the request is not JSON";
+  }
+  if (!body.is_object()) return "the request is not a JSON object";
+  const auto e = body.find("experiment_id"), q = body.find("query_id"), r = body.find("rating"),
+             c = body.find("cant_judge");
+  if (e == body.end() || !e->is_string() || e->get_ref<const std::string&>().size() > 256) {
+    return "experiment_id must be a string of at most 256 characters";
+  }
+  if (q == body.end() || !q->is_number_unsigned()) return "query_id must be a non-negative integer";
+  if (c != body.end() && !c->is_boolean()) return "cant_judge must be true or false";
+  out.experiment_id = e->get<std::string>();
+  out.query_id = q->get<std::uint64_t>();
+  out.cant_judge = c != body.end() && c->get<bool>();
+  if (!out.cant_judge) {
+    if (r == body.end() || !r->is_number() || !std::isfinite(r->get<double>())) {
+      return "the rating must be a finite number";
+    }
+    out.rating = r->get<double>();
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -208,6 +253,37 @@ void WebServer::routes() {
     const std::optional<std::string> error = desk_.submit(person);
     if (error) return refuse(res, 409, *error);
     reply(res, 200, json{{"ok", true}});
+  });
+
+  // Amend one of this expert's accepted ratings: a new version naming the one it replaces.
+  server_->Post("/api/amend", [this](const httplib::Request& req, httplib::Response& res) {
+    if (req.body.size() > kMaxBody) return refuse(res, 413, "request too large");
+    AmendBody a;
+    if (const auto error = parseAmend(req.body, a)) return refuse(res, 400, *error);
+    const std::optional<OwnRating> own = desk_.own(a.experiment_id, a.query_id);
+    if (!own) {
+      return refuse(res, 404,
+                    "query " + std::to_string(a.query_id) + " has no accepted rating of yours");
+    }
+    const arl::dds::RewardQuery& q = own->query.query;
+    if (!a.cant_judge && (a.rating < q.scale_min() || a.rating > q.scale_max())) {
+      std::ostringstream why;
+      why << "rating " << a.rating << " is outside the scale [" << q.scale_min() << ", "
+          << q.scale_max() << "]";
+      return refuse(res, 400, why.str());
+    }
+    if (const auto error = desk_.amend(a.experiment_id, a.query_id, a.rating, a.cant_judge)) {
+      return refuse(res, 409, *error);
+    }
+    reply(res, 200, json{{"ok", true}});
+  });
+
+  // Undo: takes back this expert's latest rating that still stands.
+  server_->Post("/api/undo", [this](const httplib::Request& req, httplib::Response& res) {
+    if (req.body.size() > kMaxBody) return refuse(res, 413, "request too large");
+    const auto [key, error] = desk_.undoLast();
+    if (!key) return refuse(res, 409, error);
+    reply(res, 200, json{{"ok", true}, {"experiment_id", key->first}, {"query_id", key->second}});
   });
 }
 

@@ -23,6 +23,9 @@ const state = {
   rated: [],              // {q, rating}: this page's accepted ratings, for the calibration anchors
   anchorShown: null,      // the anchor drawn in the viewer instead of the current query
   revealed: false,        // the model's prediction for the current query has been shown
+  own: [],                // this expert's accepted ratings with their versions, latest change first (server)
+  seen: new Map(),        // key -> query as shown: amending shows it again
+  amending: null,         // {entry}: the bar now sets a correction of that rating
   surpriseArmed: null,    // "key value": a surprising value the expert was asked to look at again  // key -> performance.now() of the first showing       // experiment -> {lo, hi} over the outcomes seen
 };
 const bench = (window.arlBench = { visible: [], ack: [] });
@@ -50,6 +53,7 @@ function onState(s) {
   const before = new Set(state.queries.map(keyOf));
   state.queries = s.queries;
   state.answered = s.answered || [];
+  state.own = s.history || [];
   const fresh = state.queries.some((q) => !before.has(keyOf(q)));
   // Latency figures (bench/web_latency.sh): publication (the DDS source timestamp, same machine
   // clock) to the query being in the page.
@@ -63,6 +67,7 @@ function onState(s) {
   renderQueue();
   chooseCurrent();
   renderProgress(s.experiments || []);
+  renderHistory();
 }
 
 // The learner's progress (ExperimentStatus) and a small curve of its predicted reward.
@@ -75,7 +80,9 @@ function renderProgress(list) {
     if (!c.length || c[c.length - 1][0] !== e.iteration) c.push([e.iteration, e.mean_predicted_reward]);
     return "<div><b>" + esc(e.experiment_id) + "</b> (" + esc(e.task) + ")" + (e.finished ? " finished" : "") +
         '<div class="sub">iteration ' + e.iteration + " · rollouts " + e.rollouts + "/" + e.total_rollouts +
-        " · " + e.queries + " queries so far · predicted reward " + fmt(e.mean_predicted_reward) + "</div></div>";
+        " · " + e.queries + " queries so far" +
+        (e.query_budget > 0 ? ", " + Math.max(0, e.query_budget - e.queries) + " left of " + e.query_budget : " (no budget limit)") +
+        " · predicted reward " + fmt(e.mean_predicted_reward) + "</div></div>";
   }).join("");
   const c = curves[(state.current || list[0]).experiment_id] || [];
   const svg = $("curve");
@@ -115,6 +122,7 @@ function renderQueue() {
 }
 
 function chooseCurrent() {
+  if (state.amending) return;  // the correction keeps the bar until it is sent or cancelled
   if (state.current && state.queries.some((q) => keyOf(q) === keyOf(state.current))) {
     // Still pending: keep it (its data may have been refreshed).
     state.current = state.queries.find((q) => keyOf(q) === keyOf(state.current));
@@ -138,6 +146,7 @@ function show(q) {
   const same = state.current && keyOf(state.current) === keyOf(q);
   if (!same) { state.anchorShown = null; $("anchor-banner").classList.add("hidden"); }
   state.current = q;
+  if (q.trajectory.frame_count > 0) state.seen.set(keyOf(q), q);
   if (!same) {
     // The expert's time counts from the first showing, across skips.
     if (!state.firstShown.has(keyOf(q))) state.firstShown.set(keyOf(q), performance.now());
@@ -303,6 +312,7 @@ function typeChar(ch) {
 async function submit(cantJudge) {
   const q = state.current;
   if (!q) return;
+  if (state.amending) return sendAmend(cantJudge);
   if (!cantJudge && state.value == null) { showAck("refused", "Set a value first (type it, or use ↑ ↓ / the bar)."); return; }
   if (state.submitting) return;
   const key = keyOf(q);
@@ -353,6 +363,7 @@ function onAck(a) {
   bench.ack.push(rtt);
   state.submitting = null;
   setHealth(true);
+  if (a.amendment) return onCorrectionAck(a, s, rtt);
   const words = a.accepted && a.cant_judge
       ? "Can't judge: recorded for query " + a.query_id + "; episode " + s.query.episode_id + " will not be asked again"
       : a.accepted
@@ -366,6 +377,133 @@ function onAck(a) {
   if (a.accepted && !a.cant_judge && s.query.prediction) {
     const p = s.query.prediction;
     $("ack").textContent += " · the model predicted " + fmt(p.mean) + " ± " + fmt(p.std);
+    // A large surprise, after the fact: one key to correct it.
+    if (p.std > 0 && Math.abs(a.rating - p.mean) > 3 * p.std) {
+      $("ack").textContent += " · " + (Math.abs(a.rating - p.mean) / p.std).toFixed(1) + " σ away: look again? press a to amend";
+    }
+  }
+  if (a.accepted) $("ack").textContent += " · a amend, u undo";
+}
+
+// ---------- amend / undo ----------
+// A correction is a new version of the rating naming the one it replaces; the reward service
+// uses it from its next iteration and the record keeps both. Undo takes the rating back (the
+// learner may ask about the episode again).
+function latestOwn() { return state.own.find((h) => !h.versions[h.versions.length - 1].withdrawn); }
+function ownKey(h) { return h.experiment_id + "/" + h.query_id; }
+function queryOf(h) {
+  return state.seen.get(ownKey(h)) || {
+    experiment_id: h.experiment_id, query_id: h.query_id, episode_id: h.episode_id, iteration: h.iteration,
+    scale_min: h.scale_min, scale_max: h.scale_max, outcome: [], prediction: null, scene: { kind: "unknown" },
+    trajectory: { duration: 0, frame_count: 0, joint_count: 0, joint_angles: [], end_effector: [] },
+  };
+}
+function versionWords(v) { return v.withdrawn ? "withdrawn" : v.cant_judge ? "can't judge" : fmt(v.rating); }
+function startAmend(entry) {
+  if (state.submitting) return;
+  entry = entry || latestOwn();
+  if (!entry) { showAck("refused", "Nothing to amend: no rating of yours stands."); return; }
+  const now = entry.versions[entry.versions.length - 1];
+  if (now.withdrawn) { showAck("refused", "Your rating of query " + entry.query_id + " was taken back; it cannot be amended."); return; }
+  state.amending = { entry };
+  state.current = null;
+  show(queryOf(entry));
+  if (now.rating != null) setValue(now.rating, false);
+  const b = $("amend-banner");
+  b.classList.remove("hidden");
+  b.textContent = "Amending your rating of query " + entry.query_id + " (episode " + entry.episode_id + "), now " +
+      versionWords(now) + " (version " + entry.versions.length + "): set the new value, Enter sends the amendment, " +
+      "c makes it can't judge, Esc cancels.";
+  $("submit").textContent = "Amend ⏎";
+  $("current").textContent = "Amending query " + entry.query_id + " — episode " + entry.episode_id + ", iteration " + entry.iteration;
+  showAck("sending", "Amend mode: the learner uses the correction from its next iteration.", "amending");
+}
+function endAmend() {
+  if (!state.amending) return;
+  state.amending = null;
+  $("amend-banner").classList.add("hidden");
+  $("submit").textContent = "Submit ⏎";
+  state.current = null;
+  chooseCurrent();
+}
+async function correct(url, body, what, h) {
+  state.submitting = { key: ownKey(h), t0: performance.now(), query: queryOf(h), correction: true };
+  showAck("sending", what + "…");
+  let res, data;
+  try {
+    res = await fetch(url, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
+    data = await res.json();
+  } catch (err) {
+    state.submitting = null;
+    showAck("refused", "Not sent: the link to arl-expert is down (" + err + "). Try again.");
+    return null;
+  }
+  if (!res.ok) {
+    state.submitting = null;
+    showAck("refused", "Refused: " + data.error + ".", "refused");
+    return null;
+  }
+  return data;
+}
+async function sendAmend(cantJudge) {
+  const h = state.amending.entry;
+  if (!cantJudge && state.value == null) { showAck("refused", "Set the new value first."); return; }
+  const body = { experiment_id: h.experiment_id, query_id: h.query_id };
+  if (cantJudge) body.cant_judge = true; else body.rating = state.value;
+  await correct("/api/amend", body, "Sending the amendment of query " + h.query_id +
+                " to " + (cantJudge ? "can't judge" : fmt(state.value)), h);
+}
+async function undo() {
+  if (state.submitting) return;
+  const h = latestOwn();
+  if (!h) { showAck("refused", "Nothing to undo: no rating of yours stands."); return; }
+  const data = await correct("/api/undo", {}, "Taking back your rating of query " + h.query_id, h);
+  // The server undoes the latest rating it knows of: normally the same one.
+  if (data && state.submitting) state.submitting.key = data.experiment_id + "/" + data.query_id;
+}
+function onCorrectionAck(a, s, rtt) {
+  const ok = a.accepted;
+  const text = !ok ? "Not changed (" + a.words + "): " + a.reason
+      : a.withdraw ? "Undone: your rating of query " + a.query_id + " is withdrawn (version " + a.version +
+                     "); the learner may ask about episode " + s.query.episode_id + " again"
+      : "Amended: query " + a.query_id + " is now " + (a.cant_judge ? "can't judge" : fmt(a.rating)) +
+        " (version " + a.version + "); the model uses it from its next iteration";
+  showAck(ok ? "accepted" : "refused", text + " · round trip " + rtt.toFixed(0) + " ms",
+          ok ? (a.withdraw ? "withdrawn" : "amended") : a.words);
+  if (ok) {
+    // The calibration anchors follow the correction.
+    state.rated = state.rated.filter((r) => keyOf(r.q) !== keyOf(s.query));
+    if (!a.withdraw && !a.cant_judge) state.rated.push({ q: s.query, rating: a.rating });
+    renderAnchors();
+  }
+  if (state.amending) {
+    const keep = $("ack").className, verdict = $("ack").dataset.verdict, words = $("ack").textContent;
+    endAmend();
+    showAck(keep.replace("ack ", ""), words, verdict);
+  }
+}
+function renderHistory() {
+  const ol = $("history");
+  ol.textContent = "";
+  for (const h of state.own.slice(0, 30)) {
+    const li = document.createElement("li");
+    const now = h.versions[h.versions.length - 1];
+    li.className = now.withdrawn ? "withdrawn" : h.versions.length > 1 ? "amended" : "";
+    li.dataset.query = ownKey(h);
+    li.innerHTML = "Query " + h.query_id + ": <b>" + h.versions.map((v) => esc(versionWords(v))).join(" → ") + "</b>" +
+        (now.withdrawn ? " (undone)" : h.versions.length > 1 ? " (amended)" : "") +
+        '<div class="sub">episode ' + h.episode_id + " · iteration " + h.iteration +
+        (now.withdrawn ? "" : ' · <a href="#" class="amend">amend</a>') + "</div>";
+    const link = li.querySelector("a.amend");
+    if (link) link.onclick = (e) => { e.preventDefault(); startAmend(h); };
+    ol.appendChild(li);
+  }
+  for (const h of state.history.filter((x) => !x.ok).slice(0, 10)) {
+    const li = document.createElement("li");
+    li.className = "refused";
+    li.innerHTML = "Query " + h.q.query_id + ": <b>" + (h.rating == null ? "can't judge" : esc(fmt(h.rating))) + "</b> — " +
+        esc(h.why) + '<div class="sub">episode ' + h.q.episode_id + " · iteration " + h.q.iteration + "</div>";
+    ol.appendChild(li);
   }
 }
 
@@ -378,21 +516,12 @@ function showAck(kind, text, verdict) {
 
 function addHistory(q, rating, ok, why) {
   state.history.unshift({ q, rating, ok, why });
-  const ol = $("history");
-  ol.textContent = "";
-  for (const h of state.history.slice(0, 30)) {
-    const li = document.createElement("li");
-    if (!h.ok) li.className = "refused";
-    li.innerHTML = "Query " + h.q.query_id + ": <b>" + (h.rating == null ? "can't judge" : esc(fmt(h.rating))) + "</b>" +
-        (h.ok ? "" : " — " + esc(h.why)) + '<div class="sub">episode ' + h.q.episode_id +
-        " · iteration " + h.q.iteration + "</div>";
-    ol.appendChild(li);
-  }
+  renderHistory();  // accepted ones come from the server's history (with their versions)
 }
 
 function skip() {
   const q = state.current;
-  if (!q) return;
+  if (!q || state.amending) return;
   state.skipped.set(keyOf(q), (state.skipped.get(keyOf(q)) || 0) + 1);
   const next = ordered().find((x) => keyOf(x) !== keyOf(q));
   showAck("sending", "Skipped query " + q.query_id + (next ? "; it stays in the queue." : "; it is the only one, so it stays shown."));
@@ -615,7 +744,8 @@ function drawOutcome(q) {
 function anchorsFor(q) {
   const d = (a, b) => Math.hypot(...a.map((v, i) => v - b[i]));
   return state.rated
-      .filter((r) => r.q.experiment_id === q.experiment_id && r.q.outcome.length === q.outcome.length)
+      .filter((r) => r.q.experiment_id === q.experiment_id && r.q.outcome.length === q.outcome.length &&
+              keyOf(r.q) !== keyOf(q))  // not itself (when amending it)
       .map((r) => ({ ...r, distance: d(r.q.outcome, q.outcome) }))
       .sort((a, b) => a.distance - b.distance)
       .slice(0, 3);
@@ -675,12 +805,14 @@ document.addEventListener("keydown", (e) => {
     case "Enter": submit(false); break;
     case "c": submit(true); break;
     case "s": skip(); break;
+    case "a": startAmend(); break;
+    case "u": undo(); break;
     case " ": viewer.toggle(); break;
     case ",": viewer.step(-1); break;
     case ".": viewer.step(1); break;
     case "r": viewer.replay(); break;
     case "?": help.classList.remove("hidden"); break;
-    case "Escape": hideAnchor(); $("value").blur(); break;
+    case "Escape": hideAnchor(); endAmend(); $("value").blur(); break;
     default: return;  // let the browser have every other key
   }
   e.preventDefault();
