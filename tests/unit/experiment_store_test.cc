@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -139,6 +140,60 @@ TEST_F(StoreTest, MigratesVersionOneInPlace) {
   EXPECT_EQ(ratings[0].kind, "rating");
   // Version 2's index applies to the migrated rows too.
   EXPECT_THROW(s.recordRating(rating(7, 1.0)), StoreError);
+}
+
+// Amend / undo: a correction is a row of its own naming the row it replaces; both are kept, a
+// row is amended at most once, and a correction must name what it amends.
+TEST_F(StoreTest, KeepsCorrectionsLinkedAndAmendsARatingOnce) {
+  {
+    ExperimentStore s(file_);
+    fill(s);  // rating 1: query 1, 950
+    StoredRating amended = rating(1, 400.0);
+    amended.kind = kAmendmentKind;
+    amended.amends_rating_id = 1;
+    amended.applies_from_iteration = 1;
+    EXPECT_EQ(s.recordRating(amended), 2);
+    StoredRating again = amended;  // a second amendment of rating 1
+    again.rating = 300.0;
+    EXPECT_THROW(s.recordRating(again), StoreError);
+    StoredRating unlinked = rating(1, 10.0);
+    unlinked.kind = kAmendmentKind;  // names nothing
+    EXPECT_THROW(s.recordRating(unlinked), StoreError);
+    StoredRating undo = rating(1, std::nan(""));
+    undo.kind = kUndoKind;
+    undo.amends_rating_id = 2;
+    undo.applies_from_iteration = 2;
+    EXPECT_EQ(s.recordRating(undo), 3);
+    StoredRating cant = rating(2, std::nan(""));
+    EXPECT_EQ(s.recordRating(cant), 4);
+    StoredRating to_value = rating(2, 5.0);
+    to_value.kind = kAmendmentKind;
+    to_value.amends_rating_id = 4;
+    EXPECT_EQ(s.recordRating(to_value), 5);
+    StoredRating back = rating(2, std::nan(""));
+    back.kind = kAmendmentKind;  // amended to "can't judge": its own kind
+    back.amends_rating_id = 5;
+    EXPECT_EQ(s.recordRating(back), 6);
+  }
+  ExperimentStore s(file_);
+  const std::vector<StoredRating> r = s.ratings();
+  ASSERT_EQ(r.size(), 6u);
+  EXPECT_EQ(r[0].kind, "rating");
+  EXPECT_EQ(r[0].rating, 950.0);
+  EXPECT_EQ(r[0].amends_rating_id, 0);
+  EXPECT_EQ(r[1].kind, kAmendmentKind);
+  EXPECT_EQ(r[1].rating, 400.0);
+  EXPECT_EQ(r[1].amends_rating_id, 1);
+  EXPECT_EQ(r[1].applies_from_iteration, 1u);
+  EXPECT_EQ(r[1].episode_id, 1u);
+  EXPECT_EQ(r[2].kind, kUndoKind);
+  EXPECT_TRUE(std::isnan(r[2].rating));
+  EXPECT_EQ(r[2].amends_rating_id, 2);
+  EXPECT_EQ(r[3].kind, kCantJudgeKind);
+  EXPECT_EQ(r[4].rating, 5.0);
+  EXPECT_EQ(r[5].kind, kAmendCantJudgeKind);
+  EXPECT_TRUE(std::isnan(r[5].rating));
+  EXPECT_TRUE(isAmendmentKind(r[5].kind) && !isAmendmentKind(r[3].kind));
 }
 
 TEST_F(StoreTest, RefusesNewerSchema) {
