@@ -45,27 +45,47 @@ int runExportCommand(const std::string& dir, const std::string& ratings_out) {
   if (!info) throw ConfigError(dir + ": the store holds no experiment yet");
   std::ofstream out(ratings_out);
   if (!out) throw std::runtime_error(ratings_out + ": cannot open for writing");
-  int n = 0;
-  for (const store::StoredRating& r : s.ratings()) {
-    if (r.kind != "rating") continue;  // amendments and "can't judge" are not ratings
-    const nlohmann::json line = {{"experiment_id", info->experiment_id},
-                                 {"outcome", r.outcome},
-                                 {"rating", r.rating},
-                                 {"episode_id", r.episode_id},
-                                 {"query_id", r.query_id},
-                                 {"rating_id", r.rating_id},
-                                 {"expert_id", r.expert_id},
-                                 {"client_kind", r.client_kind},
-                                 {"iteration", r.iteration},
-                                 {"unix_time_ns", r.received_unix_ns},
-                                 {"expert_ns", r.expert_ns}};
+  int n = 0, corrected = 0;
+  const std::vector<store::StoredRating> all = s.ratings();
+  // The standing version of each rating: the end of its chain of corrections (by rating id).
+  std::map<std::int64_t, std::int64_t> root;  // rating id -> the rating the chain starts from
+  std::map<std::int64_t, const store::StoredRating*> latest;  // by that first rating's id
+  for (const store::StoredRating& r : all) {
+    const auto up = root.find(r.amends_rating_id);
+    root[r.rating_id] =
+        store::isAmendmentKind(r.kind) && up != root.end() ? up->second : r.rating_id;
+    latest[root[r.rating_id]] = &r;
+  }
+  for (const store::StoredRating& r : all) {
+    if (store::isAmendmentKind(r.kind)) continue;  // exported as the rating they correct
+    const store::StoredRating& now = *latest.at(r.rating_id);
+    if (&now != &r) ++corrected;
+    // "Can't judge" (at first, or corrected to it) and a rating taken back: no rating stands.
+    if (now.kind != "rating" && now.kind != store::kAmendmentKind) continue;
+    nlohmann::json line = {{"experiment_id", info->experiment_id},
+                           {"outcome", r.outcome},
+                           {"rating", now.rating},
+                           {"episode_id", r.episode_id},
+                           {"query_id", r.query_id},
+                           {"rating_id", r.rating_id},
+                           {"expert_id", r.expert_id},
+                           {"client_kind", r.client_kind},
+                           {"iteration", r.iteration},
+                           {"unix_time_ns", r.received_unix_ns},
+                           {"expert_ns", r.expert_ns}};
+    if (&now != &r) {  // amended: the value that stands, and the one first given
+      line["first_rating"] = r.rating;
+      line["amended_by_rating_id"] = now.rating_id;
+    }
     out << line.dump() << "\n";
     ++n;
   }
   out.close();
   if (!out) throw std::runtime_error(ratings_out + ": write failed");
   std::cerr << "[arl] exported " << n << " ratings of experiment " << info->experiment_id << " to "
-            << ratings_out << "\n";
+            << ratings_out;
+  if (corrected > 0) std::cerr << " (" << corrected << " corrected: their standing value)";
+  std::cerr << "\n";
   return 0;
 }
 

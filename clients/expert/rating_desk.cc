@@ -154,7 +154,8 @@ std::optional<std::string> RatingDesk::amend(const std::string& experiment_id,
       return "your rating of query " + std::to_string(query_id) + " was already taken back";
     }
     const auto s = sent_.find(key);
-    if (s != sent_.end() && !s->second.acknowledged) {
+    if (s != sent_.end() && !s->second.acknowledged &&
+        std::chrono::steady_clock::now() - s->second.at < kCorrectionRetry) {
       return "a rating of query " + std::to_string(query_id) +
              " is on its way; wait for its acknowledgement";
     }
@@ -167,7 +168,7 @@ std::optional<std::string> RatingDesk::amend(const std::string& experiment_id,
     r.cant_judge(cant_judge && !withdraw);
     r.amends_version(static_cast<std::uint32_t>(own->second.versions.size()));
     r.withdraw(withdraw);
-    sent_[key] = Sent{r, false, own->second.query};
+    sent_[key] = Sent{r, false, own->second.query, std::chrono::steady_clock::now()};
   }
   if (!ratings_.write(r)) {
     return "the amendment of query " + std::to_string(query_id) + " could not be sent now";
@@ -234,7 +235,7 @@ std::optional<std::string> RatingDesk::submit(const PersonRating& r) {
     rating.expert_seconds(r.expert_seconds);
     rating.prediction_visible(r.prediction_visible);
     rating.cant_judge(r.cant_judge);
-    sent_[key] = Sent{rating, false, pending_.at(key)};
+    sent_[key] = Sent{rating, false, pending_.at(key), std::chrono::steady_clock::now()};
   }
   if (!ratings_.write(rating)) {
     // Still recorded as sent: the query's next announcement brings it again.

@@ -124,7 +124,11 @@ class RatingDesk {
     arl::dds::ExpertRating rating;
     bool acknowledged = false;
     PendingQuery query;  // as shown, for the history
+    std::chrono::steady_clock::time_point at = std::chrono::steady_clock::now();
   };
+  // A correction unanswered for this long may be sent again (no re-announcement brings it back:
+  // the query is not pending; a copy that arrives after all is stored once).
+  static constexpr std::chrono::seconds kCorrectionRetry{5};
   void changed();  // with mutex_ held
 
   std::string expert_id_;

@@ -58,6 +58,20 @@ PY
 cat "$WORK/replay.txt"
 grep -q "2 amendment(s) applied; summary identical to the record" "$WORK/replay.txt" ||
   fail "replay: $(cat "$WORK/replay.txt")"
+# The export gives each rating's standing value: 200 (first 700), and none for the undone one.
+"$BIN/arl" export "$WORK/run" --ratings "$WORK/ratings.jsonl" 2> "$WORK/export.log" || fail "export"
+python3 - "$WORK/ratings.jsonl" "$WORK/did.json" <<'PY' || fail "the export does not give the standing values"
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+did = json.load(open(sys.argv[2]))
+by = {l["query_id"]: l for l in lines}
+a = by[did["amended_query"]]
+assert a["rating"] == 200.0 and a["first_rating"] == 700.0, a
+assert did["undone_query"] not in by, by.keys()
+print("export: %d ratings, query %d exported as 200 (first 700), the undone one left out"
+      % (len(lines), did["amended_query"]))
+PY
+grep -q "2 corrected: their standing value" "$WORK/export.log" || fail "export: $(cat "$WORK/export.log")"
 # The amendment counted: with another amended value the replay is not the record.
 python3 -c "import sqlite3,sys; db=sqlite3.connect(sys.argv[1]); db.execute(\"UPDATE ratings SET rating = 900 WHERE kind = 'amendment'\"); db.commit()" "$STORE"
 if "$BIN/arl" replay "$WORK/run" > "$WORK/replay2.txt"; then

@@ -443,6 +443,15 @@ async function correct(url, body, what, h) {
     showAck("refused", "Refused: " + data.error + ".", "refused");
     return null;
   }
+  // No re-announcement brings a correction back: if its ack does not come, say so, and let the
+  // expert send it again (a copy that arrives after all is stored once).
+  const sent = state.submitting;
+  setTimeout(() => {
+    if (state.submitting !== sent) return;
+    state.submitting = null;
+    showAck("refused", "No answer from the reward service about query " + h.query_id +
+            " yet (restarting?); send it again in a moment.", "no-answer");
+  }, 8000);
   return data;
 }
 async function sendAmend(cantJudge) {
