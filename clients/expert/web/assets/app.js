@@ -379,7 +379,7 @@ function onAck(a) {
     $("ack").textContent += " · the model predicted " + fmt(p.mean) + " ± " + fmt(p.std);
     // A large surprise, after the fact: one key to correct it.
     if (p.std > 0 && Math.abs(a.rating - p.mean) > 3 * p.std) {
-      $("ack").textContent += " · " + (Math.abs(a.rating - p.mean) / p.std).toFixed(1) + " σ away: look again? press a to amend";
+      $("ack").textContent += " · " + (Math.abs(a.rating - p.mean) / p.std).toFixed(1) + " σ away: look again?";
     }
   }
   if (a.accepted) $("ack").textContent += " · a amend, u undo";
