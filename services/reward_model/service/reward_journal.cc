@@ -150,7 +150,6 @@ void RewardJournal::recordRating(const Slot& query, const dds::ExpertRating& rat
   r.received_unix_ns = nowNs();
   r.expert_ns = r.received_unix_ns - query.asked_unix_ns;
   r.episode_id = episodeOf(r.query_id);
-  r.iteration = 0;
   r.rating_id = store_ ? store_->recordRating(r) : next_memory_rating_id_++;
   versions_[r.query_id].push_back(r);
   ratings_[r.query_id] = std::move(r);
