@@ -1,5 +1,6 @@
 #include "clients/arl/store_commands.h"
 
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -44,27 +45,47 @@ int runExportCommand(const std::string& dir, const std::string& ratings_out) {
   if (!info) throw ConfigError(dir + ": the store holds no experiment yet");
   std::ofstream out(ratings_out);
   if (!out) throw std::runtime_error(ratings_out + ": cannot open for writing");
-  int n = 0;
-  for (const store::StoredRating& r : s.ratings()) {
-    if (r.kind != "rating") continue;  // amendments and "can't judge" are not ratings
-    const nlohmann::json line = {{"experiment_id", info->experiment_id},
-                                 {"outcome", r.outcome},
-                                 {"rating", r.rating},
-                                 {"episode_id", r.episode_id},
-                                 {"query_id", r.query_id},
-                                 {"rating_id", r.rating_id},
-                                 {"expert_id", r.expert_id},
-                                 {"client_kind", r.client_kind},
-                                 {"iteration", r.iteration},
-                                 {"unix_time_ns", r.received_unix_ns},
-                                 {"expert_ns", r.expert_ns}};
+  int n = 0, corrected = 0;
+  const std::vector<store::StoredRating> all = s.ratings();
+  // The standing version of each rating: the end of its chain of corrections (by rating id).
+  std::map<std::int64_t, std::int64_t> root;  // rating id -> the rating the chain starts from
+  std::map<std::int64_t, const store::StoredRating*> latest;  // by that first rating's id
+  for (const store::StoredRating& r : all) {
+    const auto up = root.find(r.amends_rating_id);
+    root[r.rating_id] =
+        store::isAmendmentKind(r.kind) && up != root.end() ? up->second : r.rating_id;
+    latest[root[r.rating_id]] = &r;
+  }
+  for (const store::StoredRating& r : all) {
+    if (store::isAmendmentKind(r.kind)) continue;  // exported as the rating they correct
+    const store::StoredRating& now = *latest.at(r.rating_id);
+    if (&now != &r) ++corrected;
+    // "Can't judge" (at first, or corrected to it) and a rating taken back: no rating stands.
+    if (now.kind != "rating" && now.kind != store::kAmendmentKind) continue;
+    nlohmann::json line = {{"experiment_id", info->experiment_id},
+                           {"outcome", r.outcome},
+                           {"rating", now.rating},
+                           {"episode_id", r.episode_id},
+                           {"query_id", r.query_id},
+                           {"rating_id", r.rating_id},
+                           {"expert_id", r.expert_id},
+                           {"client_kind", r.client_kind},
+                           {"iteration", r.iteration},
+                           {"unix_time_ns", r.received_unix_ns},
+                           {"expert_ns", r.expert_ns}};
+    if (&now != &r) {  // amended: the value that stands, and the one first given
+      line["first_rating"] = r.rating;
+      line["amended_by_rating_id"] = now.rating_id;
+    }
     out << line.dump() << "\n";
     ++n;
   }
   out.close();
   if (!out) throw std::runtime_error(ratings_out + ": write failed");
   std::cerr << "[arl] exported " << n << " ratings of experiment " << info->experiment_id << " to "
-            << ratings_out << "\n";
+            << ratings_out;
+  if (corrected > 0) std::cerr << " (" << corrected << " corrected: their standing value)";
+  std::cerr << "\n";
   return 0;
 }
 
@@ -88,13 +109,27 @@ int runReplayCommand(const std::string& dir) {
   for (const auto& [id, r] : s.results()) {
     outcomes[id] = Eigen::Map<const Eigen::VectorXd>(r.outcome().data(), r.outcome_size());
   }
-  std::map<std::uint64_t, double> ratings;
+  // The answers in the order they were given, per episode (an episode whose rating was taken
+  // back may be asked again), and the corrections at the iteration they took effect.
+  std::map<std::uint64_t, std::deque<double>> ratings;
   std::vector<std::uint64_t> rated_order;
+  std::map<int, std::vector<Amendment>> amendments;
+  std::size_t corrections = 0;
   for (const store::StoredRating& r : s.ratings()) {
-    if (r.kind != "rating") continue;
-    ratings[r.episode_id] = r.rating;
+    if (store::isAmendmentKind(r.kind)) {
+      amendments[static_cast<int>(r.applies_from_iteration)].push_back(
+          Amendment{r.episode_id, r.rating, r.kind == store::kUndoKind});
+      ++corrections;
+      continue;
+    }
+    if (r.kind != "rating" && r.kind != store::kCantJudgeKind) continue;
+    ratings[r.episode_id].push_back(r.rating);
     rated_order.push_back(r.episode_id);
   }
+  const AmendmentSource amend = [&](int iteration) {
+    const auto it = amendments.find(iteration);
+    return it == amendments.end() ? std::vector<Amendment>{} : it->second;
+  };
   int executed = 0;
   const RolloutExecutor execute = [&](const Episode& e) {
     Rollout r;
@@ -110,18 +145,20 @@ int runReplayCommand(const std::string& dir) {
   std::vector<std::uint64_t> asked;
   const RatingSource rate = [&](const Episode& e, const Rollout&) {
     const auto it = ratings.find(e.id);
-    if (it == ratings.end()) {
+    if (it == ratings.end() || it->second.empty()) {
       throw std::runtime_error("the replay asks the expert about episode " + std::to_string(e.id) +
                                ", which the store has no rating for: the store and this build's "
                                "algorithm disagree");
     }
     asked.push_back(e.id);
-    return it->second;
+    const double r = it->second.front();
+    it->second.pop_front();
+    return r;
   };
   SeedRun run;
   run.seed = config.seed();
   try {
-    run.result = runExperiment(*task, options, execute, rate);
+    run.result = runExperiment(*task, options, execute, rate, nullptr, amend);
   } catch (const std::runtime_error& e) {
     std::cout << "replay of " << info->experiment_id << ": DIFFERENT from the record: " << e.what()
               << "\n";
@@ -133,6 +170,7 @@ int runReplayCommand(const std::string& dir) {
   bool same = replayed == recorded;
   std::cout << "replay of " << info->experiment_id << ": " << rated_order.size()
             << " stored ratings, " << asked.size() << " asked by the replay";
+  if (corrections > 0) std::cout << ", " << corrections << " amendment(s) applied";
   if (asked != rated_order) {
     same = false;
     std::cout << " (in another order or set than stored)";
