@@ -18,7 +18,8 @@ RatingDesk::RatingDesk(dds::Participant& participant, std::string expert_id,
       queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
-      status_(participant, topics::kExperimentStatus, dds::TopicClass::kState) {
+      status_(participant, topics::kExperimentStatus, dds::TopicClass::kState),
+      estop_(participant, experiment_id_, client_kind_ + ":" + expert_id_) {
   waiter_.attach(queries_.raw());
   waiter_.attach(acks_.raw());
   waiter_.attach(status_.raw());

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "services/common/dds/emergency_stop.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 
@@ -118,6 +119,13 @@ class RatingDesk {
   const std::string& expertId() const { return expert_id_; }
   const std::string& experimentFilter() const { return experiment_id_; }
 
+  // The expert's emergency stop: every robot bridge of the desk's experiment (of the whole
+  // domain when the desk shows every experiment) stops at once. Returns the bridges on the domain
+  // that heard it (each one stops if it serves that experiment).
+  int emergencyStop(const std::string& reason) {
+    return estop_.press(reason, std::chrono::seconds(1));
+  }
+
  private:
   using Key = std::pair<std::string, std::uint64_t>;  // (experiment, query)
   struct Sent {
@@ -138,6 +146,7 @@ class RatingDesk {
   dds::Writer<arl::dds::ExpertRating> ratings_;
   dds::Reader<arl::dds::RatingAck> acks_;
   dds::Reader<arl::dds::ExperimentStatus> status_;
+  dds::EmergencyStopButton estop_;
   dds::DataWaiter waiter_;
 
   mutable std::mutex mutex_;

@@ -4,7 +4,8 @@
 # in-process runner gives (summary and CSVs identical); and every fault ends in a retry or a
 # clear error, never a hang: a dropped connection and a stalled step mid-run are retried and
 # the result is unchanged; a trajectory beyond the declared velocity limit is refused with the
-# reason before anything moves; a signal stops the robot.
+# reason before anything moves; a signal, `arl estop`, the rating page, the terminal client and
+# an interrupted policy service each stop the robot.
 source "$(dirname "$0")/lib.sh" "$@"
 CFG="$SRC/configs/five_link_pi.txtpb"
 SHORT="total_rollouts: 200"
@@ -56,11 +57,24 @@ grep -q "refused before moving, episode 0: velocity limit: joint" "$WORK/policy-
 kill -TERM "$PID_robot_limits"; sleep 0.5
 grep -q "executed 0 rollouts" "$WORK/robot-limits.log" || fail "the robot moved despite the refusal"
 
-# SIGTERM to the bridge stops it: the emergency stop is reported and the process exits.
-kill -TERM "$PID_bridge_limits"
-for _ in $(seq 50); do kill -0 "$PID_bridge_limits" 2>/dev/null || break; sleep 0.1; done
-kill -0 "$PID_bridge_limits" 2>/dev/null && fail "the bridge did not exit on SIGTERM"
-grep -q "EMERGENCY STOP: signal" "$WORK/bridge-limits.log" || fail "no emergency stop on SIGTERM"
+# The failed run pressed the emergency stop on its way out (the policy service's button).
+grep -q "EMERGENCY STOP: arl-policy: episode 0 failed 3 times" "$WORK/bridge-limits.log" ||
+  fail "the failed run did not stop the robot"
+
+# bridge_for NAME: a robot and a bridge of experiment hw-NAME.
+bridge_for() {
+  start robot-$1 "$BIN/arl-sim-robot" --port 0 --port-file "$WORK/$1.port"
+  wait_for "$WORK/$1.port" "[0-9]" 10
+  start bridge-$1 "$BIN/arl-hw-bridge" --domain $DOMAIN --worker-id hw-$1-hw --experiment hw-$1 \
+    --robot 127.0.0.1:$(cat "$WORK/$1.port")
+  wait_for "$WORK/bridge-$1.log" "connected to robot" 10
+}
+# SIGTERM to a bridge stops it: the emergency stop is reported and the process exits.
+bridge_for sig
+kill -TERM "$PID_bridge_sig"
+for _ in $(seq 50); do kill -0 "$PID_bridge_sig" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$PID_bridge_sig" 2>/dev/null && fail "the bridge did not exit on SIGTERM"
+grep -q "EMERGENCY STOP: signal" "$WORK/bridge-sig.log" || fail "no emergency stop on SIGTERM"
 
 # `arl estop` over DDS (what the policy service or an expert client publishes): the bridge stops
 # its robot and refuses every rollout from then on, with the reason.
@@ -82,4 +96,44 @@ grep -q "emergency stop is in force (arl estop: hand in the cell)" "$WORK/policy
   fail "rollouts after the emergency stop were not refused with the reason"
 grep -q "executed 0 rollouts" <(kill -TERM "$PID_robot_estop"; sleep 0.5; cat "$WORK/robot-estop.log") ||
   fail "the robot moved after the emergency stop"
-echo "hw_bridge: 5 passed, 0 failed"
+# The other buttons: the rating page (its button and `!` post /api/estop), the terminal client's
+# `!`, and the policy service when its run is interrupted mid-rollout: each reaches the bridge of
+# its experiment, which stops its robot and names who pressed it.
+bridge_for page
+start web-page "$BIN/arl-expert" web --domain $DOMAIN --experiment hw-page --expert-id olga --listen 127.0.0.1:0
+wait_for "$WORK/web-page.log" "rating page for olga at http://127.0.0.1:" 30
+URL=$(grep -o 'http://127.0.0.1:[0-9]*/' "$WORK/web-page.log")
+for _ in $(seq 50); do  # until the page's participant has matched the bridge
+  reply=$(curl -s -X POST --data-binary '{"reason":"arm near the operator"}' "${URL}api/estop")
+  echo "$reply" | grep -q '"bridges":[1-9]' && break
+  sleep 0.1
+done
+echo "$reply" | grep -q '"bridges":[1-9]' || fail "the page's stop reached no bridge: $reply"
+wait_for "$WORK/bridge-page.log" "EMERGENCY STOP: web:olga: arm near the operator" 10
+
+bridge_for tty
+# The terminal client reads its commands from stdin; the stop waits for the bridge to match.
+{ sleep 2; echo '!'; sleep 1; echo q; } |
+  timeout 30 "$BIN/arl-expert" tty --domain $DOMAIN --experiment hw-tty --expert-id pavel > "$WORK/tty.log" 2>&1 ||
+  { cat "$WORK/tty.log"; fail "arl-expert tty failed"; }
+grep -q "EMERGENCY STOP sent: heard by [1-9][0-9]* robot bridge(s) on the domain" "$WORK/tty.log" || { cat "$WORK/tty.log"; fail "tty: no stop sent"; }
+wait_for "$WORK/bridge-tty.log" "EMERGENCY STOP: tty:pavel: pressed in the terminal by pavel" 10
+
+bridge_for pol
+SLOW="total_rollouts: 400 task { five_link { time_step: 0.0004 } }"
+start reward-pol "$BIN/arl-reward" --domain $DOMAIN --experiment hw-pol "$CFG" --set "$SLOW"
+start expert-pol "$BIN/arl-expert" programmed --domain $DOMAIN --experiment hw-pol "$CFG" --set "$SLOW"
+start policy-pol "$BIN/arl-policy" --domain $DOMAIN --experiment hw-pol "$CFG" --set "$SLOW" \
+  --out "$WORK/pol" --min-workers 1 --no-progress
+# Mid-rollout: once the robot has simulated for 0.3 s of CPU.
+deadline=$(( $(date +%s) + 60 ))
+until awk -v hz="$(getconf CLK_TCK)" '{exit (($14 + $15) / hz >= 0.3) ? 0 : 1}' "/proc/$PID_robot_pol/stat" 2>/dev/null; do
+  [ "$(date +%s)" -lt "$deadline" ] || fail "the policy's robot never got busy"
+  sleep 0.05
+done
+kill -TERM "$PID_policy_pol"
+wait "$PID_policy_pol" && fail "the interrupted policy exited 0"
+grep -q "emergency stop sent: heard by [1-9][0-9]* robot bridge(s)" "$WORK/policy-pol.log" ||
+  { cat "$WORK/policy-pol.log"; fail "the interrupted policy sent no emergency stop"; }
+wait_for "$WORK/bridge-pol.log" "EMERGENCY STOP: arl-policy: " 10
+echo "hw_bridge: 6 passed, 0 failed"

@@ -76,7 +76,8 @@ void TtyExpert::prompt() {
   if (!current_) return;
   out_ << "Rating " << number(current_->query.scale_min()) << " .. "
        << number(current_->query.scale_max())
-       << " (s skip, c can't judge, u undo, a N amend, r redraw, ? help, q quit) > " << std::flush;
+       << " (s skip, c can't judge, u undo, a N amend, r redraw, ! stop, ? help, q quit) > "
+       << std::flush;
 }
 
 void TtyExpert::handle(const std::string& raw) {
@@ -90,7 +91,15 @@ void TtyExpert::handle(const std::string& raw) {
             "  c: can't judge (it is not asked again and adds nothing to the model);\n"
             "  r redraws; q quits; h lists your ratings;\n"
             "  u takes back (undoes) your latest rating that stands; a VALUE amends it to VALUE,\n"
-            "  a c to \"can't judge\" (the model uses a correction from its next iteration).\n";
+            "  a c to \"can't judge\" (the model uses a correction from its next iteration);\n"
+            "  ! is the emergency stop: every robot of the experiment stops at once.\n";
+    return prompt();
+  }
+  if (line == "!") {  // before anything else that might refuse: a stop always goes out
+    const int bridges = desk_.emergencyStop("pressed in the terminal by " + desk_.expertId());
+    out_ << "  EMERGENCY STOP sent: heard by " << bridges << " robot bridge(s) on the domain"
+         << (bridges ? "; restart the bridge to move again.\n" : " (no robot is connected).\n")
+         << std::flush;
     return prompt();
   }
   if (line == "u") return undo();

@@ -3,6 +3,7 @@
 #include <httplib.h>
 
 #include <cmath>
+#include <iostream>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -284,6 +285,26 @@ void WebServer::routes() {
     const auto [key, error] = desk_.undoLast();
     if (!key) return refuse(res, 409, error);
     reply(res, 200, json{{"ok", true}, {"experiment_id", key->first}, {"query_id", key->second}});
+  });
+
+  // The emergency stop: honoured whatever the body says (an empty or odd reason still stops the
+  // robot); the reason is only cut to a sane length.
+  server_->Post("/api/estop", [this](const httplib::Request& req, httplib::Response& res) {
+    std::string reason = "pressed on the rating page";
+    if (!req.body.empty() && req.body.size() <= kMaxBody) {
+      try {
+        const json body = json::parse(req.body);
+        if (body.is_object() && body.contains("reason") && body["reason"].is_string() &&
+            !body["reason"].get_ref<const std::string&>().empty()) {
+          reason = body["reason"].get<std::string>().substr(0, 200);
+        }
+      } catch (const json::exception&) {
+      }
+    }
+    const int bridges = desk_.emergencyStop(reason);
+    std::cerr << "[arl-expert] EMERGENCY STOP pressed on the page (" << reason << "): " << bridges
+              << " robot bridge(s) on the domain heard it\n";
+    reply(res, 200, json{{"ok", true}, {"bridges", bridges}});
   });
 }
 

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "services/common/dds/emergency_stop.h"
 #include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
@@ -45,7 +46,19 @@ int main(int argc, char** argv) {
     policy.startup_timeout = ms(startup_timeout);
     arl::dds::Participant participant(options.domain, "arl-policy/" + options.experiment);
     arl::PolicyService service(participant, options.experiment, config, policy);
-    const arl::SeedRun run = service.run();
+    // A run that fails or is interrupted mid-rollout must not leave a robot moving.
+    arl::dds::EmergencyStopButton estop(participant, options.experiment, "arl-policy");
+    const arl::SeedRun run = [&] {
+      try {
+        return service.run();
+      } catch (const std::exception& e) {
+        if (const int bridges = estop.press(e.what(), std::chrono::seconds(1)); bridges > 0) {
+          std::cerr << "[arl-policy] emergency stop sent: heard by " << bridges
+                    << " robot bridge(s) on the domain\n";
+        }
+        throw;
+      }
+    }();
     std::cout << "experiment " << options.experiment << ": final true reward "
               << run.result.final_true_reward << ", "
               << (run.result.iterations.empty() ? 0 : run.result.iterations.back().queries)

@@ -523,6 +523,20 @@ function showAck(kind, text, verdict) {
   el.textContent = text;
 }
 
+// ---------- emergency stop ----------
+async function emergencyStop() {
+  showAck("refused", "EMERGENCY STOP: sending…", "estop");
+  try {
+    const res = await fetch("/api/estop", { method: "POST", headers: { "Content-Type": "application/json" },
+                                            body: JSON.stringify({ reason: "pressed on the page by " + state.expert }) });
+    const data = await res.json();
+    showAck("refused", "EMERGENCY STOP sent: heard by " + data.bridges + " robot bridge(s) on the domain" +
+            (data.bridges ? "; restart the bridge to move again" : " (no robot is connected)"), "estop");
+  } catch (err) {
+    showAck("refused", "EMERGENCY STOP NOT SENT (" + err + "): use `arl estop` or the robot's own stop", "estop");
+  }
+}
+
 function addHistory(q, rating, ok, why) {
   state.history.unshift({ q, rating, ok, why });
   renderHistory();  // accepted ones come from the server's history (with their versions)
@@ -816,6 +830,7 @@ document.addEventListener("keydown", (e) => {
     case "s": skip(); break;
     case "a": startAmend(); break;
     case "u": undo(); break;
+    case "!": emergencyStop(); break;
     case " ": viewer.toggle(); break;
     case ",": viewer.step(-1); break;
     case ".": viewer.step(1); break;
@@ -843,6 +858,7 @@ $("step-back").onclick = () => viewer.step(-1);
 $("step-fwd").onclick = () => viewer.step(1);
 $("scrub").oninput = () => viewer.seek(Number($("scrub").value));
 $("help-button").onclick = () => $("help").classList.remove("hidden");
+$("estop").onclick = emergencyStop;
 $("help").onclick = (e) => { if (e.target === $("help")) $("help").classList.add("hidden"); };
 $("sound").checked = localStorage.getItem("arl-sound") === "1";
 $("sound").onchange = () => localStorage.setItem("arl-sound", $("sound").checked ? "1" : "0");
