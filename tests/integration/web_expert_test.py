@@ -198,6 +198,14 @@ try:
 
     wait(lambda: driver.title == "ARL rating", "the title without a count")
     shot("finished")
+
+    # 7. The emergency stop, pressed with the mouse on the header's button (no robot here: the
+    #    page says so; hw_bridge.sh checks that a bridge obeys the same request).
+    driver.find_element(By.ID, "estop").click()
+    wait(lambda: attr("ack", "data-verdict") == "estop" and "sent" in text("ack"), "the stop's ack")
+    if "EMERGENCY STOP sent: heard by" not in text("ack"):
+        fail("the emergency stop was not confirmed: " + text("ack"))
+    shot("emergency-stop")
     print("web_expert_test: rated %d queries" % len(rated))
 finally:
     driver.quit()
