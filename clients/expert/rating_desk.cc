@@ -19,7 +19,10 @@ RatingDesk::RatingDesk(dds::Participant& participant, std::string expert_id,
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
       status_(participant, topics::kExperimentStatus, dds::TopicClass::kState),
-      estop_(participant, experiment_id_, client_kind_ + ":" + expert_id_) {
+      estop_(participant, experiment_id_, client_kind_ + ":" + expert_id_),
+      claims_out_(participant, topics::kQueryClaim, dds::TopicClass::kState),
+      claims_in_(participant, topics::kQueryClaim, dds::TopicClass::kState) {
+  waiter_.attach(claims_in_.raw());
   waiter_.attach(queries_.raw());
   waiter_.attach(acks_.raw());
   waiter_.attach(status_.raw());
@@ -30,10 +33,28 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
   const auto queries = queries_.take();
   const auto acks = acks_.take();
   const auto statuses = status_.take();
+  const auto claims = claims_in_.take();
   std::vector<arl::dds::ExpertRating> resend;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     bool any = false;
+    const auto now = std::chrono::steady_clock::now();
+    for (const auto& c : claims) {
+      if (!c.valid() || c.data.expert_id() == expert_id_) continue;
+      const Key key{c.data.experiment_id(), c.data.query_id()};
+      auto& of_query = claims_[key];
+      if (c.data.released() || !(c.data.lease_seconds() > 0.0)) {
+        if (of_query.erase(c.data.expert_id())) any = true;
+        if (of_query.empty()) claims_.erase(key);
+        continue;
+      }
+      // A lease is at most a minute, whatever a client says: a crashed page frees its query.
+      const auto lease = std::chrono::milliseconds(
+          static_cast<long>(1000.0 * std::min(c.data.lease_seconds(), 60.0)));
+      auto [it, fresh] = of_query.try_emplace(c.data.expert_id(), Claim{now, now + lease});
+      if (!fresh) it->second.until = now + lease;
+      if (fresh) any = true;
+    }
     for (const auto& q : queries) {
       if (!q.valid() || q.data.closed()) {
         // Closed, disposed or unregistered: answered, or its reward service is gone.
@@ -58,6 +79,19 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
                                      1e-6 * static_cast<double>(ts.to_ns())};
         any = true;
       }
+    }
+    // Claims of queries no longer pending, or whose lease ran out, are forgotten (an expired
+    // lease is news: the page may now show that query).
+    for (auto c = claims_.begin(); c != claims_.end();) {
+      for (auto e = c->second.begin(); e != c->second.end();) {
+        if (e->second.until < now) {
+          e = c->second.erase(e);
+          any = true;
+        } else {
+          ++e;
+        }
+      }
+      c = (c->second.empty() || !pending_.count(c->first)) ? claims_.erase(c) : std::next(c);
     }
     for (const auto& a : acks) {
       if (!a.valid()) continue;
@@ -119,6 +153,60 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
     if (any) changed();
   }
   for (const auto& r : resend) ratings_.write(r);
+}
+
+void RatingDesk::claim(const std::string& experiment_id, std::uint64_t query_id,
+                       std::chrono::milliseconds lease) {
+  const Key key{experiment_id, query_id};
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (own_claim_ && *own_claim_ != key) {
+    arl::dds::QueryClaim r;
+    r.experiment_id(own_claim_->first);
+    r.query_id(own_claim_->second);
+    r.expert_id(expert_id_);
+    r.released(true);
+    claims_out_.write(r);
+  }
+  if (!own_claim_ || *own_claim_ != key) own_claim_since_ = std::chrono::steady_clock::now();
+  own_claim_ = key;
+  arl::dds::QueryClaim c;
+  c.experiment_id(experiment_id);
+  c.query_id(query_id);
+  c.expert_id(expert_id_);
+  c.lease_seconds(1e-3 * static_cast<double>(lease.count()));
+  claims_out_.write(c);
+}
+
+void RatingDesk::release() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!own_claim_) return;
+  arl::dds::QueryClaim r;
+  r.experiment_id(own_claim_->first);
+  r.query_id(own_claim_->second);
+  r.expert_id(expert_id_);
+  r.released(true);
+  claims_out_.write(r);
+  own_claim_.reset();
+}
+
+std::optional<std::string> RatingDesk::claimedByOther(const std::string& experiment_id,
+                                                      std::uint64_t query_id) const {
+  const Key key{experiment_id, query_id};
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = claims_.find(key);
+  if (it == claims_.end()) return std::nullopt;
+  const auto now = std::chrono::steady_clock::now();
+  const bool mine = own_claim_ && *own_claim_ == key;
+  std::optional<std::string> first;
+  std::chrono::steady_clock::time_point first_since;
+  for (const auto& [expert, c] : it->second) {
+    if (c.until < now || (mine && c.since >= own_claim_since_)) continue;
+    if (!first || c.since < first_since) {
+      first = expert;
+      first_since = c.since;
+    }
+  }
+  return first;
 }
 
 std::vector<PendingQuery> RatingDesk::pending() const {

@@ -119,6 +119,18 @@ class RatingDesk {
   const std::string& expertId() const { return expert_id_; }
   const std::string& experimentFilter() const { return experiment_id_; }
 
+  // Claims (idl/arl.idl QueryClaim): this client shows `query_id` of `experiment_id` to its
+  // expert now, for `lease` unless claimed again; release() when rated, skipped or put away.
+  // A client claims one query at a time: a new claim releases the previous one.
+  void claim(const std::string& experiment_id, std::uint64_t query_id,
+             std::chrono::milliseconds lease = kClaimLease);
+  void release();
+  // The other expert whose live claim on the query comes first (claimed before this client's
+  // own claim on it, or while this client has none), if any.
+  std::optional<std::string> claimedByOther(const std::string& experiment_id,
+                                            std::uint64_t query_id) const;
+  static constexpr std::chrono::milliseconds kClaimLease{30000};
+
   // The expert's emergency stop: every robot bridge of the desk's experiment (of the whole
   // domain when the desk shows every experiment) stops at once. Returns the bridges on the domain
   // that heard it (each one stops if it serves that experiment).
@@ -147,6 +159,8 @@ class RatingDesk {
   dds::Reader<arl::dds::RatingAck> acks_;
   dds::Reader<arl::dds::ExperimentStatus> status_;
   dds::EmergencyStopButton estop_;
+  dds::Writer<arl::dds::QueryClaim> claims_out_;
+  dds::Reader<arl::dds::QueryClaim> claims_in_;
   dds::DataWaiter waiter_;
 
   mutable std::mutex mutex_;
@@ -163,6 +177,12 @@ class RatingDesk {
   std::map<std::string, arl::dds::ExperimentStatus> experiments_;
   std::map<Key, OwnRating> own_;
   std::uint64_t next_order_ = 1;
+  struct Claim {
+    std::chrono::steady_clock::time_point since, until;  // first seen, lease end
+  };
+  std::map<Key, std::map<std::string, Claim>> claims_;  // live claims of other experts
+  std::optional<Key> own_claim_;
+  std::chrono::steady_clock::time_point own_claim_since_;
 };
 
 }  // namespace arl

@@ -67,6 +67,10 @@ add_test(NAME integration.web_two_experts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_two_experts.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_two_experts_screens)
 set_tests_properties(integration.web_two_experts PROPERTIES LABELS integration TIMEOUT 300)
+add_test(NAME integration.web_claims
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_claims.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_claims_screens)
+set_tests_properties(integration.web_claims PROPERTIES LABELS integration TIMEOUT 300)
 
 # Amend / undo against a real arl-reward on a store (restart included).
 add_executable(reward_amend_test reward_amend_test.cc)

@@ -49,17 +49,23 @@ TtyExpert::TtyExpert(RatingDesk& desk, int input_fd, std::ostream& out)
 std::optional<PendingQuery> TtyExpert::next() const {
   std::vector<PendingQuery> all = desk_.pending();
   if (all.empty()) return std::nullopt;
-  std::stable_sort(all.begin(), all.end(), [&](const PendingQuery& a, const PendingQuery& b) {
-    const auto sa = skipped_.find({a.query.experiment_id(), a.query.query_id()});
-    const auto sb = skipped_.find({b.query.experiment_id(), b.query.query_id()});
-    return (sa == skipped_.end() ? 0 : sa->second) < (sb == skipped_.end() ? 0 : sb->second);
-  });
+  // Queries another expert is looking at go last (their claim came first), then by skips.
+  const auto rank = [&](const PendingQuery& p) {
+    const auto s = skipped_.find({p.query.experiment_id(), p.query.query_id()});
+    const bool claimed =
+        desk_.claimedByOther(p.query.experiment_id(), p.query.query_id()).has_value();
+    return std::make_pair(claimed ? 1 : 0, s == skipped_.end() ? 0 : s->second);
+  };
+  std::stable_sort(all.begin(), all.end(),
+                   [&](const PendingQuery& a, const PendingQuery& b) { return rank(a) < rank(b); });
   return all.front();
 }
 
 void TtyExpert::show(const PendingQuery& p) {
   const arl::dds::RewardQuery& q = p.query;
   current_ = p;
+  desk_.claim(q.experiment_id(), q.query_id());
+  claimed_at_ = Clock::now();
   shown_at_ =
       first_shown_.emplace(Key{q.experiment_id(), q.query_id()}, Clock::now()).first->second;
   waiting_shown_ = false;
@@ -274,6 +280,11 @@ int TtyExpert::run() {
       out_ << "\n  Query " << current_->query.query_id()
            << " was answered elsewhere or withdrawn.\n";
       current_.reset();
+    }
+    if (current_ && Clock::now() - claimed_at_ > std::chrono::seconds(10)) {
+      // Renews the claim while the query stays on screen (the lease is 30 s).
+      desk_.claim(current_->query.experiment_id(), current_->query.query_id());
+      claimed_at_ = Clock::now();
     }
     if (!current_) {
       if (const std::optional<PendingQuery> p = next()) {

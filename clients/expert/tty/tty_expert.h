@@ -42,6 +42,7 @@ class TtyExpert {
   std::ostream& out_;
   std::optional<PendingQuery> current_;
   std::chrono::steady_clock::time_point shown_at_;
+  std::chrono::steady_clock::time_point claimed_at_;  // the claim on current_ last written
   // When each query was first shown: the expert's time counts from there, across skips.
   std::map<Key, std::chrono::steady_clock::time_point> first_shown_;
   std::map<Key, int> skipped_;

@@ -35,7 +35,12 @@ void refuse(httplib::Response& res, int status, const std::string& why) {
 
 std::string stateEvent(const RatingDesk& desk) {
   json queries = json::array();
-  for (const PendingQuery& p : desk.pending()) queries.push_back(queryView(p));
+  for (const PendingQuery& p : desk.pending()) {
+    json v = queryView(p);
+    const auto by = desk.claimedByOther(p.query.experiment_id(), p.query.query_id());
+    v["claimed_by"] = by ? json(*by) : json(nullptr);
+    queries.push_back(std::move(v));
+  }
   json acks = json::array();
   const std::vector<AckEvent> all = desk.acksAfter(0);
   const std::size_t first = all.size() > 50 ? all.size() - 50 : 0;
@@ -285,6 +290,41 @@ void WebServer::routes() {
     const auto [key, error] = desk_.undoLast();
     if (!key) return refuse(res, 409, error);
     reply(res, 200, json{{"ok", true}, {"experiment_id", key->first}, {"query_id", key->second}});
+  });
+
+  // The query the page shows now (renewed by the page while it stays shown), or none.
+  server_->Post("/api/claim", [this](const httplib::Request& req, httplib::Response& res) {
+    if (req.body.size() > kMaxBody) return refuse(res, 413, "request too large");
+    json body;
+    try {
+      body = json::parse(req.body);
+    } catch (const json::exception&) {
+      return refuse(res, 400, "the request is not JSON");
+    }
+    if (!body.is_object()) return refuse(res, 400, "the request is not a JSON object");
+    if (body.contains("release")) {
+      if (!body["release"].is_boolean()) return refuse(res, 400, "release must be true or false");
+      if (body["release"].get<bool>()) {
+        desk_.release();
+        return reply(res, 200, json{{"ok", true}});
+      }
+    }
+    const auto experiment = body.find("experiment_id");
+    const auto query = body.find("query_id");
+    if (experiment == body.end() || !experiment->is_string() ||
+        experiment->get_ref<const std::string&>().size() > kMaxExperimentId) {
+      return refuse(res, 400, "experiment_id must be a string of at most 256 characters");
+    }
+    if (query == body.end() || !query->is_number_unsigned()) {
+      return refuse(res, 400, "query_id must be a non-negative integer");
+    }
+    const std::string& e = experiment->get_ref<const std::string&>();
+    const auto q = query->get<std::uint64_t>();
+    if (!desk_.find(e, q)) {
+      return refuse(res, 404, "query " + std::to_string(q) + " is not pending");
+    }
+    desk_.claim(e, q);
+    reply(res, 200, json{{"ok", true}});
   });
 
   // The emergency stop: honoured whatever the body says (an empty or odd reason still stops the

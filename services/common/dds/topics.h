@@ -15,5 +15,6 @@ inline constexpr const char* kRatingAck = "arl/rating_ack";
 inline constexpr const char* kExperimentStatus = "arl/experiment_status";
 inline constexpr const char* kModelStatus = "arl/model_status";
 inline constexpr const char* kEmergencyStop = "arl/emergency_stop";
+inline constexpr const char* kQueryClaim = "arl/query_claim";
 
 }  // namespace arl::topics

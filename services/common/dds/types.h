@@ -25,6 +25,7 @@ ARL_DDS_PUBSUB(RatingAck)
 ARL_DDS_PUBSUB(ExperimentStatus)
 ARL_DDS_PUBSUB(ModelStatus)
 ARL_DDS_PUBSUB(EmergencyStop)
+ARL_DDS_PUBSUB(QueryClaim)
 #undef ARL_DDS_PUBSUB
 
 }  // namespace arl::dds

@@ -97,10 +97,28 @@ function renderProgress(list) {
 }
 
 // ---------- the queue ----------
+// Queries another expert is looking at (their claim came first) go last; then the fewest skips,
+// then the oldest.
 function ordered() {
   return state.queries.slice().sort((a, b) =>
+      (a.claimed_by ? 1 : 0) - (b.claimed_by ? 1 : 0) ||
       (state.skipped.get(keyOf(a)) || 0) - (state.skipped.get(keyOf(b)) || 0) || a.arrival - b.arrival);
 }
+
+// The claim on the query shown: sent when it changes and every 10 s while it stays (the lease is
+// 30 s, so a closed page frees its query soon).
+let claimed = null, claimedAt = 0;
+function claimShown() {
+  const q = state.current;
+  const key = q ? keyOf(q) : null;
+  if (key === claimed && (!key || performance.now() - claimedAt < 10000)) return;
+  claimed = key;
+  claimedAt = performance.now();
+  const body = q ? { experiment_id: q.experiment_id, query_id: q.query_id } : { release: true };
+  fetch("/api/claim", { method: "POST", headers: { "Content-Type": "application/json" },
+                        body: JSON.stringify(body) }).catch(() => { claimed = null; });
+}
+setInterval(claimShown, 2000);
 
 function renderQueue() {
   const n = state.queries.length;
@@ -115,7 +133,8 @@ function renderQueue() {
     if (state.current && keyOf(q) === keyOf(state.current)) li.className = "current";
     li.innerHTML = "<div>Query " + q.query_id + " · episode " + q.episode_id + "</div>" +
         '<div class="sub">' + esc(q.experiment_id) + " · iteration " + q.iteration +
-        (state.skipped.get(keyOf(q)) ? " · skipped" : "") + "</div>";
+        (state.skipped.get(keyOf(q)) ? " · skipped" : "") +
+        (q.claimed_by ? " · " + esc(q.claimed_by) + " is looking at it" : "") + "</div>";
     li.onclick = () => show(q);
     ol.appendChild(li);
   }
@@ -124,8 +143,12 @@ function renderQueue() {
 function chooseCurrent() {
   if (state.amending) return;  // the correction keeps the bar until it is sent or cancelled
   if (state.current && state.queries.some((q) => keyOf(q) === keyOf(state.current))) {
-    // Still pending: keep it (its data may have been refreshed).
+    // Still pending: keep it (its data may have been refreshed), unless another expert claimed
+    // it first while this expert has not started on it and another query waits unclaimed.
     state.current = state.queries.find((q) => keyOf(q) === keyOf(state.current));
+    const free = ordered()[0];
+    if (state.current.claimed_by && state.value == null && free && !free.claimed_by) show(free);
+    claimShown();
     return;
   }
   // The query shown was answered: by another expert, say who (ours is acknowledged in onAck).
@@ -140,6 +163,7 @@ function chooseCurrent() {
   }
   const next = ordered()[0];
   if (next) show(next); else showNothing();
+  claimShown();
 }
 
 function show(q) {
