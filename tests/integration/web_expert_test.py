@@ -174,7 +174,15 @@ try:
         json.dump({"query_id": int(q1), "episode_id": episode, "rating": 795,
                    "cant_judge_episode": episode2}, f)
 
-    # 6. Every further query until the experiment is over: 500 each, typed.
+    # 6. The emergency stop, pressed with the mouse on the header's button while the run goes on
+    #    (no robot here: the page says so; hw_bridge.sh checks that a bridge obeys the request).
+    driver.find_element(By.ID, "estop").click()
+    wait(lambda: attr("ack", "data-verdict") == "estop" and "sent" in text("ack"), "the stop's ack")
+    if "EMERGENCY STOP sent: heard by" not in text("ack"):
+        fail("the emergency stop was not confirmed: " + text("ack"))
+    shot("emergency-stop")
+
+    # 7. Every further query until the experiment is over: 500 each, typed.
     rated = {q1, q2}
     deadline = time.time() + 240
     while not os.path.exists(SUMMARY):
@@ -198,14 +206,6 @@ try:
 
     wait(lambda: driver.title == "ARL rating", "the title without a count")
     shot("finished")
-
-    # 7. The emergency stop, pressed with the mouse on the header's button (no robot here: the
-    #    page says so; hw_bridge.sh checks that a bridge obeys the same request).
-    driver.find_element(By.ID, "estop").click()
-    wait(lambda: attr("ack", "data-verdict") == "estop" and "sent" in text("ack"), "the stop's ack")
-    if "EMERGENCY STOP sent: heard by" not in text("ack"):
-        fail("the emergency stop was not confirmed: " + text("ack"))
-    shot("emergency-stop")
     print("web_expert_test: rated %d queries" % len(rated))
 finally:
     driver.quit()

@@ -26,9 +26,9 @@ namespace {
 
 // The DDS types this file round-trips; checked against the structs declared in idl/arl.idl.
 const std::set<std::string> kTestedDdsTypes = {
-    "DisplayTrajectory", "WorkerStatus",     "RolloutRequest", "RolloutResult",
-    "RewardRequest",     "RewardReply",      "RewardQuery",    "ExpertRating",
-    "RatingAck",         "ExperimentStatus", "ModelStatus",    "EmergencyStop"};
+    "DisplayTrajectory", "WorkerStatus",  "RolloutRequest", "RolloutResult", "RewardRequest",
+    "RewardReply",       "RewardQuery",   "ExpertRating",   "RatingAck",     "ExperimentStatus",
+    "ModelStatus",       "EmergencyStop", "QueryClaim"};
 
 // Serialises `in` with its PubSubType into a payload of the size the type asks for, then
 // deserialises it into a fresh sample.
@@ -192,6 +192,7 @@ TEST(DdsMessagesTest, RewardQuery) {
   in.seed(987654321);
   in.scale_min(-1000.0);
   in.scale_max(1000.0);
+  in.closed(true);
   const dds::RewardQuery out = cdrRoundTrip<dds::RewardQueryPubSubType>(in);
   EXPECT_EQ(out.experiment_id(), "exp-42");
   EXPECT_EQ(out.query_id(), 5u);
@@ -204,6 +205,7 @@ TEST(DdsMessagesTest, RewardQuery) {
   EXPECT_EQ(out.seed(), 987654321u);
   EXPECT_EQ(out.scale_min(), -1000.0);
   EXPECT_EQ(out.scale_max(), 1000.0);
+  EXPECT_TRUE(out.closed());
 }
 
 TEST(DdsMessagesTest, ExpertRating) {
@@ -302,6 +304,21 @@ TEST(DdsMessagesTest, EmergencyStop) {
   EXPECT_EQ(out.reason(), "hand in the cell");
 }
 
+TEST(DdsMessagesTest, QueryClaim) {
+  dds::QueryClaim in;
+  in.experiment_id("exp-42");
+  in.query_id(7);
+  in.expert_id("carol");
+  in.lease_seconds(30.5);
+  in.released(true);
+  const dds::QueryClaim out = cdrRoundTrip<dds::QueryClaimPubSubType>(in);
+  EXPECT_EQ(out.experiment_id(), "exp-42");
+  EXPECT_EQ(out.query_id(), 7u);
+  EXPECT_EQ(out.expert_id(), "carol");
+  EXPECT_EQ(out.lease_seconds(), 30.5);
+  EXPECT_TRUE(out.released());
+}
+
 TEST(DdsMessagesTest, EmptySampleRoundTrips) {
   const dds::RolloutResult out = cdrRoundTrip<dds::RolloutResultPubSubType>(dds::RolloutResult{});
   EXPECT_TRUE(out.outcome().empty());
@@ -342,7 +359,7 @@ std::set<std::string> idlStructs() {
 
 TEST(DdsMessagesTest, EveryIdlStructIsRoundTripped) {
   const std::set<std::string> declared = idlStructs();
-  EXPECT_EQ(declared.size(), 12u);
+  EXPECT_EQ(declared.size(), 13u);
   EXPECT_EQ(declared, kTestedDdsTypes);
 }
 
