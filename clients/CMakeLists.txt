@@ -16,6 +16,9 @@ target_link_libraries(arl PRIVATE arl_frontend CLI11::CLI11)
 arl_warnings(arl)
 # `arl run` starts the service executables that sit next to it.
 add_dependencies(arl arl-reward arl-policy arl-sim-worker arl-expert)
+# `arl run --secure` makes its PKI with the script, found next to the binaries as arl-make-pki.
+configure_file(${PROJECT_SOURCE_DIR}/deploy/security/make-pki.sh
+               ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/arl-make-pki COPYONLY)
 
 # The DDS side of an expert: what every rating client (programmed, terminal, web) shares.
 add_library(arl_expert_client STATIC expert/expert_client.cc)

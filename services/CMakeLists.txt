@@ -13,10 +13,12 @@ arl_warnings(arl_config)
 # arl_dds: DDS participant, QoS presets and typed endpoints (the service shells' plumbing).
 add_library(arl_dds STATIC common/dds/participant.cc common/dds/qos.cc
             common/dds/worker_filter.cc common/dds/interfaces.cc common/dds/emergency_stop.cc
+            common/dds/security.cc
             common/convert.cc
             common/shutdown.cc)
 target_include_directories(arl_dds PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(arl_dds PUBLIC arl_idl arl_sim fastrtps)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(arl_dds PUBLIC arl_idl arl_sim fastrtps PRIVATE OpenSSL::Crypto)
 arl_warnings(arl_dds)
 
 # arl_report: experiment directories (CSV, summary.json, SVG curves).

@@ -10,6 +10,7 @@
 #include "clients/arl/store_commands.h"
 #include "services/common/dds/emergency_stop.h"
 #include "services/common/dds/participant.h"
+#include "services/common/service_options.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"ARL: active reward learning (Daniel et al., RSS 2014)"};
@@ -47,6 +48,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   runc->add_option("--listen", run.listen, "--expert web: HOST:PORT of the rating page")
       ->capture_default_str();
+  runc->add_flag("--secure", run.secure,
+                 "DDS Security: every service joins with its own identity (a PKI made in "
+                 "OUT/pki unless --security gives one)");
+  runc->add_option("--security", run.security,
+                   "--secure with this make-pki.sh directory (reward/, policy/, worker-N/, "
+                   "expert-ID/)");
   runc->add_option("--expert-id", run.expert_id, "--expert web/tty: your name (default: $USER)");
 
   int status_domain = 0;
@@ -54,6 +61,8 @@ int main(int argc, char** argv) {
   CLI::App* statusc = app.add_subcommand("status", "Live state of every experiment on a domain");
   statusc->add_option("--domain", status_domain, "DDS domain id")->capture_default_str();
   statusc->add_option("--wait", status_wait, "Seconds to listen")->capture_default_str();
+  std::string status_security;
+  arl::addSecurityOption(*statusc, status_security);
   std::vector<std::string> status_stores;
   statusc->add_option("--stores", status_stores,
                       "Also list the experiments stored under these directories (finished or "
@@ -80,13 +89,15 @@ int main(int argc, char** argv) {
   CLI::App* estop = app.add_subcommand(
       "estop", "Emergency stop: every arl-hw-bridge of the experiment stops its robot");
   estop->add_option("--domain", estop_domain, "DDS domain id")->capture_default_str();
+  std::string estop_security;
+  arl::addSecurityOption(*estop, estop_security);
   estop->add_option("--experiment", estop_experiment, "Experiment id (default: every robot)");
   estop->add_option("--reason", estop_reason, "Why")->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*estop) {
-      arl::dds::Participant participant(estop_domain, "arl-estop");
+      arl::dds::Participant participant(estop_domain, "arl-estop", estop_security);
       const bool heard = arl::dds::publishEmergencyStop(participant, estop_experiment, "arl estop",
                                                         estop_reason, std::chrono::seconds(3));
       std::cout << (heard ? "emergency stop sent"
@@ -100,7 +111,7 @@ int main(int argc, char** argv) {
     if (*exportc) return arl::runExportCommand(export_dir, export_ratings);
     if (*replayc) return arl::runReplayCommand(replay_dir);
     if (*statusc) {
-      int code = arl::runStatusCommand(status_domain, status_wait);
+      int code = arl::runStatusCommand(status_domain, status_wait, status_security);
       if (!status_stores.empty()) code = arl::runStoresStatus(status_stores);
       arl::dds::exitProcess(code);
     }

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -22,6 +23,7 @@
 
 #include "services/common/config.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/security.h"
 #include "services/common/dds/topics.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
@@ -37,6 +39,38 @@ using namespace std::chrono_literals;
 
 std::string binaryDir() {
   return std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
+}
+
+// The identity directories of a secure run: made in OUT/pki by arl-make-pki (deploy/security/
+// make-pki.sh, copied next to the binaries) unless the operator gave a PKI; each is checked
+// here, so that a bad file stops the run before any service starts, with the file named.
+std::map<std::string, std::string> securityDirs(const RunCommand& command,
+                                                const std::vector<std::string>& roles) {
+  std::string root = command.security;
+  if (root.empty()) {
+    root = command.out + "/pki";
+    std::vector<std::string> args = {binaryDir() + "/arl-make-pki", root};
+    args.insert(args.end(), roles.begin(), roles.end());
+    std::string line;
+    for (const std::string& a : args) line += "'" + a + "' ";
+    std::filesystem::create_directories(command.out);
+    if (std::system((line + ">/dev/null").c_str()) != 0) {
+      throw std::runtime_error("--secure: making the PKI failed: " + line);
+    }
+    std::cerr << "[arl] DDS Security on: identities in " << root << " (CA key in " << root
+              << "/ca)\n";
+  }
+  std::map<std::string, std::string> dirs;
+  for (const std::string& role : roles) {
+    const std::string dir = root + "/" + role;
+    if (!std::filesystem::is_directory(dir)) {
+      throw ConfigError("--security " + root + ": no identity '" + role + "' (" + dir +
+                        "); make it with arl-make-pki " + root + " " + role);
+    }
+    dds::checkSecurityFiles(dir);
+    dirs[role] = dir;
+  }
+  return dirs;
 }
 
 // A child process, terminated (SIGTERM, then SIGKILL) if still running when it goes.
@@ -163,6 +197,25 @@ int runRunCommand(const RunCommand& given) {
     head.insert(head.end(), tail.begin(), tail.end());
     return head;
   };
+  if (!command.security.empty()) command.secure = true;
+  // The identity of each child (role names as make-pki.sh's); none without --secure.
+  const std::string person_role =
+      "expert-" + (command.expert == "programmed"
+                       ? std::string(kProgrammedExpertId)
+                       : (command.expert_id.empty()
+                              ? std::string(std::getenv("USER") ? std::getenv("USER") : "person")
+                              : command.expert_id));
+  std::map<std::string, std::string> identity;
+  if (command.secure) {
+    std::vector<std::string> roles = {"reward", "policy"};
+    for (int i = 0; i < command.workers; ++i) roles.push_back("worker-" + std::to_string(i + 1));
+    if (command.expert != "none") roles.push_back(person_role);
+    identity = securityDirs(command, roles);
+  }
+  auto secured = [&](std::vector<std::string> args, const std::string& role) {
+    if (command.secure) args.insert(args.end(), {"--security", identity.at(role)});
+    return args;
+  };
 
   // Every child with the arguments it is (re)started with.
   std::vector<std::unique_ptr<Child>> services;
@@ -173,12 +226,13 @@ int runRunCommand(const RunCommand& given) {
   };
   std::vector<std::string> reward_args = {bin + "/arl-reward"};
   if (!command.no_store) reward_args.insert(reward_args.end(), {"--store", command.store});
-  services.push_back(launch("arl-reward", with(reward_args, common)));
+  services.push_back(launch("arl-reward", secured(with(reward_args, common), "reward")));
   for (int i = 0; i < command.workers; ++i) {
     const std::string id = experiment + "-w" + std::to_string(i + 1);
     services.push_back(
-        launch(id, {bin + "/arl-sim-worker", "--domain", std::to_string(command.domain),
-                    "--worker-id", id, "--experiment", experiment}));
+        launch(id, secured({bin + "/arl-sim-worker", "--domain", std::to_string(command.domain),
+                            "--worker-id", id, "--experiment", experiment},
+                           "worker-" + std::to_string(i + 1))));
   }
   const std::vector<std::string> person = {"--domain", std::to_string(command.domain),
                                            "--experiment", experiment};
@@ -187,17 +241,22 @@ int runRunCommand(const RunCommand& given) {
   if (command.expert == "programmed") {
     services.push_back(launch(
         "arl-expert",
-        with({bin + "/arl-expert", "programmed", "--expert-id", kProgrammedExpertId}, common)));
+        secured(
+            with({bin + "/arl-expert", "programmed", "--expert-id", kProgrammedExpertId}, common),
+            person_role)));
   } else if (command.expert == "web") {
     // arl-expert prints the page's URL; the run waits for the person's ratings.
     services.push_back(launch(
         "arl-expert",
-        with(with({bin + "/arl-expert", "web", "--listen", command.listen}, person), person_id)));
+        secured(
+            with(with({bin + "/arl-expert", "web", "--listen", command.listen}, person), person_id),
+            person_role)));
     std::cerr << "[arl] experiment " << experiment
               << ": the learner waits for your ratings on the page (Ctrl-C stops)\n";
   } else if (command.expert == "tty") {
     services.push_back(
-        launch("arl-expert", with(with({bin + "/arl-expert", "tty"}, person), person_id)));
+        launch("arl-expert",
+               secured(with(with({bin + "/arl-expert", "tty"}, person), person_id), person_role)));
   } else {  // none
     std::cerr << "[arl] experiment " << experiment << " waits for an expert on DDS domain "
               << command.domain << ", e.g.: arl-expert web --domain " << command.domain
@@ -213,7 +272,7 @@ int runRunCommand(const RunCommand& given) {
   }
   // The terminal belongs to the person rating in it: the policy's progress line would garble it.
   if (!command.progress || command.expert == "tty") policy_args.push_back("--no-progress");
-  std::unique_ptr<Child> policy = launch("arl-policy", policy_args);
+  std::unique_ptr<Child> policy = launch("arl-policy", secured(policy_args, "policy"));
 
   int code = 0;
   int restarts = 0;
@@ -325,8 +384,8 @@ std::string waitingFor(const arl::dds::ExperimentStatus& e, const arl::dds::Mode
 
 }  // namespace
 
-int runStatusCommand(int domain, double wait_seconds) {
-  dds::Participant participant(domain, "arl-status");
+int runStatusCommand(int domain, double wait_seconds, const std::string& security) {
+  dds::Participant participant(domain, "arl-status", security);
   dds::Reader<arl::dds::ExperimentStatus> experiments(participant, topics::kExperimentStatus,
                                                       dds::TopicClass::kState);
   dds::Reader<arl::dds::ModelStatus> models(participant, topics::kModelStatus,

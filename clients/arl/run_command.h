@@ -21,19 +21,24 @@ struct RunCommand {
   std::string experiment;  // default: <config name>-<pid>
   std::string out = "results/run";
   bool progress = true;
-  std::string store;   // experiment store directory (default: OUT/store)
-  std::string resume;  // an output directory of a stopped or crashed run: continue it
-  int restarts = 5;    // restarts of a crashed service before the run gives up
+  std::string store;      // experiment store directory (default: OUT/store)
+  std::string resume;     // an output directory of a stopped or crashed run: continue it
+  int restarts = 5;       // restarts of a crashed service before the run gives up
   bool no_store = false;  // nothing durable (to measure what durability costs)
   // Who rates: "programmed" (the paper's noisy expert), "web" (the rating page, served at
   // `listen`), "tty" (this terminal) or "none" (an expert who joins from elsewhere).
   std::string expert = "programmed";
   std::string listen = "127.0.0.1:8080";
   std::string expert_id;  // web / tty: the person's name in the record (default: $USER)
+  // DDS Security: every child joins with its own identity (docs/DEPLOY.md "DDS Security").
+  // `security` is a make-pki.sh output directory holding reward/, policy/, worker-N/ and
+  // expert-ID/; empty with `secure`: a PKI for this run is made in OUT/pki.
+  bool secure = false;
+  std::string security;
 };
 
 int runRunCommand(const RunCommand& command);
-int runStatusCommand(int domain, double wait_seconds);
+int runStatusCommand(int domain, double wait_seconds, const std::string& security = "");
 // The experiments in the stores found under `dirs` (finished or stopped).
 int runStoresStatus(const std::vector<std::string>& dirs);
 

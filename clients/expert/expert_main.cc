@@ -29,6 +29,7 @@ struct PersonOptions {
   std::string expert_id;
   std::string listen = "127.0.0.1:8080";
   std::string token_file;
+  std::string security;
 };
 
 void addPersonOptions(CLI::App& app, PersonOptions& o) {
@@ -36,6 +37,7 @@ void addPersonOptions(CLI::App& app, PersonOptions& o) {
   app.add_option("--experiment", o.experiment,
                  "Experiment whose queries to show (default: every experiment on the domain)");
   app.add_option("--expert-id", o.expert_id, "Your name in the record (default: $USER)");
+  arl::addSecurityOption(app, o.security);
 }
 
 std::string defaultExpertId() {
@@ -52,7 +54,7 @@ int runWeb(const PersonOptions& o) {
   }
   if (!o.experiment.empty()) arl::validateExperimentId(o.experiment);
   const std::string expert_id = o.expert_id.empty() ? defaultExpertId() : o.expert_id;
-  arl::dds::Participant participant(o.domain, "arl-expert/" + expert_id);
+  arl::dds::Participant participant(o.domain, "arl-expert/" + expert_id, o.security);
   arl::RatingDesk desk(participant, expert_id, o.experiment, "web");
   arl::WebServer server(desk, web);
   const std::string url =
@@ -66,7 +68,7 @@ int runWeb(const PersonOptions& o) {
 int runTty(const PersonOptions& o) {
   if (!o.experiment.empty()) arl::validateExperimentId(o.experiment);
   const std::string expert_id = o.expert_id.empty() ? defaultExpertId() : o.expert_id;
-  arl::dds::Participant participant(o.domain, "arl-expert/" + expert_id);
+  arl::dds::Participant participant(o.domain, "arl-expert/" + expert_id, o.security);
   arl::RatingDesk desk(participant, expert_id, o.experiment, "tty");
   std::atomic<bool> done{false};
   std::thread dds([&] {
@@ -113,7 +115,7 @@ int main(int argc, char** argv) {
     // One name for the paper's programmed expert wherever it runs, so that the record of a run
     // over DDS equals the in-process one (queries-K.csv names the expert).
     if (expert_id.empty()) expert_id = arl::kProgrammedExpertId;
-    arl::dds::Participant participant(options.domain, "arl-expert/" + expert_id);
+    arl::dds::Participant participant(options.domain, "arl-expert/" + expert_id, options.security);
     arl::ExpertClient client(participant, expert_id, any_experiment ? "" : options.experiment);
     client.run(arl::programmedRatings(config.expert().noise_std(), config.seed()));
     client.reportAcknowledged();

@@ -14,6 +14,7 @@
 #include "hardware/bridge/robot_client.h"
 #include "services/common/convert.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/security.h"
 #include "services/common/dds/topics.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
@@ -22,7 +23,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"arl-hw-bridge: rollout worker that executes on a robot over TCP"};
   int domain = 0;
-  std::string worker_id, experiment, robot = "127.0.0.1:7420";
+  std::string worker_id, experiment, security, robot = "127.0.0.1:7420";
   int step_timeout_ms = 2000, connect_timeout_ms = 2000, retries = 2;
   app.add_option("--robot", robot, "Robot controller HOST:PORT")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--retries", retries, "Re-executions after a dropped connection or a stall")
       ->capture_default_str();
+  arl::addSecurityOption(app, security);
   app.footer("Honours FASTRTPS_DEFAULT_PROFILES_FILE and ROS_DISCOVERY_SERVER.");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -45,6 +47,8 @@ int main(int argc, char** argv) {
     }
     arl::validateExperimentId(worker_id);
     if (!experiment.empty()) arl::validateExperimentId(experiment);
+    // Before the robot: a bridge that could not join the domain must not hold the robot.
+    if (!security.empty()) arl::dds::checkSecurityFiles(security);
     const auto colon = robot.rfind(':');
     if (colon == std::string::npos) throw std::invalid_argument("--robot must be HOST:PORT");
     arl::hw::RobotClientOptions o;
@@ -60,7 +64,7 @@ int main(int argc, char** argv) {
               << client.info().robot_id() << " (" << client.info().joints() << " joints) at "
               << robot << "\n";
 
-    arl::dds::Participant participant(domain, "arl-hw-bridge/" + worker_id, 2.0);
+    arl::dds::Participant participant(domain, "arl-hw-bridge/" + worker_id, security, 2.0);
     arl::dds::Reader<arl::dds::EmergencyStop> stops(participant, arl::topics::kEmergencyStop,
                                                     arl::dds::TopicClass::kState);
     // A signal or an EmergencyStop sample (from the policy service, an expert client or

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "services/common/config.h"
+#include "services/common/dds/security.h"
 
 namespace arl {
 
@@ -14,10 +15,15 @@ void addServiceOptions(CLI::App& app, ServiceOptions& options) {
       ->capture_default_str();
   app.add_option("config", options.config, "ExperimentConfig, protobuf text format");
   app.add_option("--set", options.sets, "Text-format fragment merged over the config");
+  addSecurityOption(app, options.security);
   app.footer(
       "Fast DDS settings: FASTRTPS_DEFAULT_PROFILES_FILE=deploy/fastdds-profiles.xml loads QoS "
       "profiles (arl_work, arl_query, arl_state, arl_worker); ROS_DISCOVERY_SERVER=host:port "
       "uses a Discovery Server instead of multicast discovery.");
+}
+
+void addSecurityOption(CLI::App& app, std::string& dir) {
+  app.add_option("--security", dir, dds::kSecurityOptionHelp);
 }
 
 void validateExperimentId(const std::string& id) {

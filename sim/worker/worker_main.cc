@@ -13,10 +13,11 @@
 int main(int argc, char** argv) {
   CLI::App app{"arl-sim-worker: ODE rollout worker for ARL experiments"};
   int domain = 0;
-  std::string worker_id, experiment;
+  std::string worker_id, experiment, security;
   app.add_option("--domain", domain, "DDS domain id")->capture_default_str();
   app.add_option("--worker-id", worker_id, "Unique worker name (default: sim-<host>-<pid>)");
   app.add_option("--experiment", experiment, "Serve only this experiment (default: any)");
+  arl::addSecurityOption(app, security);
   app.footer("Honours FASTRTPS_DEFAULT_PROFILES_FILE and ROS_DISCOVERY_SERVER.");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
     arl::validateExperimentId(worker_id);
     if (!experiment.empty()) arl::validateExperimentId(experiment);
     // A short lease: a killed worker is noticed in about 2 s.
-    arl::dds::Participant participant(domain, "arl-sim-worker/" + worker_id, 2.0);
+    arl::dds::Participant participant(domain, "arl-sim-worker/" + worker_id, security, 2.0);
     arl::RolloutWorker worker(participant, worker_id, experiment);
     worker.run();
     std::cout << worker_id << ": executed " << worker.executed() << " rollouts, busy "

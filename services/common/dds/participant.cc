@@ -11,19 +11,34 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "arlTypeObject.h"
+#include "services/common/dds/security.h"
 #include "services/common/dds/worker_filter.h"
 
 namespace arl::dds {
 
-Participant::Participant(int domain, const std::string& name, double lease_seconds) : name_(name) {
+Participant::Participant(int domain, const std::string& name, double lease_seconds)
+    : Participant(domain, name, std::string(), lease_seconds) {}
+
+Participant::Participant(int domain, const std::string& name, const std::string& security_dir,
+                         double lease_seconds)
+    : name_(name), security_dir_(security_dir) {
   // The DDSSQL content filter (workers read only their own requests) needs the TypeObjects.
   static const bool registered = (registerarlTypes(), true);
   (void)registered;
   auto* factory = fd::DomainParticipantFactory::get_instance();
-  participant_ = factory->create_participant(domain, participantQos(name, lease_seconds));
+  fd::DomainParticipantQos qos = participantQos(name, lease_seconds);
+  if (secure()) {
+    // Fast DDS reports bad security material only as an initialization error: check first.
+    checkSecurityFiles(security_dir_);
+    addSecurityProperties(qos, security_dir_);
+  }
+  participant_ = factory->create_participant(domain, qos);
   if (!participant_) {
-    throw std::runtime_error("DDS: cannot create participant '" + name + "' on domain " +
-                             std::to_string(domain));
+    throw std::runtime_error(
+        "DDS: cannot create participant '" + name + "' on domain " + std::to_string(domain) +
+        (secure() ? " with --security " + security_dir_ +
+                        " (the files passed their checks; Fast DDS's log above says more)"
+                  : ""));
   }
   // Every participant knows the worker filter: writers then filter before sending.
   static WorkerFilterFactory worker_filter;  // outlives every participant
@@ -65,7 +80,7 @@ fd::DataWriter* Participant::createWriter(fd::Topic* topic, TopicClass c) {
   // A profile of the class's name in the loaded XML replaces the compiled-in preset.
   publisher_->get_datawriter_qos_from_profile(profileName(c), qos);
   fd::DataWriter* w = publisher_->create_datawriter(topic, qos);
-  if (!w) throw std::runtime_error("DDS: cannot create writer on '" + topic->get_name() + "'");
+  if (!w) throw std::runtime_error(grantHint("writer", topic->get_name()));
   return w;
 }
 
@@ -73,8 +88,18 @@ fd::DataReader* Participant::createReader(fd::TopicDescription* topic, TopicClas
   fd::DataReaderQos qos = readerQos(c);
   subscriber_->get_datareader_qos_from_profile(profileName(c), qos);
   fd::DataReader* r = subscriber_->create_datareader(topic, qos);
-  if (!r) throw std::runtime_error("DDS: cannot create reader on '" + topic->get_name() + "'");
+  if (!r) throw std::runtime_error(grantHint("reader", topic->get_name()));
   return r;
+}
+
+std::string Participant::grantHint(const std::string& what, const std::string& topic) const {
+  std::string m = "DDS: cannot create " + what + " on '" + topic + "'";
+  if (secure()) {
+    m += ": does " + security_dir_ + "/permissions.smime grant " +
+         (what == "writer" ? "publish" : "subscribe") + " on '" + topic +
+         "'? (each role may use only its own topics: deploy/security/make-pki.sh)";
+  }
+  return m;
 }
 
 void exitProcess(int code) {

@@ -33,6 +33,10 @@ class Participant {
  public:
   // lease_seconds: how soon other participants notice that this one died.
   Participant(int domain, const std::string& name, double lease_seconds = 3.0);
+  // security_dir: a --security DIR (security.h), checked before the participant is created;
+  // empty: no DDS Security.
+  Participant(int domain, const std::string& name, const std::string& security_dir,
+              double lease_seconds = 3.0);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -61,11 +65,16 @@ class Participant {
 
   fd::DomainParticipant* get() const { return participant_; }
   const std::string& name() const { return name_; }
+  bool secure() const { return !security_dir_.empty(); }
 
  private:
   fd::Topic* createTopic(const std::string& name, const std::string& type);
 
+  // Why an endpoint could not be created, when access control may be the reason.
+  std::string grantHint(const std::string& what, const std::string& topic) const;
+
   std::string name_;
+  std::string security_dir_;
   fd::DomainParticipant* participant_ = nullptr;  // owned: deleted with its contents
   fd::Publisher* publisher_ = nullptr;
   fd::Subscriber* subscriber_ = nullptr;

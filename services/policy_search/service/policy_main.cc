@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
     policy.reward_timeout = ms(reward_timeout);
     policy.dispatch.rollout_timeout = ms(rollout_timeout);
     policy.startup_timeout = ms(startup_timeout);
-    arl::dds::Participant participant(options.domain, "arl-policy/" + options.experiment);
+    arl::dds::Participant participant(options.domain, "arl-policy/" + options.experiment,
+                                      options.security);
     arl::PolicyService service(participant, options.experiment, config, policy);
     const arl::SeedRun run = service.run();
     std::cout << "experiment " << options.experiment << ": final true reward "

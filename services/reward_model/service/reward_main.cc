@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   try {
     arl::installShutdownHandlers();
     const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
-    arl::dds::Participant participant(options.domain, "arl-reward/" + options.experiment);
+    arl::dds::Participant participant(options.domain, "arl-reward/" + options.experiment,
+                                      options.security);
     arl::RewardService service(participant, options.experiment, config, store, store_options);
     service.run();
   } catch (const std::exception& e) {
