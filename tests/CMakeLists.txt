@@ -2,6 +2,7 @@ add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(netns)
 add_subdirectory(compose)
+add_subdirectory(security)
 
 # A user's bad input to `arl experiment` (issue 7, part 5): each gets a message naming what is
 # wrong, before any rollout runs (the output-folder check: a folder inside a regular file).

@@ -54,6 +54,8 @@ std::string readFile(const std::string& dir, const std::string& path) {
                   " (DIR must hold ca.pem, governance.smime, cert.pem, key.pem and "
                   "permissions.smime; deploy/security/make-pki.sh OUT ROLE makes OUT/ROLE)");
   }
+  if (!std::filesystem::is_regular_file(path, ec))
+    fail(dir, "cannot read " + path + ": not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(dir, "cannot read " + path + ": " + std::strerror(errno));
   std::ostringstream s;

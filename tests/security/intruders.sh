@@ -1,0 +1,82 @@
+# Intruders against a secure run (issue 11). Each tries to read RewardQueries, RolloutRequests
+# and RatingAcks and to publish ExpertRatings, RolloutRequests, WorkerStatus or RewardReplies:
+#   nocert  no certificate at all            otherca  an expert certificate from another CA
+#   expired an expired expert certificate    forged   a real expert identity whose permissions
+#                                                     were re-signed by another CA (it trusts
+#                                                     that CA locally, so Fast DDS lets it start)
+#   expert  a real expert identity publishing RolloutRequests / RewardReplies, reading requests
+#   worker  a real worker identity publishing ExpertRatings, reading queries and acks
+# Each reads nothing, no service's reader or writer ever matches it (so no service accepted a
+# sample from it), and the result equals the unsecured run of the same seed. Controls, so that
+# the negatives cannot pass on a broken set-up: the same intruder without security against the
+# unsecured system reads the queries and matches the services; and with a proper expert
+# identity (granted RewardQuery) it reads the queries of the secure run.
+source "$(dirname "$0")/common.sh" "$1" "$2"
+
+run_plain plain
+
+# --- Control: security off, the intruder gets through ------------------------------------------
+intruder open
+run_plain open_run
+stop_intruder open
+intruder_report open > "$WORK/open.txt"
+grep -q '^reader arl/reward_query samples=[1-9]' "$WORK/open.txt" ||
+  { cat "$WORK/open.txt"; fail "control: without security the intruder read no query"; }
+grep -q '^writer arl/expert_rating written=[1-9][0-9]* matched=[1-9]' "$WORK/open.txt" ||
+  { cat "$WORK/open.txt"; fail "control: without security no reward service matched its ratings"; }
+
+# --- The secure system ---------------------------------------------------------------------------
+pki=$WORK/pki other=$WORK/other
+"$MAKE_PKI" "$pki" reward policy worker-1 expert-programmed expert-mallory expert-reader \
+  worker-9 2> "$WORK/pki.log"
+"$MAKE_PKI" "$other" expert-x 2>> "$WORK/pki.log"
+"$MAKE_PKI" --expired "$pki" expert-old 2>> "$WORK/pki.log"
+"$MAKE_PKI" --sign-permissions-with "$other" "$pki" expert-forged 2>> "$WORK/pki.log"
+
+intruder nocert
+intruder otherca --security "$other/expert-x"
+intruder expired --security "$pki/expert-old"
+intruder forged --security "$pki/expert-forged" --permissions-ca "$other"
+intruder expert --security "$pki/expert-mallory" --only requests_out,replies,requests_in
+intruder worker --security "$pki/worker-9" --only ratings,queries,acks,requests_out
+intruder reader --security "$pki/expert-reader" --only queries
+run_plain secure --security "$pki"
+for c in nocert otherca expired forged expert worker reader; do stop_intruder "$c"; done
+
+report() { intruder_report "$1" > "$WORK/$1.txt"; cat "$WORK/$1.txt" | sed "s/^/  $1: /"; }
+# nothing_through NAME: every endpoint it could create got no sample and matched nobody.
+nothing_through() {
+  report "$1"
+  if grep -v refused "$WORK/$1.txt" | grep '^reader\|^writer' | grep -v 'samples=0 matched=0$' |
+    grep -v 'written=[0-9]* matched=0$' | grep -q .; then
+    fail "intruder $1 got through"
+  fi
+}
+for c in nocert otherca forged; do
+  nothing_through "$c"
+  grep -q '^participant created' "$WORK/$c.txt" || fail "$c: the intruder did not even start"
+  grep -q '^reader arl/reward_query samples=0 matched=0' "$WORK/$c.txt" ||
+    fail "$c: did not try to read the queries"
+  grep -q '^writer arl/expert_rating written=[1-9]' "$WORK/$c.txt" ||
+    fail "$c: did not try to publish ratings"
+done
+# Fast DDS refuses to start with an expired identity of its own.
+report expired
+grep -q '^participant refused' "$WORK/expired.txt" || nothing_through expired
+# Real identities outside their grant: refused locally, endpoint by endpoint.
+for c in expert worker; do
+  report "$c"
+  [ "$(grep -c refused "$WORK/$c.txt")" = "$(grep -c '^reader\|^writer' "$WORK/$c.txt")" ] ||
+    fail "$c: an endpoint outside its grant was created"
+done
+[ "$(grep -c refused "$WORK/worker.txt")" = 4 ] || fail "worker: expected 4 refused endpoints"
+# Control: a proper expert identity reads the secure run's queries.
+report reader
+grep -q '^reader arl/reward_query samples=[1-9]' "$WORK/reader.txt" ||
+  fail "control: a granted expert identity read no query of the secure run (broken set-up?)"
+
+same_summary "$WORK/plain/summary.json" "$WORK/secure/summary.json"
+cmp -s "$WORK/plain/ratings-1.jsonl" "$WORK/secure/ratings-1.jsonl" ||
+  fail "the secure run stored other ratings than the plain one"
+grep -q intruder "$WORK/secure/queries-1.csv" && fail "an intruder's rating was stored"
+echo "PASS"
