@@ -5,7 +5,8 @@
 //   dispatch: the policy service's Dispatcher sends one-at-a-time (in_flight 1) via-point
 //             episodes to a real arl-sim-worker; request -> result minus the worker's own
 //             simulation time is the dispatch cost.
-// Usage: dds_dispatch_bench [ROUNDS]   (prints a JSON object)
+// Usage: dds_dispatch_bench [ROUNDS [PKI]]   (prints a JSON object; PKI: a make-pki.sh
+// directory with policy/ and worker-1/, to measure both under DDS Security)
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -48,11 +49,23 @@ arl::dds::RolloutResult resultLike(const arl::dds::RolloutRequest& q) {
   return r;
 }
 
-int echo(int domain) {
+// With DDS Security (a make-pki.sh directory with policy/ and worker-1/), the raw round trip runs
+// on the rollout topics, which those identities are granted; the echo is the worker.
+std::string pingTopic(const std::string& pki) {
+  return pki.empty() ? kPing : arl::topics::kRolloutRequest;
+}
+std::string pongTopic(const std::string& pki) {
+  return pki.empty() ? kPong : arl::topics::kRolloutResult;
+}
+std::string identity(const std::string& pki, const char* role) {
+  return pki.empty() ? "" : pki + "/" + role;
+}
+
+int echo(int domain, const std::string& pki) {
   arl::installShutdownHandlers();
-  arl::dds::Participant p(domain, "bench-echo");
-  arl::dds::Reader<arl::dds::RolloutRequest> in(p, kPing, arl::dds::TopicClass::kWork);
-  arl::dds::Writer<arl::dds::RolloutResult> out(p, kPong, arl::dds::TopicClass::kWork);
+  arl::dds::Participant p(domain, "bench-echo", identity(pki, "worker-1"));
+  arl::dds::Reader<arl::dds::RolloutRequest> in(p, pingTopic(pki), arl::dds::TopicClass::kWork);
+  arl::dds::Writer<arl::dds::RolloutResult> out(p, pongTopic(pki), arl::dds::TopicClass::kWork);
   arl::dds::DataWaiter waiter;
   waiter.attach(in.raw());
   while (!arl::shutdownRequested()) {
@@ -102,18 +115,21 @@ std::string json(const char* name, const Stats& s) {
 
 int main(int argc, char** argv) {
   const int domain = 180 + static_cast<int>(getpid() % 40);
-  if (argc > 1 && std::strcmp(argv[1], "--echo") == 0) return echo(std::stoi(argv[2]));
+  if (argc > 1 && std::strcmp(argv[1], "--echo") == 0) {
+    return echo(std::stoi(argv[2]), argc > 3 ? argv[3] : "");
+  }
   const int rounds = argc > 1 ? std::stoi(argv[1]) : 1000;
+  const std::string pki = argc > 2 ? std::filesystem::absolute(argv[2]).string() : "";
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   const std::string bin = std::filesystem::path(self).parent_path().string();
 
   // Raw round trip.
   std::vector<double> raw;
   {
-    const pid_t child = spawn({self, "--echo", std::to_string(domain)});
-    arl::dds::Participant p(domain, "bench-ping");
-    arl::dds::Writer<arl::dds::RolloutRequest> out(p, kPing, arl::dds::TopicClass::kWork);
-    arl::dds::Reader<arl::dds::RolloutResult> in(p, kPong, arl::dds::TopicClass::kWork);
+    const pid_t child = spawn({self, "--echo", std::to_string(domain), pki});
+    arl::dds::Participant p(domain, "bench-ping", identity(pki, "policy"));
+    arl::dds::Writer<arl::dds::RolloutRequest> out(p, pingTopic(pki), arl::dds::TopicClass::kWork);
+    arl::dds::Reader<arl::dds::RolloutResult> in(p, pongTopic(pki), arl::dds::TopicClass::kWork);
     out.waitForReaders(1, 20s);
     in.waitForWriters(1, 20s);
     arl::dds::DataWaiter waiter;
@@ -142,9 +158,11 @@ int main(int argc, char** argv) {
   std::vector<double> dispatch;
   double simulation_us = 0.0;
   {
-    const pid_t worker = spawn({bin + "/arl-sim-worker", "--domain", std::to_string(domain),
-                                "--worker-id", "bench-worker"});
-    arl::dds::Participant p(domain, "bench-dispatch");
+    std::vector<std::string> worker_args = {bin + "/arl-sim-worker", "--domain",
+                                            std::to_string(domain), "--worker-id", "bench-worker"};
+    if (!pki.empty()) worker_args.insert(worker_args.end(), {"--security", pki + "/worker-1"});
+    const pid_t worker = spawn(worker_args);
+    arl::dds::Participant p(domain, "bench-dispatch", identity(pki, "policy"));
     arl::DispatchOptions options;
     options.in_flight = 1;
     arl::Dispatcher d(p, "bench", "via_point {}", options);
@@ -172,6 +190,6 @@ int main(int argc, char** argv) {
   std::cout << "{" << json("raw_round_trip", r) << ", " << json("dispatch_minus_simulation", s)
             << ", \"ratio_median\": " << s.median_us / r.median_us
             << ", \"mean_simulation_us\": " << simulation_us / rounds << ", \"rounds\": " << rounds
-            << "}\n";
+            << ", \"secure\": " << (pki.empty() ? "false" : "true") << "}\n";
   return 0;
 }

@@ -20,6 +20,7 @@ packages=(
   docker.io docker-compose debootstrap       # images and the compose tests (deploy/docker/)
   iproute2 tcpdump                           # network-namespace tests (tests/netns/)
   libcpp-httplib-dev                         # arl-expert web: HTTP server, Server-Sent Events
+  libssl-dev openssl                         # DDS Security: --security checks, make-pki.sh
   chromium chromium-driver python3-selenium curl  # the rating page's tests (a real browser)
 )
 
