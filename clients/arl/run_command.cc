@@ -260,7 +260,14 @@ int runRunCommand(const RunCommand& given) {
   } else {  // none
     std::cerr << "[arl] experiment " << experiment << " waits for an expert on DDS domain "
               << command.domain << ", e.g.: arl-expert web --domain " << command.domain
-              << " --experiment " << experiment << "\n";
+              << " --experiment " << experiment
+              << (command.secure
+                      ? " --security PKI/expert-NAME (made by arl-make-pki PKI "
+                        "expert-NAME, PKI: " +
+                            (command.security.empty() ? command.out + "/pki" : command.security) +
+                            ")"
+                      : std::string())
+              << "\n";
   }
   std::vector<std::string> policy_args = with(
       {bin + "/arl-policy", "--out", command.out, "--min-workers", std::to_string(command.workers)},

@@ -3,7 +3,8 @@
 # find them). The needles: each stored rating as the little-endian double CDR puts on the wire,
 # and the task config text every RolloutRequest and RewardQuery carries. Participant
 # announcements stay in clear under DDS Security (names, certificates, permissions: see
-# docs/DEPLOY.md), which is why the expert's name is not a needle.
+# docs/DEPLOY.md), which is why the expert's name is not a needle. The same holds for the
+# shared-memory transport's segments.
 source "$(dirname "$0")/common.sh" "$1" "$2"
 command -v tcpdump > /dev/null || fail "tcpdump is not installed (deploy/install-deps.sh)"
 
@@ -47,4 +48,26 @@ echo "secure capture:    $secure"
 [[ $secure =~ ratings=0\  ]] || fail "the secure capture holds a rating in clear ($secure)"
 [[ $secure =~ config=0\  ]] || fail "the secure capture holds a task config in clear ($secure)"
 same_summary "$WORK/plain/summary.json" "$WORK/secure/summary.json"
+
+# Shared memory (FASTDDS_BUILTIN_TRANSPORTS=SHM): the security plugins protect each RTPS
+# message before a transport gets it, so the segments in /dev/shm hold ciphertext too. Each run
+# gets a private /dev/shm (a mount namespace), copied every 20 ms while it runs.
+shm_run() {
+  local name=$1; shift
+  unshare -m --propagation private bash -c '
+    mount -t tmpfs -o size=256m tmpfs /dev/shm || exit 3
+    ( while [ ! -e "$1.done" ]; do cat /dev/shm/* >> "$1.pcap" 2> /dev/null; sleep 0.02; done ) &
+    FASTDDS_BUILTIN_TRANSPORTS=SHM "$2" run "$3" --out "$1" --no-progress --domain "$4"       --experiment sec "${@:5}" > "$1.log" 2>&1
+    code=$?; touch "$1.done"; wait; exit $code' _ "$WORK/$name" "$BIN/arl" "$CONFIG" "$DOMAIN"     "$@" || fail "$name: arl run over shared memory failed"
+  [ "$(stat -c %s "$WORK/$name.pcap")" -gt 100000 ] || fail "$name: no shared memory was seen"
+}
+shm_run shm_plain
+shm_run shm_secure --security "$WORK/secure/pki"
+plain=$(needles shm_plain) secure=$(needles shm_secure)
+echo "unsecured /dev/shm: $plain"
+echo "secure /dev/shm:    $secure"
+[[ $plain =~ ratings=[1-9] ]] || fail "control: the unsecured segments have no rating in clear"
+[[ $secure =~ ratings=0\  ]] || fail "the secure segments hold a rating in clear ($secure)"
+[[ $secure =~ config=0\  ]] || fail "the secure segments hold a task config in clear ($secure)"
+same_summary "$WORK/plain/summary.json" "$WORK/shm_secure/summary.json"
 echo "PASS"
