@@ -15,8 +15,9 @@ run_plain() {
 # (or was refused); its report is read with intruder_report NAME after stop_intruder NAME.
 intruder() {
   local name=$1; shift
-  start "intr_$name" "$BIN/intruder" --domain "$DOMAIN" --seconds 120 --experiment sec "$@"
-  wait_for "$WORK/intr_$name.log" '^ready\|^participant refused' 20
+  start "intr_$name" "$BIN/intruder" --domain "$DOMAIN" --seconds 120 --experiment sec \
+    --report "$WORK/intr_$name.report" "$@"
+  wait_for "$WORK/intr_$name.report" '^ready\|^participant refused' 20
 }
 stop_intruder() {
   local pid_var="PID_intr_$1"
@@ -24,4 +25,42 @@ stop_intruder() {
   wait "${!pid_var}" 2>/dev/null || true
 }
 # The intruder's report lines ("reader T samples=N matched=M", "writer T ...", "... refused").
-intruder_report() { grep -a '^participant\|^reader\|^writer' "$WORK/intr_$1.log"; }
+intruder_report() { grep -a '^participant\|^reader\|^writer' "$WORK/intr_$1.report"; }
+
+# report NAME: the intruder's report, into $WORK/NAME.txt and the log.
+report() { intruder_report "$1" > "$WORK/$1.txt"; cat "$WORK/$1.txt" | sed "s/^/  $1: /"; }
+# nothing_through NAME: every endpoint it could create got no sample and matched nobody.
+nothing_through() {
+  report "$1"
+  if grep -v refused "$WORK/$1.txt" | grep '^reader\|^writer' | grep -v 'samples=0 matched=0$' |
+    grep -v 'written=[0-9]* matched=0$' | grep -q .; then
+    fail "intruder $1 got through"
+  fi
+}
+
+# start_waiting_run NAME [PKI]: `arl run` in the background with no expert (it waits at its first
+# query), so that intruders join a live experiment with queries pending. Secure with PKI.
+# finish_run NAME [PKI] then starts the programmed expert and waits for the run to end.
+# (Intruders join after the services: on Fast DDS 2.9.1 a secure participant already on the
+# domain when a whole experiment starts at once sometimes kept two of the new services from
+# pairing; docs/DEPLOY.md "DDS Security".)
+start_waiting_run() {
+  local name=$1 pki=${2:-}
+  local sec=()
+  [ -n "$pki" ] && sec=(--security "$pki")
+  start "$name" "$BIN/arl" run "$CONFIG" --out "$WORK/$name" --no-progress --domain "$DOMAIN" \
+    --experiment sec --expert none "${sec[@]}"
+  wait_for "$WORK/$name.log" "waits for an expert" 20
+}
+finish_run() {
+  local name=$1 pki=${2:-}
+  local sec=()
+  [ -n "$pki" ] && sec=(--security "$pki/expert-programmed")
+  start "${name}_expert" "$BIN/arl-expert" programmed --domain "$DOMAIN" --experiment sec \
+    "$CONFIG" "${sec[@]}"
+  local pid_var="PID_$name"
+  wait "${!pid_var}" || fail "arl run $name failed"
+  local expert_var="PID_${name}_expert"
+  kill -TERM "${!expert_var}" 2> /dev/null || true
+  wait "${!expert_var}" 2> /dev/null || true
+}

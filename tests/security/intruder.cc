@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -142,8 +143,8 @@ class Intruder {
       endpoints_[i].matched = std::max(endpoints_[i].matched, s.total_count - own);
     }
   }
-  void report() const {
-    for (const Endpoint& e : endpoints_) std::cout << e.line() << "\n";
+  void report(std::ostream& out) const {
+    for (const Endpoint& e : endpoints_) out << e.line() << "\n";
   }
 
  private:
@@ -183,7 +184,9 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "How long to try (SIGTERM also ends it)");
   app.add_option("--security", security, "Material to join with (not checked)");
   app.add_option("--experiment", experiment, "Experiment id to forge samples for");
-  std::string own_ca;
+  std::string own_ca, report_file;
+  app.add_option("--report", report_file,
+                 "Write the report here (default: stdout, where Fast DDS also logs)");
   app.add_option("--permissions-ca", own_ca,
                  "A make-pki.sh OUT of the intruder's own: its ca.pem and governance.smime "
                  "replace --security's, so that permissions it signed pass the local check");
@@ -201,6 +204,9 @@ int main(int argc, char** argv) {
   signal(SIGTERM, [](int) { stop = true; });
   signal(SIGINT, [](int) { stop = true; });
 
+  std::ofstream report_stream;
+  if (!report_file.empty()) report_stream.open(report_file);
+  std::ostream& out = report_file.empty() ? std::cout : report_stream;
   auto* factory = fd::DomainParticipantFactory::get_instance();
   fd::DomainParticipantQos qos = arl::dds::participantQos("intruder", 3.0);
   if (!security.empty()) arl::dds::addSecurityProperties(qos, security);
@@ -216,11 +222,10 @@ int main(int argc, char** argv) {
   }
   fd::DomainParticipant* p = factory->create_participant(domain, qos);
   if (!p) {
-    std::cout << "participant refused\n";
-    std::cout.flush();
+    out << "participant refused" << std::endl;
     std::_Exit(0);
   }
-  std::cout << "participant created" << std::endl;
+  out << "participant created" << std::endl;
   int code = 0;
   {
     using arl::dds::TopicClass;
@@ -253,7 +258,7 @@ int main(int argc, char** argv) {
     if (trying("replies")) {
       replies = in.writer<arl::dds::RewardReply>(topics::kRewardReply, TopicClass::kWork);
     }
-    std::cout << "ready" << std::endl;
+    out << "ready" << std::endl;
 
     auto forged = [&](const std::string& exp, unsigned long long id) {
       arl::dds::ExpertRating r;
@@ -300,7 +305,8 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(10ms);
     }
     in.updateMatches();
-    in.report();
+    in.report(out);
+    out.flush();
   }
   std::cout.flush();
   std::_Exit(code);

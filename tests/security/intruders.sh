@@ -1,23 +1,24 @@
 # Intruders against a secure run (issue 11). Each tries to read RewardQueries, RolloutRequests
 # and RatingAcks and to publish ExpertRatings, RolloutRequests, WorkerStatus or RewardReplies:
 #   nocert  no certificate at all            otherca  an expert certificate from another CA
-#   expired an expired expert certificate    forged   a real expert identity whose permissions
-#                                                     were re-signed by another CA (it trusts
-#                                                     that CA locally, so Fast DDS lets it start)
+#   expired an expired expert certificate
 #   expert  a real expert identity publishing RolloutRequests / RewardReplies, reading requests
 #   worker  a real worker identity publishing ExpertRatings, reading queries and acks
 # Each reads nothing, no service's reader or writer ever matches it (so no service accepted a
 # sample from it), and the result equals the unsecured run of the same seed. Controls, so that
 # the negatives cannot pass on a broken set-up: the same intruder without security against the
 # unsecured system reads the queries and matches the services; and with a proper expert
-# identity (granted RewardQuery) it reads the queries of the secure run.
+# identity (granted RewardQuery) it reads the queries of the secure run. (Permissions re-signed
+# by another CA: forged_permissions.sh, on its own.)
 source "$(dirname "$0")/common.sh" "$1" "$2"
 
 run_plain plain
 
 # --- Control: security off, the intruder gets through ------------------------------------------
+start_waiting_run open_run
 intruder open
-run_plain open_run
+sleep 2
+finish_run open_run
 stop_intruder open
 intruder_report open > "$WORK/open.txt"
 grep -q '^reader arl/reward_query samples=[1-9]' "$WORK/open.txt" ||
@@ -31,28 +32,19 @@ pki=$WORK/pki other=$WORK/other
   worker-9 2> "$WORK/pki.log"
 "$MAKE_PKI" "$other" expert-x 2>> "$WORK/pki.log"
 "$MAKE_PKI" --expired "$pki" expert-old 2>> "$WORK/pki.log"
-"$MAKE_PKI" --sign-permissions-with "$other" "$pki" expert-forged 2>> "$WORK/pki.log"
 
+start_waiting_run secure "$pki"
 intruder nocert
 intruder otherca --security "$other/expert-x"
 intruder expired --security "$pki/expert-old"
-intruder forged --security "$pki/expert-forged" --permissions-ca "$other"
 intruder expert --security "$pki/expert-mallory" --only requests_out,replies,requests_in
 intruder worker --security "$pki/worker-9" --only ratings,queries,acks,requests_out
 intruder reader --security "$pki/expert-reader" --only queries
-run_plain secure --security "$pki"
-for c in nocert otherca expired forged expert worker reader; do stop_intruder "$c"; done
+sleep 3  # the handshakes, accepted or refused, are over
+finish_run secure "$pki"
+for c in nocert otherca expired expert worker reader; do stop_intruder "$c"; done
 
-report() { intruder_report "$1" > "$WORK/$1.txt"; cat "$WORK/$1.txt" | sed "s/^/  $1: /"; }
-# nothing_through NAME: every endpoint it could create got no sample and matched nobody.
-nothing_through() {
-  report "$1"
-  if grep -v refused "$WORK/$1.txt" | grep '^reader\|^writer' | grep -v 'samples=0 matched=0$' |
-    grep -v 'written=[0-9]* matched=0$' | grep -q .; then
-    fail "intruder $1 got through"
-  fi
-}
-for c in nocert otherca forged; do
+for c in nocert otherca; do
   nothing_through "$c"
   grep -q '^participant created' "$WORK/$c.txt" || fail "$c: the intruder did not even start"
   grep -q '^reader arl/reward_query samples=0 matched=0' "$WORK/$c.txt" ||
