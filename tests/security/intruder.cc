@@ -2,7 +2,8 @@
 // joins the domain (with --security DIR: that directory's material, NOT checked first, as an
 // attacker would) and, for --seconds, tries what issue 11's Cyclone DDS intruder did: read every
 // RewardQuery, RolloutRequest and RatingAck; answer every query (and, blind, query ids 0..31)
-// with a -10000 rating; send RolloutRequests and announce a WorkerStatus. At the end it prints
+// with a -10000 rating; race the worker with a fabricated RolloutResult for every request (and,
+// blind, episodes 0..7); send RolloutRequests and announce a WorkerStatus. At the end it prints
 // one line per endpoint with what got through, for the test scripts:
 //   participant created|refused
 //   reader arl/reward_query samples=N matched=M     (M: writers it ever matched)
@@ -179,7 +180,8 @@ int main(int argc, char** argv) {
   CLI::App app{"intruder: tries to read and inject ARL traffic (DDS Security tests)"};
   int domain = 0;
   double seconds = 5;
-  std::string security, experiment, only = "queries,requests_in,acks,ratings,requests_out,status";
+  std::string security, experiment,
+      only = "queries,requests_in,acks,ratings,requests_out,results,status";
   app.add_option("--domain", domain);
   app.add_option("--seconds", seconds, "How long to try (SIGTERM also ends it)");
   app.add_option("--security", security, "Material to join with (not checked)");
@@ -192,7 +194,7 @@ int main(int argc, char** argv) {
                  "replace --security's, so that permissions it signed pass the local check");
   app.add_option("--only", only,
                  "Endpoints to try, comma-separated: queries, requests_in, acks (readers); "
-                 "ratings, requests_out, status, replies (writers)")
+                 "ratings, requests_out, results, status, replies (writers)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   std::set<std::string> tries;
@@ -238,6 +240,7 @@ int main(int argc, char** argv) {
     fd::DataWriter* requests = nullptr;
     fd::DataWriter* status = nullptr;
     fd::DataWriter* replies = nullptr;
+    fd::DataWriter* results = nullptr;
     if (trying("queries")) {
       queries = in.reader<arl::dds::RewardQuery>(topics::kRewardQuery, TopicClass::kQuery);
     }
@@ -254,6 +257,9 @@ int main(int argc, char** argv) {
     }
     if (trying("status")) {
       status = in.writer<arl::dds::WorkerStatus>(topics::kWorkerStatus, TopicClass::kWorker);
+    }
+    if (trying("results")) {
+      results = in.writer<arl::dds::RolloutResult>(topics::kRolloutResult, TopicClass::kWork);
     }
     if (trying("replies")) {
       replies = in.writer<arl::dds::RewardReply>(topics::kRewardReply, TopicClass::kWork);
@@ -282,7 +288,16 @@ int main(int argc, char** argv) {
       in.drain<arl::dds::RewardQuery>(queries, [&](const arl::dds::RewardQuery& q) {
         in.write(ratings, forged(q.experiment_id(), q.query_id()));
       });
-      in.drain<arl::dds::RolloutRequest>(requests_in, nullptr);
+      // Races the real worker with a fabricated result for every request it sees.
+      in.drain<arl::dds::RolloutRequest>(requests_in, [&](const arl::dds::RolloutRequest& q) {
+        arl::dds::RolloutResult r;
+        r.experiment_id(q.experiment_id());
+        r.episode_id(q.episode_id());
+        r.worker_id(q.worker_id());
+        r.iteration(q.iteration());
+        r.outcome(std::vector<double>(1, 0.0));
+        in.write(results, r);
+      });
       in.drain<arl::dds::RatingAck>(acks, nullptr);
       if (!experiment.empty() && std::chrono::steady_clock::now() - last_blind > 200ms) {
         last_blind = std::chrono::steady_clock::now();
@@ -293,6 +308,14 @@ int main(int argc, char** argv) {
         r.worker_id(experiment + "-w1");
         r.omega(std::vector<double>(10, 1e3));
         in.write(requests, r);
+        for (unsigned long long id = 0; id < 8; ++id) {  // blind: the first episodes
+          arl::dds::RolloutResult fake;
+          fake.experiment_id(experiment);
+          fake.episode_id(id);
+          fake.worker_id(experiment + "-w1");
+          fake.outcome(std::vector<double>(1, 0.0));
+          in.write(results, fake);
+        }
         for (unsigned long long id = 0; id < 4; ++id) {
           arl::dds::RewardReply reply;
           reply.experiment_id(experiment);

@@ -1,5 +1,6 @@
 # Intruders against a secure run (issue 11). Each tries to read RewardQueries, RolloutRequests
-# and RatingAcks and to publish ExpertRatings, RolloutRequests, WorkerStatus or RewardReplies:
+# and RatingAcks and to publish ExpertRatings (-10000 for every query), RolloutResults (racing
+# the worker), RolloutRequests, a WorkerStatus (posing as a worker) or RewardReplies:
 #   nocert  no certificate at all            otherca  an expert certificate from another CA
 #   expired an expired expert certificate
 #   expert  a real expert identity publishing RolloutRequests / RewardReplies, reading requests
@@ -21,10 +22,18 @@ sleep 2
 finish_run open_run
 stop_intruder open
 intruder_report open > "$WORK/open.txt"
+sed 's/^/  open: /' "$WORK/open.txt"
+# What the attack did to the unsecured run (not asserted: point 0's checks decide that).
+echo "  open: final reward $(json_get "$WORK/open_run/summary.json" "['final_reward']['mean']")," \
+  "plain $(json_get "$WORK/plain/summary.json" "['final_reward']['mean']")"
 grep -q '^reader arl/reward_query samples=[1-9]' "$WORK/open.txt" ||
   { cat "$WORK/open.txt"; fail "control: without security the intruder read no query"; }
 grep -q '^writer arl/expert_rating written=[1-9][0-9]* matched=[1-9]' "$WORK/open.txt" ||
   { cat "$WORK/open.txt"; fail "control: without security no reward service matched its ratings"; }
+grep -q '^writer arl/rollout_result written=[1-9][0-9]* matched=[1-9]' "$WORK/open.txt" ||
+  { cat "$WORK/open.txt"; fail "control: without security the policy did not match its results"; }
+grep -q '^writer arl/worker_status written=1 matched=[1-9]' "$WORK/open.txt" ||
+  { cat "$WORK/open.txt"; fail "control: without security its WorkerStatus was not matched"; }
 
 # --- The secure system ---------------------------------------------------------------------------
 pki=$WORK/pki other=$WORK/other
@@ -52,6 +61,8 @@ for c in nocert otherca; do
   grep -q '^writer arl/expert_rating written=[1-9]' "$WORK/$c.txt" ||
     fail "$c: did not try to publish ratings"
 done
+grep -q '^writer arl/rollout_result written=[1-9]' "$WORK/nocert.txt" ||
+  fail "nocert: did not try to race the worker with results"
 # Fast DDS refuses to start with an expired identity of its own.
 report expired
 grep -q '^participant refused' "$WORK/expired.txt" || nothing_through expired
