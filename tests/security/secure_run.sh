@@ -1,6 +1,7 @@
 # `arl run --secure` (a PKI made for the run) completes with the summary of the unsecured run of
 # the same seed; the PKI it made has the documented layout, a CA with basicConstraints CA:true
-# and private keys readable by their owner only.
+# and private keys readable by their owner only; `arl status` sees a secure experiment only with
+# the status identity.
 source "$(dirname "$0")/common.sh" "$1" "$2"
 
 run_plain plain
@@ -27,6 +28,15 @@ grep -q "arl/expert_rating" "$pki/worker-1/permissions.xml" &&
   fail "worker-1's grant names arl/expert_rating"
 sed -n '/<publish>/,/<\/publish>/p' "$pki/expert-programmed/permissions.xml" |
   grep -q "arl/rollout_request" && fail "the expert may publish rollout requests"
-# The rating page's identity is an expert one: `arl run --secure --expert web` gives arl-expert
-# web its expert identity (no key of it ever reaches the page: see web_keys.sh).
+
+# `arl status` sees a secure experiment only with an identity granted the status topics.
+"$MAKE_PKI" "$pki" status 2> /dev/null
+start_waiting_run live "$pki"
+sleep 2  # handshakes
+"$BIN/arl" status --domain "$DOMAIN" --wait 3 --security "$pki/status" > "$WORK/status_ok.txt" 2>&1 ||
+  { cat "$WORK/status_ok.txt"; fail "arl status --security failed"; }
+grep -q "experiment sec " "$WORK/status_ok.txt" || { cat "$WORK/status_ok.txt"; fail "arl status with the status identity did not see the experiment"; }
+"$BIN/arl" status --domain "$DOMAIN" --wait 3 > "$WORK/status_open.txt" 2>&1 || true
+grep -q "experiment sec " "$WORK/status_open.txt" && { cat "$WORK/status_open.txt"; fail "arl status without an identity saw the secure experiment"; }
+finish_run live "$pki"
 echo "PASS"
