@@ -42,6 +42,12 @@ expect "$d" "cert.pem (CN=worker-1,O=ARL) is not signed by the CA in"
 expect "$pki/worker-forged" "permissions.smime is not signed by the CA in"
 d=$(variant tampered); sed -i 's/arl\/rollout_result/arl\/expert_rating/' "$d/permissions.smime"
 expect "$d" "permissions.smime is not signed by the CA in"
+# Signed by the right CA, but not as text/plain: Fast DDS refuses it with a bare initialization
+# error, so the check names it.
+d=$(variant notext)
+openssl smime -sign -in "$pki/worker-1/permissions.xml" -out "$d/permissions.smime" \
+  -signer "$pki/ca.pem" -inkey "$pki/ca/ca.key"
+expect "$d" "permissions.smime is signed by the CA but not as text/plain"
 d=$(variant notca); cp "$pki/worker-2/cert.pem" "$d/ca.pem"
 expect "$d" "ca.pem is not a CA certificate"
 d=$(variant garbage); echo "not a certificate" > "$d/cert.pem"

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -104,25 +105,45 @@ void checkDates(const std::string& dir, const std::string& path, const X509* c) 
   }
 }
 
-// The signed document's content, verified against the CA; a failure names the file.
-std::string verifySigned(const std::string& dir, const std::string& path, X509* ca) {
-  const std::string text = readFile(dir, path);
+// Verifies the S/MIME document `text` against `ca` with PKCS7 `flags`; the content, or nullopt.
+std::optional<std::string> verified(const std::string& text, X509* ca, int flags) {
   BIO* content_raw = nullptr;
   Pkcs7 p7(SMIME_read_PKCS7(memory(text).get(), &content_raw));
   Bio content(content_raw);
-  if (!p7) fail(dir, path + " is not an S/MIME signed document (" + opensslError() + ")");
+  if (!p7) return std::nullopt;
   Store store(X509_STORE_new());
   X509_STORE_add_cert(store.get(), ca);
   // The CA itself signs the documents (DDS Security's permissions CA): any purpose.
   X509_STORE_set_purpose(store.get(), X509_PURPOSE_ANY);
   Bio out(BIO_new(BIO_s_mem()));
-  if (PKCS7_verify(p7.get(), nullptr, store.get(), content.get(), out.get(), PKCS7_TEXT) != 1) {
-    fail(dir, path + " is not signed by the CA in " + dir + "/ca.pem (" + opensslError() +
-                  "): sign it with that CA (make-pki.sh does)");
+  if (PKCS7_verify(p7.get(), nullptr, store.get(), content.get(), out.get(), flags) != 1) {
+    return std::nullopt;
   }
   char* data = nullptr;
   const long n = BIO_get_mem_data(out.get(), &data);
   return std::string(data, static_cast<size_t>(n));
+}
+
+// The signed document's content, verified against the CA; a failure names the file.
+std::string verifySigned(const std::string& dir, const std::string& path, X509* ca) {
+  const std::string text = readFile(dir, path);
+  {
+    BIO* content_raw = nullptr;
+    Pkcs7 p7(SMIME_read_PKCS7(memory(text).get(), &content_raw));
+    Bio content(content_raw);
+    if (!p7) fail(dir, path + " is not an S/MIME signed document (" + opensslError() + ")");
+  }
+  // Fast DDS verifies as text/plain (PKCS7_TEXT): a document signed without `-text` is refused.
+  if (std::optional<std::string> content = verified(text, ca, PKCS7_TEXT)) return *content;
+  const std::string why = opensslError();
+  if (verified(text, ca, 0)) {
+    ERR_clear_error();
+    fail(dir, path + " is signed by the CA but not as text/plain, which Fast DDS requires: sign " +
+                  "it with `openssl smime -sign -text` (make-pki.sh does)");
+  }
+  ERR_clear_error();
+  fail(dir, path + " is not signed by the CA in " + dir + "/ca.pem (" + why +
+                "): sign it with that CA (make-pki.sh does)");
 }
 
 std::string between(const std::string& s, const std::string& open, const std::string& close) {
