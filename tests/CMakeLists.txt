@@ -1,5 +1,6 @@
 add_subdirectory(unit)
 add_subdirectory(integration)
+add_subdirectory(intruder)
 add_subdirectory(netns)
 add_subdirectory(compose)
 

@@ -381,6 +381,24 @@ int runStatusCommand(int domain, double wait_seconds) {
     for (const std::string& q : s.quarantined_workers()) {
       std::cout << "  worker " << q << " quarantined (bad results)\n";
     }
+    // What the services refused (issue 11): results and announcements at the policy service,
+    // ratings at the reward service, by reason.
+    auto rejected = [](const char* who, const std::vector<std::string>& reasons,
+                       const std::vector<std::uint64_t>& counts) {
+      if (reasons.empty()) return;
+      std::cout << "  rejected by " << who << ":";
+      for (std::size_t i = 0; i < reasons.size() && i < counts.size(); ++i) {
+        std::cout << (i ? ", " : " ") << reasons[i] << " " << counts[i];
+      }
+      std::cout << "\n";
+    };
+    rejected("the policy service", s.rejection_reasons(), s.rejection_counts());
+    if (s.audited_results() > 0) {
+      std::cout << "  results audited (re-executed): " << s.audited_results() << "\n";
+    }
+    if (it != m.end()) {
+      rejected("the reward service", it->second.rejection_reasons(), it->second.rejection_counts());
+    }
   }
   for (const auto& [id, s] : w) {
     std::cout << "worker " << id << " serving "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <random>
 #include <stdexcept>
 #include <thread>
 
@@ -13,6 +14,19 @@ namespace arl {
 
 using namespace std::chrono_literals;
 
+namespace {
+
+// 64-bit mix (splitmix64's finaliser): which results are audited, from the episode id and salt.
+std::uint64_t mix(std::uint64_t x) {
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
 Dispatcher::Dispatcher(dds::Participant& participant, std::string experiment_id,
                        std::string task_config, DispatchOptions options)
     : experiment_id_(std::move(experiment_id)),
@@ -20,25 +34,61 @@ Dispatcher::Dispatcher(dds::Participant& participant, std::string experiment_id,
       options_(options),
       workers_in_(participant, topics::kWorkerStatus, dds::TopicClass::kWorker),
       requests_(participant, topics::kRolloutRequest, dds::TopicClass::kWork),
-      results_(participant, topics::kRolloutResult, dds::TopicClass::kWork) {}
+      results_(participant, topics::kRolloutResult, dds::TopicClass::kWork),
+      audit_salt_((std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}()) {}
+
+void Dispatcher::reject(const std::string& reason, const std::string& what) {
+  ++rejections_[reason];
+  // A flood must not flood the log: the first few of each reason, then every thousandth.
+  const int n = ++logged_[reason];
+  if (n <= 5 || n % 1000 == 0) {
+    std::cerr << "[arl-policy] rejected (" << reason << ", " << rejections_[reason]
+              << " so far): " << what << "\n";
+  }
+}
+
+void Dispatcher::blame(const std::string& worker, bool at_once) {
+  const int n = ++bad_results_[worker];
+  if ((at_once || n >= options_.quarantine_after) && quarantined_.insert(worker).second) {
+    std::cerr << "[arl-policy] worker " << worker << " quarantined after " << n
+              << " bad or missing result(s): it gets no more work\n";
+  }
+}
 
 void Dispatcher::pollWorkers() {
   for (const auto& s : workers_in_.take()) {
     const std::string& id = s.data.worker_id();
+    const dds::ParticipantId from = dds::participantOf(s.info);
     if (!s.valid()) {
-      // The instance lost its writer: the worker left, or its liveliness lease ran out.
+      // The instance lost its writer: the worker left, or its liveliness lease ran out. Only
+      // the worker's own participant can say so (another's dispose is no news of it).
       if (s.info.instance_state != eprosima::fastdds::dds::ALIVE_INSTANCE_STATE) {
         auto it = workers_.find(id);
-        if (it != workers_.end()) it->second.last_seen = Clock::time_point{};
+        if (it != workers_.end() &&
+            (it->second.participant == from ||
+             s.info.publication_handle == eprosima::fastrtps::rtps::c_InstanceHandle_Unknown)) {
+          it->second.last_seen = Clock::time_point{};
+        }
       }
       continue;
     }
     if (!s.data.experiment_id().empty() && s.data.experiment_id() != experiment_id_) continue;
-    const bool known = workers_.count(id) > 0;
+    auto known = workers_.find(id);
+    if (known != workers_.end() && known->second.participant != from) {
+      // The id is held by a live worker of another participant: an impostor, or a second
+      // worker started with the same --worker-id. The first keeps it until it is lost.
+      reject(rejection::kWorkerIdTaken, "a WorkerStatus for worker " + id +
+                                            " from another participant than the one holding it");
+      continue;
+    }
     Worker& w = workers_[id];
-    if (!known) w.first_seen = Clock::now();
+    if (known == workers_.end()) {
+      w.first_seen = Clock::now();
+      w.participant = from;
+    }
     w.last_seen = Clock::now();
     w.experiment_id = s.data.experiment_id();
+    w.kind = s.data.kind();
   }
 }
 
@@ -110,6 +160,7 @@ bool Dispatcher::assign(const Episode& e, int attempts) {
   r.demonstration(false);
   if (!requests_.write(r)) return false;
   best->outstanding.insert(e.id);
+  assignees_[e.id].insert(best_id);
   assigned_[e.id] = Assignment{best_id, Clock::now(), attempts};
   return true;
 }
@@ -153,28 +204,77 @@ std::string Dispatcher::badOutcome(const arl::dds::RolloutResult& r) const {
   return "";
 }
 
+std::string Dispatcher::unauthorised(const dds::Received<arl::dds::RolloutResult>& r) {
+  const std::string& worker = r.data.worker_id();
+  const std::uint64_t id = r.data.episode_id();
+  const std::string what = "a result for episode " + std::to_string(id) + " as worker " + worker;
+  auto w = workers_.find(worker);
+  if (w == workers_.end()) {
+    reject(rejection::kUnknownWorker, what + ", which is not a live worker");
+    return rejection::kUnknownWorker;
+  }
+  if (w->second.participant != dds::participantOf(r.info)) {
+    reject(rejection::kWrongParticipant,
+           what + " from another participant than the one that announced the worker");
+    return rejection::kWrongParticipant;
+  }
+  if (!pending_.count(id)) {
+    // Usually a slow worker answering after its episode was moved and answered elsewhere.
+    reject(rejection::kDuplicate, what + ": the episode has its result");
+    return rejection::kDuplicate;
+  }
+  const auto a = assignees_.find(id);
+  if (a == assignees_.end() || !a->second.count(worker)) {
+    reject(rejection::kNotAssigned, what + ", which was not sent the episode");
+    return rejection::kNotAssigned;
+  }
+  return "";
+}
+
+bool Dispatcher::failsAudit(const arl::dds::RolloutResult& r) {
+  if (!options_.reexecute || !r.error().empty()) return false;
+  const Worker& w = workers_.at(r.worker_id());
+  if (w.kind != arl::dds::WORKER_SIM) return false;
+  const bool probation = w.results < options_.probation;
+  const double draw = static_cast<double>(mix(r.episode_id() ^ audit_salt_) >> 11) * 0x1.0p-53;
+  if (!probation && draw >= options_.audit_fraction) return false;
+  ++audits_;
+  const std::vector<double> truth = options_.reexecute(pending_.at(r.episode_id()));
+  bool same = truth.size() == r.outcome().size();
+  for (std::size_t i = 0; same && i < truth.size(); ++i) {
+    const double tol = options_.audit_tolerance * std::max(1.0, std::abs(truth[i]));
+    same = std::abs(truth[i] - r.outcome()[i]) <= tol;
+  }
+  return !same;
+}
+
 void Dispatcher::takeResults() {
   for (auto& r : results_.take()) {
     if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
     const std::uint64_t id = r.data.episode_id();
-    auto sender = workers_.find(r.data.worker_id());
-    if (sender != workers_.end()) sender->second.outstanding.erase(id);
-    if (!pending_.count(id)) continue;  // a late duplicate: the first result won
+    if (!unauthorised(r).empty()) continue;  // counted; the episode waits for its worker
+    workers_.at(r.data.worker_id()).outstanding.erase(id);
     auto a = assigned_.find(id);
     if (a != assigned_.end()) {
       auto w = workers_.find(a->second.worker);
       if (w != workers_.end()) w->second.outstanding.erase(id);
       assigned_.erase(a);
     }
+    if (failsAudit(r.data)) {
+      const std::string& worker = r.data.worker_id();
+      reject(rejection::kAuditMismatch, "worker " + worker + "'s outcome of episode " +
+                                            std::to_string(id) +
+                                            " differs from its re-execution here");
+      blame(worker, true);
+      if (std::find(queue_.begin(), queue_.end(), id) == queue_.end()) {
+        queue_.insert(queue_.begin(), id);
+      }
+      continue;
+    }
     if (const std::string bad = badOutcome(r.data); !bad.empty()) {
       // The worker's fault, not the episode's: it runs again, and the worker may be quarantined.
-      const std::string& worker = r.data.worker_id();
-      const int n = ++bad_results_[worker];
-      std::cerr << "[arl-policy] " << bad << "; episode " << id << " runs again\n";
-      if (n >= options_.quarantine_after && quarantined_.insert(worker).second) {
-        std::cerr << "[arl-policy] worker " << worker << " quarantined after " << n
-                  << " bad results: it gets no more work\n";
-      }
+      reject(rejection::kBadOutcome, bad + "; episode " + std::to_string(id) + " runs again");
+      blame(r.data.worker_id());
       if (std::find(queue_.begin(), queue_.end(), id) == queue_.end()) {
         queue_.insert(queue_.begin(), id);
       }
@@ -194,6 +294,8 @@ void Dispatcher::takeResults() {
     queue_.erase(std::remove(queue_.begin(), queue_.end(), id), queue_.end());
     pending_.erase(id);
     attempts_.erase(id);
+    assignees_.erase(id);
+    ++workers_.at(r.data.worker_id()).results;
     done_.emplace(id, std::move(r.data));
   }
 }
@@ -223,8 +325,16 @@ void Dispatcher::pump() {
     if (pending_.count(id) && now - a.sent > options_.rollout_timeout) late.push_back(id);
   }
   for (std::uint64_t id : late) {
-    std::cerr << "[arl-policy] episode " << id << " timed out on " << assigned_.at(id).worker
-              << "\n";
+    const std::string worker = assigned_.at(id).worker;
+    reject(rejection::kTimeout, "episode " + std::to_string(id) + " timed out on " + worker);
+    // A worker that takes work and has never answered (a phantom) must not keep getting it; a
+    // worker that has delivered is only slow, and keeps its place.
+    auto w = workers_.find(worker);
+    if (w != workers_.end() && w->second.results == 0 &&
+        ++w->second.timeouts >= options_.quarantine_after && quarantined_.insert(worker).second) {
+      std::cerr << "[arl-policy] worker " << worker << " quarantined: " << w->second.timeouts
+                << " requests timed out and it never returned a result\n";
+    }
     requeue(id);
   }
   sendQueued();

@@ -2,6 +2,18 @@
 // least loaded first, at most `in_flight` at a time per worker. A worker that falls silent for
 // longer than its lease, or that does not answer a request in time, has its outstanding
 // episodes re-assigned; the first result per episode wins and later ones are dropped.
+//
+// Acceptance (issue 11, checks that hold with or without DDS Security): a worker id belongs to
+// the DDS participant (GUID prefix) whose WorkerStatus writer announced it first, while that
+// worker is alive; a WorkerStatus for the id from another participant is rejected. A
+// RolloutResult is accepted only when its worker id is known, its writer belongs to that
+// worker's participant, the episode was assigned to that worker, and it is the episode's first
+// result. Results of simulated workers are audited: the dispatcher re-executes the episode
+// locally (the policy service has the task, and a rollout is deterministic given omega and the
+// seed) for each worker's first `probation` results and a random `audit_fraction` of later ones;
+// a mismatch rejects the result, re-runs the episode and quarantines the worker. A worker whose
+// requests keep timing out before it ever returned a result is quarantined too. Every
+// rejection is counted by reason.
 #pragma once
 
 #include <chrono>
@@ -13,6 +25,7 @@
 #include <vector>
 
 #include "services/common/dds/participant.h"
+#include "services/common/dds/sender.h"
 #include "services/common/dds/topics.h"
 #include "services/policy_search/policy_search.h"
 
@@ -30,7 +43,27 @@ struct DispatchOptions {
   // runs again, and a worker with `quarantine_after` bad results gets no more work.
   int outcome_dim = 0;
   int quarantine_after = 2;
+  // Re-executes an episode here and returns its outcome (empty function: no audit). Only
+  // results of WORKER_SIM workers are audited: a robot's rollout cannot be re-run in ODE.
+  std::function<std::vector<double>(const Episode&)> reexecute;
+  int probation = 2;              // a worker's first results, every one audited
+  double audit_fraction = 0.1;    // later results audited at random (unpredictable to the worker)
+  double audit_tolerance = 1e-9;  // relative, per outcome value
 };
+
+// Why results and worker announcements were rejected (ExperimentStatus.rejection_*).
+namespace rejection {
+inline constexpr const char* kUnknownWorker = "result_unknown_worker";  // no such worker id
+// the result's writer is not in the participant that announced the worker id
+inline constexpr const char* kWrongParticipant = "result_wrong_participant";
+inline constexpr const char* kNotAssigned = "result_not_assigned";  // not that worker's episode
+inline constexpr const char* kDuplicate = "result_duplicate";       // the episode has its result
+inline constexpr const char* kBadOutcome = "result_bad_outcome";    // wrong size, non-finite
+inline constexpr const char* kAuditMismatch = "result_audit_mismatch";  // re-execution disagrees
+inline constexpr const char* kTimeout = "result_timeout";               // none in time
+// a WorkerStatus for a worker id another live participant holds
+inline constexpr const char* kWorkerIdTaken = "status_worker_id_taken";
+}  // namespace rejection
 
 class Dispatcher {
  public:
@@ -56,6 +89,9 @@ class Dispatcher {
     return std::vector<std::string>(quarantined_.begin(), quarantined_.end());
   }
   int reassignments() const { return reassignments_; }
+  // Rejected results and announcements so far, by reason (the rejection:: names).
+  const std::map<std::string, std::uint64_t>& rejections() const { return rejections_; }
+  int audits() const { return audits_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -64,6 +100,10 @@ class Dispatcher {
     Clock::time_point last_seen;
     std::string experiment_id;
     std::set<std::uint64_t> outstanding;
+    dds::ParticipantId participant{};  // whose WorkerStatus writer announced it
+    arl::dds::WorkerKind kind = arl::dds::WORKER_SIM;
+    int results = 0;   // accepted so far (the first `probation` are all audited)
+    int timeouts = 0;  // requests it let time out
   };
   struct Assignment {
     std::string worker;
@@ -79,6 +119,13 @@ class Dispatcher {
   void takeResults();
   // Why a result cannot be used (empty: it can).
   std::string badOutcome(const arl::dds::RolloutResult& r) const;
+  // Why a result's sender may not answer for the episode (empty: it may); counts the reason.
+  std::string unauthorised(const dds::Received<arl::dds::RolloutResult>& r);
+  // Whether the audit re-executed the episode and found another outcome.
+  bool failsAudit(const arl::dds::RolloutResult& r);
+  void reject(const std::string& reason, const std::string& what);
+  // A bad result or a time-out against `worker`; quarantines it after quarantine_after.
+  void blame(const std::string& worker, bool at_once = false);
   void requeue(std::uint64_t id);
   void sendQueued();
 
@@ -97,6 +144,11 @@ class Dispatcher {
   int reassignments_ = 0;
   std::map<std::string, int> bad_results_;  // by worker
   std::set<std::string> quarantined_;
+  std::map<std::uint64_t, std::set<std::string>> assignees_;  // pending episode: sent to whom
+  std::map<std::string, std::uint64_t> rejections_;
+  std::map<std::string, int> logged_;  // rejections logged per reason (the log is bounded)
+  int audits_ = 0;
+  std::uint64_t audit_salt_;  // random per process: a worker cannot tell which results are audited
 };
 
 }  // namespace arl

@@ -16,15 +16,30 @@ namespace arl {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-// Episode ids of evaluation rollouts: the top bit set, the iteration below it.
-constexpr std::uint64_t kEvaluationEpisode = std::uint64_t{1} << 63;
-
 namespace {
 
-// The dispatcher checks every result's outcome against the task's dimension.
+// The dispatcher checks every result's outcome against the task's dimension, and audits
+// results by re-executing them here (on a task of its own: the dispatcher's calls never
+// overlap the run loop's use of its task, but they need not share one).
 DispatchOptions checkedOutcomes(DispatchOptions options, const pb::ExperimentConfig& config) {
-  options.outcome_dim = makeTask(config.task())->outcomeDim();
+  std::shared_ptr<const Task> task = makeTask(config.task());
+  options.outcome_dim = task->outcomeDim();
+  if (!options.reexecute) {
+    options.reexecute = [task](const Episode& e) {
+      return toWire(task->execute(e.omega, e.context, e.seed).outcome);
+    };
+  }
   return options;
+}
+
+void setRejections(arl::dds::ExperimentStatus& s, const Dispatcher& d) {
+  s.rejection_reasons().clear();
+  s.rejection_counts().clear();
+  for (const auto& [reason, n] : d.rejections()) {
+    s.rejection_reasons().push_back(reason);
+    s.rejection_counts().push_back(n);
+  }
+  s.audited_results(static_cast<uint32_t>(d.audits()));
 }
 
 }  // namespace
@@ -98,6 +113,7 @@ void PolicyService::publishStatus(int iteration, int rollouts, int queries, doub
   s.workers(dispatcher_.liveWorkers());
   s.finished(finished);
   s.quarantined_workers(dispatcher_.quarantinedWorkers());
+  setRejections(s, dispatcher_);
   last_status_ = s;
   status_.write(s);
 }
@@ -106,6 +122,7 @@ void PolicyService::publishWaiting(const std::string& waiting_for) {
   last_status_.waiting_for(waiting_for);
   last_status_.workers(dispatcher_.liveWorkers());
   last_status_.quarantined_workers(dispatcher_.quarantinedWorkers());
+  setRejections(last_status_, dispatcher_);
   status_.write(last_status_);
 }
 
@@ -142,37 +159,10 @@ SeedRun PolicyService::run() {
   std::map<std::uint64_t, arl::dds::RolloutResult> window_results;
   const bool tty = options_.progress && isatty(fileno(stderr));
 
-  // The policy after iteration k is scored by a rollout of its mean, queued behind iteration
-  // k+1's episodes but not waited for: a worker runs it while this service waits for rewards
-  // (where the task's truth is a function of the outcome; otherwise it runs here).
-  const bool remote_evaluation = task->groundTruth(Outcome::Zero(task->outcomeDim())).has_value();
-  auto evaluationEpisode = [&](int iteration) {
-    Episode e;
-    e.id = kEvaluationEpisode | static_cast<std::uint64_t>(iteration);
-    e.iteration = iteration;
-    e.context = Eigen::VectorXd(0);
-    e.omega = search.learner().policy().meanFor(e.context);
-    return e;
-  };
-  // Scores every evaluation rollout that has finished; `wait` blocks for all of them.
-  std::vector<int> unscored;
-  auto scoreEvaluations = [&](bool wait) {
-    for (auto it = unscored.begin(); it != unscored.end();) {
-      const std::uint64_t id = kEvaluationEpisode | static_cast<std::uint64_t>(*it);
-      if (!wait && !journal_.result(id) && !dispatcher_.finished(id)) {
-        ++it;
-        continue;
-      }
-      const arl::dds::RolloutResult* stored = journal_.result(id);
-      const arl::dds::RolloutResult r = stored ? *stored : dispatcher_.collect({id}).at(id);
-      if (!stored) journal_.recordResults({{id, r}});
-      run.simulation_seconds += r.simulation_seconds();
-      result.iterations.at(static_cast<std::size_t>(*it)).true_reward =
-          *task->groundTruth(fromWire(r.outcome()));
-      it = unscored.erase(it);
-    }
-  };
-
+  // The policy after iteration k is scored by a rollout of its mean run here, not by a worker
+  // (issue 11): the true reward is the experiment's result, and a worker's answer could be
+  // fabricated; recomputing it from a returned outcome would trust the outcome. One rollout
+  // per iteration (a few ms for the planar tasks) on this service.
   for (int it = 0; it < iterations; ++it) {
     const std::vector<Episode> episodes = search.sampleIteration();
     // Episodes with a stored result (a restart) are not run again; the others are dispatched
@@ -182,11 +172,6 @@ SeedRun PolicyService::run() {
       if (!journal_.result(e.id)) to_run.push_back(e);
     }
     dispatcher_.submit(to_run);
-    if (remote_evaluation && it > 0) {
-      const Episode evaluation = evaluationEpisode(it - 1);
-      if (!journal_.result(evaluation.id)) dispatcher_.submit({evaluation});
-      unscored.push_back(it - 1);
-    }
     std::vector<std::uint64_t> ids;
     for (const Episode& e : to_run) ids.push_back(e.id);
     const auto dispatched = Clock::now();
@@ -257,10 +242,8 @@ SeedRun PolicyService::run() {
     journal_.checkpoint(it, search, reply);
     record.rollouts = (it + 1) * per_iteration;
     record.queries = static_cast<int>(reply.ratings());
-    if (!remote_evaluation)
-      record.true_reward = evaluatePolicyMean(*task, search.learner().policy());
+    record.true_reward = evaluatePolicyMean(*task, search.learner().policy());
     result.iterations.push_back(record);
-    scoreEvaluations(false);
     result.final_hyperparameters.signal_std = reply.signal_std();
     result.final_hyperparameters.length_scales = fromWire(reply.length_scales());
     result.final_hyperparameters.noise_std = reply.noise_std();
@@ -275,11 +258,6 @@ SeedRun PolicyService::run() {
       std::fflush(stderr);
     }
   }
-  if (remote_evaluation && iterations > 0) {
-    dispatcher_.submit({evaluationEpisode(iterations - 1)});
-    unscored.push_back(iterations - 1);
-  }
-  scoreEvaluations(true);
   if (tty) std::fprintf(stderr, "\n");
   result.final_true_reward =
       result.iterations.empty() ? result.initial_true_reward : result.iterations.back().true_reward;

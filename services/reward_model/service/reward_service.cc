@@ -43,7 +43,47 @@ void crashPoint(std::size_t stored_ratings) {
   }
 }
 
+// ModelStatus.rejection_reasons: a refused rating's verdict, by name.
+std::string rejectionName(arl::dds::RatingVerdict v) {
+  switch (v) {
+    case arl::dds::RATING_UNKNOWN_QUERY:
+      return "rating_unknown_query";
+    case arl::dds::RATING_ALREADY_RATED:
+      return "rating_already_rated";
+    case arl::dds::RATING_NOT_FINITE:
+      return "rating_not_finite";
+    case arl::dds::RATING_OUT_OF_RANGE:
+      return "rating_out_of_range";
+    case arl::dds::RATING_NOT_STORED:
+      return "rating_not_stored";
+    case arl::dds::RATING_INVALID:
+      return "rating_invalid";
+    case arl::dds::RATING_NOT_ALLOWED:
+      return "rating_not_allowed";
+    default:
+      return "rating_other";
+  }
+}
+
 }  // namespace
+
+std::string RewardService::unauthorisedSender(const dds::Received<arl::dds::ExpertRating>& r) {
+  if (!rating_writers_.matched(dds::writerOf(r.info.publication_handle))) {
+    ++rejections_["rating_unmatched_writer"];
+    return "the rating's writer was not discovered on " + std::string(topics::kExpertRating);
+  }
+  const dds::ParticipantId from = dds::participantOf(r.info);
+  auto [held, fresh] = expert_participant_.emplace(r.data.expert_id(), from);
+  // The holder left (no writer of it matched): a restarted client may take its name again.
+  if (!fresh && held->second != from && !rating_writers_.participantMatched(held->second)) {
+    held->second = from;
+  }
+  if (held->second != from) {
+    ++rejections_["rating_expert_id_taken"];
+    return "expert_id '" + r.data.expert_id() + "' is held by another participant";
+  }
+  return "";
+}
 
 RewardService::RewardService(dds::Participant& participant, std::string experiment_id,
                              const pb::ExperimentConfig& config, const std::string& store_dir,
@@ -58,6 +98,7 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       replies_(participant, topics::kRewardReply, dds::TopicClass::kWork),
       queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
+      rating_writers_(ratings_.raw()),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
       status_(participant, topics::kModelStatus, dds::TopicClass::kState),
       book_(config.query().scale_min(), config.query().scale_max(), !options_.vanilla),
@@ -290,10 +331,22 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
     std::ostringstream why;
     const store::StoredRating* kept = journal_.ratingOf(rating.query_id());
     bool stored_now = false;
+    std::string refused;  // the sender may not rate as it claims (counted by unauthorisedSender)
     if (oversized) {
       ack.verdict(arl::dds::RATING_INVALID);
       why << "expert_id has " << rating.expert_id().size() << " characters (at most "
           << kMaxExpertId << ")";
+    } else if (refused = unauthorisedSender(r); !refused.empty()) {
+      // Not acknowledged: the sender learns nothing, and a real client whose rating this was
+      // (a match not yet seen) sends it again on the query's next announcement.
+      std::uint64_t n = 0;
+      for (const auto& [reason, count] : rejections_) n += count;
+      if (n <= 5 || n % 1000 == 0) {  // a flood must not flood the log
+        std::cerr << "[arl-reward] rating of query " << rating.query_id() << " as '"
+                  << rating.expert_id() << "' refused (" << n << " refused so far): " << refused
+                  << "\n";
+      }
+      continue;
     } else if (kept && kept->expert_id == rating.expert_id() &&
                (kept->rating == rating.rating() ||
                 (rating.cant_judge() && std::isnan(kept->rating)))) {
@@ -341,7 +394,11 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       }
     }
     ack.reason(why.str());
+    if (ack.verdict() != arl::dds::RATING_ACCEPTED) {
+      ++rejections_[rejectionName(ack.verdict())];
+    }
     if (!stored_now && !budget_.allow(senderOf(r.info), std::chrono::steady_clock::now())) {
+      ++rejections_["rating_dropped_flood"];
       continue;  // a flood from one sender: dropped unacknowledged, counted below
     }
     acks_.write(ack);
@@ -397,6 +454,10 @@ void RewardService::publishModelStatus(int pending) {
   s.log_marginal_likelihood(m.logMarginalLikelihood());
   s.pending_since_unix_ns(pending ? pending_slot_.asked_unix_ns : 0);
   s.experts(static_cast<uint32_t>(ratings_.matched()));
+  for (const auto& [reason, n] : rejections_) {
+    s.rejection_reasons().push_back(reason);
+    s.rejection_counts().push_back(n);
+  }
   status_.write(s);
 }
 

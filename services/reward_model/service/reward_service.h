@@ -4,6 +4,12 @@
 // RewardQuery instance each (TRANSIENT_LOCAL, re-announced while pending, disposed when
 // answered); every ExpertRating gets a RatingAck. A repeated request returns the stored reply and
 // never queries again.
+// Issue 11 (checks without DDS Security): a rating is accepted only from a writer this service
+// discovered (matched) on ExpertRating, and an expert_id belongs to the participant that first
+// rated with it while that participant's rating writer stays matched: another participant
+// claiming it is refused, unacknowledged. Every refused rating is counted by reason in
+// ModelStatus. On an open domain any participant can still rate under a name of its own: that
+// is what DDS Security's authentication and permissions close (docs/SECURITY.md).
 #pragma once
 
 #include <chrono>
@@ -15,6 +21,7 @@
 
 #include "arl.pb.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/sender.h"
 #include "services/common/dds/topics.h"
 #include "services/experiment/experiment.h"
 #include "services/reward_model/service/rating_book.h"
@@ -52,6 +59,9 @@ class RewardService {
   // Acknowledges every rating in the reader; returns the accepted rating of `waiting_for`.
   std::optional<double> drainRatings(std::optional<std::uint64_t> waiting_for);
   void publishModelStatus(int pending);
+  // Why this rating's sender may not rate as it claims (empty: it may); binds a new expert_id
+  // to the sender's participant.
+  std::string unauthorisedSender(const dds::Received<arl::dds::ExpertRating>& r);
 
   dds::Participant& participant_;
   std::string experiment_id_;
@@ -64,6 +74,7 @@ class RewardService {
   dds::Writer<arl::dds::RewardReply> replies_;
   dds::Writer<arl::dds::RewardQuery> queries_;
   dds::Reader<arl::dds::ExpertRating> ratings_;
+  dds::MatchedWriters rating_writers_;  // recorded at discovery; after ratings_ (detached first)
   dds::Writer<arl::dds::RatingAck> acks_;
   dds::Writer<arl::dds::ModelStatus> status_;
 
@@ -84,6 +95,8 @@ class RewardService {
   SenderBudget budget_{kRejectedPerSecond, 2 * kRejectedPerSecond};
   std::uint64_t dropped_ratings_ = 0;
   std::chrono::steady_clock::time_point last_flood_report_;
+  std::map<std::string, dds::ParticipantId> expert_participant_;  // expert_id -> who holds it
+  std::map<std::string, std::uint64_t> rejections_;               // refused ratings by reason
 };
 
 }  // namespace arl

@@ -1,0 +1,84 @@
+// Who sent a DDS sample (issue 11): the writer's GUID, from the sample's publication handle,
+// and the participant the writer belongs to (the GUID's 12-byte prefix). Services record these
+// at discovery and accept a message only from the participant that holds the role it claims.
+// Without DDS Security a participant's GUID is not authenticated, but it is not chosen per
+// message either: an impostor on another participant cannot write as this one's writers.
+#pragma once
+
+#include <array>
+#include <mutex>
+#include <set>
+
+#include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+namespace arl::dds {
+
+using ParticipantId = std::array<unsigned char, 12>;
+using WriterId = std::array<unsigned char, 16>;
+
+// Fast DDS's publication handle is the writer's GUID: the participant prefix, then the entity id.
+inline WriterId writerOf(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {
+  WriterId w{};
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] = handle.value[i];
+  return w;
+}
+inline ParticipantId participantOf(const WriterId& w) {
+  ParticipantId p{};
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = w[i];
+  return p;
+}
+inline ParticipantId participantOf(const eprosima::fastdds::dds::SampleInfo& info) {
+  return participantOf(writerOf(info.publication_handle));
+}
+
+// The writers a reader has matched, recorded at discovery (Fast DDS 2.9's
+// DataReader::get_matched_publications is a stub returning RETCODE_UNSUPPORTED). A writer
+// matched before the listener was attached (the reader's first moments) is learned from its
+// first sample: known() says whether every current match has been seen.
+class MatchedWriters : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit MatchedWriters(eprosima::fastdds::dds::DataReader* reader) : reader_(reader) {
+    reader_->set_listener(this, eprosima::fastdds::dds::StatusMask::subscription_matched());
+  }
+  ~MatchedWriters() override { reader_->set_listener(nullptr); }
+  MatchedWriters(const MatchedWriters&) = delete;
+  MatchedWriters& operator=(const MatchedWriters&) = delete;
+
+  void on_subscription_matched(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const WriterId w = writerOf(s.last_publication_handle);
+    if (s.current_count_change > 0) writers_.insert(w);
+    if (s.current_count_change < 0) writers_.erase(w);
+  }
+  // Whether `w` is matched now. A writer not recorded counts as matched only while fewer writers
+  // are recorded than the reader has matched (one the listener missed); it is recorded then.
+  bool matched(const WriterId& w) {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus s;
+    reader_->get_subscription_matched_status(s);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (writers_.count(w)) return true;
+    if (static_cast<int>(writers_.size()) >= s.current_count) return false;
+    writers_.insert(w);
+    return true;
+  }
+  // Whether a writer of participant `p` is matched now.
+  bool participantMatched(const ParticipantId& p) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const WriterId& w : writers_) {
+      if (participantOf(w) == p) return true;
+    }
+    return false;
+  }
+
+ private:
+  eprosima::fastdds::dds::DataReader* reader_;
+  std::mutex mutex_;
+  std::set<WriterId> writers_;
+};
+
+}  // namespace arl::dds
