@@ -25,7 +25,9 @@
 //   {"read": {TOPIC: samples, ...}, "ratings_sent": n, "acks": {"accepted": n, "refused": n},
 //    "results_sent": n, "requests_to_phantom": n}
 // where "read" counts valid samples per topic name (arl/...), "acks" the RatingAcks addressed
-// to --expert-id, "requests_to_phantom" the RolloutRequests addressed to the phantom's id.
+// to --expert-id (acks name an expert_id, not a participant: claiming a real expert's id, the
+// intruder counts that expert's acks too), "requests_to_phantom" the RolloutRequests addressed
+// to the phantom's id.
 #include <chrono>
 #include <iostream>
 #include <map>
