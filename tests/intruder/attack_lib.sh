@@ -18,7 +18,12 @@ attacked_run() {
   local run_pid=$!
   PIDS+=("$run_pid")
   : > "$WORK/$name-status.log"
+  local deadline=$(( $(date +%s) + ${RUN_LIMIT:-150} ))
   while kill -0 $run_pid 2>/dev/null; do
+    if [ "$(date +%s)" -ge "$deadline" ]; then
+      kill -TERM $run_pid 2>/dev/null || true
+      fail "$name: arl run did not finish within ${RUN_LIMIT:-150} s (stalled under attack?)"
+    fi
     "$BIN/arl" status --domain $DOMAIN --wait 0.5 > "$WORK/status.tmp" 2>&1 || true
     if grep -q "experiment $e " "$WORK/status.tmp"; then
       cp "$WORK/status.tmp" "$WORK/$name-status.last"

@@ -23,6 +23,10 @@ stop_intruder intruder
 sent=$(intruder_get intruder "['results_sent']")
 [ "$sent" -gt 0 ] || fail "the intruder saw no request to fake a result for (set-up broken?)"
 read_requests=$(intruder_get intruder "['read'].get('arl/rollout_request', 0)")
+# The true reward is the policy service's own rollout of the mean policy: no evaluation rollout
+# goes to a worker (whose answer could be fabricated), so the requests are the 300 learning
+# rollouts exactly.
+[ "$read_requests" = 300 ] || fail "$read_requests rollout requests went out, not the 300 learning rollouts"
 same_summary "$WORK/inproc/summary.json" "$WORK/attacked/summary.json"
 cmp "$WORK/inproc/seed-1.csv" "$WORK/attacked/seed-1.csv" || fail "the CSV differs under attack"
 n=$(rejected_count "$WORK/attacked-status.last" result_wrong_participant)

@@ -1,7 +1,8 @@
 // arl-intruder: the attacks of issue 11, replayed by a participant that is not part of any
 // experiment. It joins the domain as a plain Fast DDS participant (the project's QoS and
 // loopback transport, no credentials) and does what an intruder on an open domain can do.
-// Tests run it next to `arl run` / the services; docs/SECURITY.md says what each attack gets.
+// Tests run it next to `arl run` / the services; docs/RELIABILITY.md ("Checks without security")
+// says what each attack gets.
 //
 // CLI (stable: the security tests and later merges use it; add options, do not change these):
 //   arl-intruder --domain D [--experiment E] [--duration S] MODE...

@@ -42,7 +42,8 @@ start expert "$BIN/arl-expert" programmed --domain $DOMAIN --experiment $E "$CFG
 start ghost "$BIN/arl-intruder" --domain $DOMAIN --experiment $E --phantom-worker $E-ghost --silent
 start w1 "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w1 --experiment $E
 sleep 1  # both announced: the phantom is among the workers from the start
-start policy "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CFG" --set "$SET" \
+# timeout: a run a phantom stalls fails the test instead of hanging it.
+start policy timeout 200 "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CFG" --set "$SET" \
   --out "$WORK/silent" --min-workers 2 --rollout-timeout 2 --no-progress
 wait "$PID_policy" || fail "arl-policy failed with a silent phantom"
 stop_intruder ghost
@@ -62,7 +63,7 @@ inproc inproc-long "$CFG" "$LONG"
 start reward3 "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CFG"
 start expert3 "$BIN/arl-expert" programmed --domain $DOMAIN --experiment $E "$CFG"
 start iw1 "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w1 --experiment $E
-start policy3 "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CFG" --set "$LONG" \
+start policy3 timeout 200 "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CFG" --set "$LONG" \
   --out "$WORK/impostor" --no-progress
 deadline=$(( $(date +%s) + 60 ))
 until "$BIN/arl" status --domain $DOMAIN --wait 0.3 > "$WORK/status.log" 2>&1 &&

@@ -51,7 +51,7 @@ void Dispatcher::blame(const std::string& worker, bool at_once) {
   const int n = ++bad_results_[worker];
   if ((at_once || n >= options_.quarantine_after) && quarantined_.insert(worker).second) {
     std::cerr << "[arl-policy] worker " << worker << " quarantined after " << n
-              << " bad or missing result(s): it gets no more work\n";
+              << " bad results: it gets no more work\n";
   }
 }
 

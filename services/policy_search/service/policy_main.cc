@@ -25,6 +25,14 @@ int main(int argc, char** argv) {
   app.add_option("--startup-timeout", startup_timeout, "Seconds to wait for workers and arl-reward")
       ->capture_default_str();
   app.add_flag("!--no-progress", policy.progress, "No progress line");
+  app.add_option("--audit-fraction", policy.dispatch.audit_fraction,
+                 "Share of a simulated worker's results re-executed here after its probation")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option("--probation", policy.dispatch.probation,
+                 "First results of each simulated worker, all re-executed here")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   bool no_store = false;
   app.add_option("--store", policy.store,
                  "Experiment store directory: a restart continues the experiment it holds "

@@ -9,7 +9,8 @@
 // rated with it while that participant's rating writer stays matched: another participant
 // claiming it is refused, unacknowledged. Every refused rating is counted by reason in
 // ModelStatus. On an open domain any participant can still rate under a name of its own: that
-// is what DDS Security's authentication and permissions close (docs/SECURITY.md).
+// is what DDS Security's authentication and permissions close (docs/RELIABILITY.md, "Checks without
+// security").
 #pragma once
 
 #include <chrono>
