@@ -260,17 +260,6 @@ void Dispatcher::takeResults() {
       if (w != workers_.end()) w->second.outstanding.erase(id);
       assigned_.erase(a);
     }
-    if (failsAudit(r.data)) {
-      const std::string& worker = r.data.worker_id();
-      reject(rejection::kAuditMismatch, "worker " + worker + "'s outcome of episode " +
-                                            std::to_string(id) +
-                                            " differs from its re-execution here");
-      blame(worker, true);
-      if (std::find(queue_.begin(), queue_.end(), id) == queue_.end()) {
-        queue_.insert(queue_.begin(), id);
-      }
-      continue;
-    }
     if (const std::string bad = badOutcome(r.data); !bad.empty()) {
       // The worker's fault, not the episode's: it runs again, and the worker may be quarantined.
       reject(rejection::kBadOutcome, bad + "; episode " + std::to_string(id) + " runs again");
@@ -286,6 +275,18 @@ void Dispatcher::takeResults() {
                                  std::to_string(attempts_[id]) + " times: " + r.data.error());
       }
       std::cerr << "[arl-policy] " << r.data.error() << "; retrying\n";
+      if (std::find(queue_.begin(), queue_.end(), id) == queue_.end()) {
+        queue_.insert(queue_.begin(), id);
+      }
+      continue;
+    }
+    // Well-formed and not an error: the audit may re-execute it.
+    if (failsAudit(r.data)) {
+      const std::string& worker = r.data.worker_id();
+      reject(rejection::kAuditMismatch, "worker " + worker + "'s outcome of episode " +
+                                            std::to_string(id) +
+                                            " differs from its re-execution here");
+      blame(worker, true);
       if (std::find(queue_.begin(), queue_.end(), id) == queue_.end()) {
         queue_.insert(queue_.begin(), id);
       }
