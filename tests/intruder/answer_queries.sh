@@ -28,6 +28,14 @@ if diff <(grep -v wall_seconds "$WORK/inproc/summary.json") \
   echo "answer_queries: (the intruder's $won ratings left the result unchanged)"
 fi
 echo "answer_queries: without security the intruder won $won queries as 'intruder' (expected: only DDS Security stops it)"
+# Nor can point 0 stop reading: the intruder read samples of every topic of the experiment
+# (queries, trajectories, omega, every expert's acks...). Encryption and read permissions do.
+for topic in worker_status rollout_request rollout_result reward_request reward_reply \
+  reward_query expert_rating rating_ack experiment_status model_status; do
+  n=$(intruder_get intruder "['read'].get('arl/$topic', 0)")
+  [ "$n" -gt 0 ] || fail "the intruder read nothing on arl/$topic: the control is broken"
+done
+echo "answer_queries: the intruder read every topic: $(intruder_get intruder "['read']")"
 
 # 2. Impersonation of the real expert, once it has rated.
 E=impostor
