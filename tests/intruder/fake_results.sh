@@ -25,8 +25,9 @@ sent=$(intruder_get intruder "['results_sent']")
 read_requests=$(intruder_get intruder "['read'].get('arl/rollout_request', 0)")
 # The true reward is the policy service's own rollout of the mean policy: no evaluation rollout
 # goes to a worker (whose answer could be fabricated), so the requests are the 300 learning
-# rollouts exactly.
-[ "$read_requests" = 300 ] || fail "$read_requests rollout requests went out, not the 300 learning rollouts"
+# rollouts at most (the intruder may miss the first few, sent before its reader matched; with
+# evaluation rollouts on workers there would be 315).
+[ "$read_requests" -le 300 ] || fail "$read_requests rollout requests went out, more than the 300 learning rollouts"
 same_summary "$WORK/inproc/summary.json" "$WORK/attacked/summary.json"
 cmp "$WORK/inproc/seed-1.csv" "$WORK/attacked/seed-1.csv" || fail "the CSV differs under attack"
 n=$(rejected_count "$WORK/attacked-status.last" result_wrong_participant)
