@@ -30,7 +30,7 @@ compose_cleanup() {
   "${COMPOSE[@]}" down -v --remove-orphans -t 2 > /dev/null 2>&1 || true
 }
 eval "lib_$(declare -f cleanup)"
-cleanup() { compose_cleanup; lib_cleanup; }
+cleanup() { [ "$BASHPID" = "$LIB_MAIN_PID" ] || return 0; compose_cleanup; lib_cleanup; }
 trap cleanup EXIT
 
 # cfail MESSAGE: fail, with the last lines of every container's log.

@@ -9,7 +9,7 @@ IMAGE=${ARL_TEST_IMAGE:-arl:latest}
 CONTAINERS=()
 docker_cleanup() { for c in "${CONTAINERS[@]:-}"; do [ -n "$c" ] && docker rm -f -v "$c" > /dev/null 2>&1 || true; done; }
 eval "lib_$(declare -f cleanup)"
-cleanup() { docker_cleanup; lib_cleanup; }
+cleanup() { [ "$BASHPID" = "$LIB_MAIN_PID" ] || return 0; docker_cleanup; lib_cleanup; }
 trap cleanup EXIT
 
 "$SRC/deploy/docker/build-image.sh" "$BIN/.." "$IMAGE" 2>&1 | tee "$WORK/build.log" || fail "image build"

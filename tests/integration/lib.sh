@@ -11,7 +11,12 @@ PIDS=()
 # new participant's discovery; Fast DDS's own tool removes the ones no live process holds.
 command -v fastdds > /dev/null && fastdds shm clean > /dev/null 2>&1 || true
 
+# The shell that sourced this file: only it cleans up. A subshell (a command substitution, a
+# backgrounded command not yet exec'd) can run the EXIT trap too, and must not kill the test's
+# processes or remove its work dir under it.
+LIB_MAIN_PID=$BASHPID
 cleanup() {
+  [ "$BASHPID" = "$LIB_MAIN_PID" ] || return 0
   for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill "$p" 2>/dev/null || true; done
   sleep 0.3
   for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill -9 "$p" 2>/dev/null || true; done
@@ -35,7 +40,9 @@ fail() {
 # start NAME CMD...: runs CMD in the background with its output in $WORK/NAME.log
 start() {
   local name=$1; shift
-  "$@" > "$WORK/$name.log" 2>&1 &
+  # exec in a subshell without our EXIT trap: the recorded PID is the command's own (signals
+  # reach it), and a child that bash did not exec could otherwise run cleanup when signalled.
+  ( trap - EXIT; exec "$@" ) > "$WORK/$name.log" 2>&1 &
   PIDS+=("$!")
   eval "PID_${name//-/_}=$!"
 }

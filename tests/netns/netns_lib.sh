@@ -20,7 +20,7 @@ netns_cleanup() {
 }
 # lib.sh's EXIT trap runs `cleanup`; chain ours after it.
 eval "lib_$(declare -f cleanup)"
-cleanup() { lib_cleanup; netns_cleanup; }
+cleanup() { [ "$BASHPID" = "$LIB_MAIN_PID" ] || return 0; lib_cleanup; netns_cleanup; }
 trap cleanup EXIT
 
 # ns_add NAME: a namespace with loopback up; its full name is arl-NAME-TAG.
