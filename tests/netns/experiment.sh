@@ -7,8 +7,8 @@
 #      expires everywhere, the policy re-sends its reward request once the link is back, and the
 #      experiment ends with the same result;
 #   3. a worker partitioned away: worker 1's link down for 8 s mid-run; its lease expires, the
-#      policy re-assigns its episodes to worker 2, and whatever worker 1 sends once it is back is
-#      a late result that changes nothing: the same result;
+#      policy says so and re-assigns its episodes to worker 2, and whatever worker 1 sends once
+#      it is back is a late result that changes nothing: the same result;
 #   4. a lossy LAN: 20 % of the UDP packets into and out of the reward service's and the expert's
 #      hosts dropped at random for the whole run (nftables in their namespaces, counted); reliable
 #      DDS retransmits and the experiment ends with the same result.
@@ -74,9 +74,11 @@ echo "netns: the reward service's link down for 10 s mid-run, result = in-proces
 
 experiment partition
 wait_busy "$PID_partition_w1"
+# Mid-run: the policy is still running when the link goes down (on a fast machine the rest of
+# the run may end within the 8 s, on worker 2 alone: that is a partition too).
+kill -0 "$PID_partition_policy" 2>/dev/null || fail "partition: the policy finished before the cut"
 in_ns sw ip link set "$PORT_w1" down
 sleep 8
-kill -0 "$PID_partition_policy" 2>/dev/null || fail "partition: the policy finished while worker 1 was away"
 in_ns sw ip link set "$PORT_w1" up
 finish partition
 grep -q "worker partition-w1 lost; re-assigning" "$WORK/partition-policy.log" ||
