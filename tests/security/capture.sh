@@ -54,12 +54,25 @@ same_summary "$WORK/plain/summary.json" "$WORK/secure/summary.json"
 # gets a private /dev/shm (a mount namespace), copied every 20 ms while it runs.
 shm_run() {
   local name=$1; shift
+  if ! shm_try "$name" "$@"; then
+    # The start-up pairing stall of secure participants on Fast DDS 2.9.1 (docs/DEPLOY.md, "DDS
+    # Security", known problems): seen once in CI on this SHM-only run. It is not what this
+    # test checks (what the segments hold), so one fresh try, said out loud; a second stall fails.
+    grep -q "no rollout worker appeared" "$WORK/$name.log" || fail "$name: arl run over shared memory failed"
+    echo "RETRIED: $name stalled at start-up (no rollout worker paired); trying once more"
+    mv "$WORK/$name.log" "$WORK/$name.stalled.log"
+    rm -rf "$WORK/$name" "$WORK/$name.pcap" "$WORK/$name.done"
+    shm_try "$name" "$@" || fail "$name: arl run over shared memory failed (twice)"
+  fi
+  [ "$(stat -c %s "$WORK/$name.pcap")" -gt 100000 ] || fail "$name: no shared memory was seen"
+}
+shm_try() {
+  local name=$1; shift
   unshare -m --propagation private bash -c '
     mount -t tmpfs -o size=256m tmpfs /dev/shm || exit 3
     ( while [ ! -e "$1.done" ]; do cat /dev/shm/* >> "$1.pcap" 2> /dev/null; sleep 0.02; done ) &
     FASTDDS_BUILTIN_TRANSPORTS=SHM "$2" run "$3" --out "$1" --no-progress --domain "$4"       --experiment sec "${@:5}" > "$1.log" 2>&1
-    code=$?; touch "$1.done"; wait; exit $code' _ "$WORK/$name" "$BIN/arl" "$CONFIG" "$DOMAIN"     "$@" || fail "$name: arl run over shared memory failed"
-  [ "$(stat -c %s "$WORK/$name.pcap")" -gt 100000 ] || fail "$name: no shared memory was seen"
+    code=$?; touch "$1.done"; wait; exit $code' _ "$WORK/$name" "$BIN/arl" "$CONFIG" "$DOMAIN"     "$@"
 }
 shm_run shm_plain
 shm_run shm_secure --security "$WORK/secure/pki"
