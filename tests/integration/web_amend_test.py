@@ -14,11 +14,10 @@ import os
 import sys
 import time
 
-from selenium import webdriver
-from selenium.webdriver.chrome.options import Options
-from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
+
+from browser_lib import chrome, poll
 from selenium.webdriver.common.keys import Keys
 
 URL, SHOTS, SUMMARY, RESULT = sys.argv[1:5]
@@ -43,16 +42,7 @@ def shot(name):
 
 
 def wait(pred, what, timeout=30.0):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        try:
-            v = pred()
-            if v:
-                return v
-        except Exception:
-            pass
-        time.sleep(0.05)
-    fail("timed out waiting for " + what)
+    return poll(pred, timeout) or fail("timed out waiting for " + what)
 
 
 def keys(*ks):
@@ -86,13 +76,7 @@ def rate(value):
         wait(lambda: verdict() == "accepted", "the ack of %s" % value)
 
 
-opts = Options()
-for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-          "--window-size=1300,900", "--no-first-run", "--no-default-browser-check",
-          "--disable-background-networking", "--disable-extensions"]:
-    opts.add_argument(a)
-opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
+driver = chrome()
 try:
     driver.get(URL)
     q1 = wait(lambda: current(), "the first query")

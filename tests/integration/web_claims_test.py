@@ -10,10 +10,9 @@ import os
 import sys
 import time
 
-from selenium import webdriver
-from selenium.webdriver.chrome.options import Options
-from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
+
+from browser_lib import chrome, poll
 from selenium.webdriver.common.keys import Keys
 
 URL_C, URL_D, SHOTS = sys.argv[1:4]
@@ -23,11 +22,7 @@ drivers = []
 
 
 def browser():
-    o = Options()
-    for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-              "--window-size=1300,900", "--no-first-run", "--disable-extensions"]:
-        o.add_argument(a)
-    d = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+    d = chrome()
     drivers.append(d)
     return d
 
@@ -45,16 +40,7 @@ def fail(msg):
 
 
 def wait(pred, what, timeout=30.0):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        try:
-            v = pred()
-            if v:
-                return v
-        except Exception:
-            pass
-        time.sleep(0.05)
-    fail("timed out waiting for " + what)
+    return poll(pred, timeout) or fail("timed out waiting for " + what)
 
 
 def shown(d):

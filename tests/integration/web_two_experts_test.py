@@ -10,11 +10,10 @@ import os
 import sys
 import time
 
-from selenium import webdriver
-from selenium.webdriver.chrome.options import Options
-from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
+
+from browser_lib import chrome, poll
 from selenium.webdriver.common.keys import Keys
 
 URL_A, URL_B, SHOTS, SUMMARY, RESULT = sys.argv[1:6]
@@ -23,11 +22,7 @@ step = [0]
 
 
 def browser():
-    o = Options()
-    for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-              "--window-size=1300,900", "--no-first-run", "--disable-extensions"]:
-        o.add_argument(a)
-    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+    return chrome()
 
 
 def shot(d, name):
@@ -43,16 +38,7 @@ def fail(msg):
 
 
 def wait(pred, what, timeout=30.0):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        try:
-            v = pred()
-            if v:
-                return v
-        except Exception:
-            pass
-        time.sleep(0.05)
-    fail("timed out waiting for " + what)
+    return poll(pred, timeout) or fail("timed out waiting for " + what)
 
 
 def attr(d, id_, name):
