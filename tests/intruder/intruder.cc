@@ -89,7 +89,11 @@ class Intruder {
             : Clock::time_point::max();
     auto last_announce = Clock::now() - 1h;
     while (!arl::shutdownRequested() && Clock::now() < end) {
-      if (!o_.phantom.empty() && Clock::now() - last_announce > 500ms) {
+      // As a real worker does, announce only once the requests can reach us: a request sent
+      // before our reader matched the policy's writer is lost (VOLATILE), and the phantom would
+      // only time out instead of being tried.
+      if (!o_.phantom.empty() && Clock::now() - last_announce > 500ms &&
+          ad::waitForWriters(requests_in_.raw(), 1, std::chrono::milliseconds(0))) {
         ad::WorkerStatus s;
         s.worker_id(o_.phantom);
         s.experiment_id(o_.experiment);
