@@ -19,8 +19,12 @@ until [ "$(curl -s -o /dev/null -w '%{http_code}' --max-time 1 "$URL")" = 401 ];
   [ "$(date +%s)" -lt "$deadline" ] || cfail "the page did not answer on $URL (without token: 401 expected)"
   sleep 0.2
 done
-curl -s --max-time 2 -H "Authorization: Bearer $TOKEN" "$URL" | grep -qi "<html" ||
-  cfail "the page with its token is not HTML"
+# With the token: the page itself (within 10 s; the container's first answers can be slow).
+deadline=$(( $(date +%s) + 10 ))
+until curl -s --max-time 5 -H "Authorization: Bearer $TOKEN" "$URL" | grep -qi "<html"; do
+  [ "$(date +%s)" -lt "$deadline" ] || cfail "the page with its token is not HTML"
+  sleep 0.2
+done
 # Rate every query as it comes: 600 + episode % 300, until the policy finishes.
 python3 - "$URL" "$TOKEN" "$ARL_EXPERIMENT" > "$WORK/rater.log" 2>&1 <<'PY' &
 import json, sys, time, urllib.request, urllib.error
