@@ -98,11 +98,30 @@ int main(int argc, char** argv) {
   try {
     if (*estop) {
       arl::dds::Participant participant(estop_domain, "arl-estop", estop_security);
-      const bool heard = arl::dds::publishEmergencyStop(participant, estop_experiment, "arl estop",
-                                                        estop_reason, std::chrono::seconds(3));
-      std::cout << (heard ? "emergency stop sent"
-                          : "emergency stop sent; no bridge has matched yet")
-                << "\n";
+      const arl::dds::EmergencyStopReport report = arl::dds::publishEmergencyStop(
+          participant, estop_experiment, "arl estop", estop_reason, std::chrono::seconds(3));
+      const std::string of =
+          estop_experiment.empty() ? "" : " of experiment '" + estop_experiment + "'";
+      const auto join = [](const std::vector<std::string>& v) {
+        std::string out;
+        for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
+        return out;
+      };
+      std::cout << "emergency stop sent";
+      if (!report.heard.empty()) std::cout << "; heard by " << join(report.heard);
+      std::cout << "\n";
+      if (!report.unheard.empty()) {
+        std::cerr << "arl estop: NOT acknowledged by bridge(s)" << of << ": "
+                  << join(report.unheard)
+                  << " (announced on the domain but not reached within 3 s: stop them by hand)\n";
+        arl::dds::exitProcess(1);
+      }
+      if (report.heard.empty()) {
+        std::cout << "no arl-hw-bridge" << of << " has announced itself on domain "
+                  << estop_domain << " (" << report.readers
+                  << " stop reader(s) matched); the stop stays published only while this "
+                     "command runs\n";
+      }
       arl::dds::exitProcess(0);
     }
     if (*exp) return arl::runExperimentCommand(experiment);

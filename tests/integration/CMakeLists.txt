@@ -26,6 +26,11 @@ target_link_libraries(dds_plumbing_test PRIVATE arl_dds GTest::gtest_main)
 arl_warnings(dds_plumbing_test)
 gtest_discover_tests(dds_plumbing_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
 
+add_executable(emergency_stop_test emergency_stop_test.cc)
+target_link_libraries(emergency_stop_test PRIVATE arl_dds GTest::gtest_main)
+arl_warnings(emergency_stop_test)
+gtest_discover_tests(emergency_stop_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
+
 add_executable(expert_client_test expert_client_test.cc)
 target_link_libraries(expert_client_test PRIVATE arl_expert_client GTest::gtest_main)
 arl_warnings(expert_client_test)

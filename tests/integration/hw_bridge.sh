@@ -83,9 +83,16 @@ wait_for "$WORK/estop.port" "[0-9]" 10
 start bridge-estop "$BIN/arl-hw-bridge" --domain $DOMAIN --worker-id hw-estop-hw \
   --experiment hw-estop --robot 127.0.0.1:$(cat "$WORK/estop.port")
 wait_for "$WORK/bridge-estop.log" "connected to robot" 10
+# The bridge of another experiment (hw-limits) is still on the domain and may be matched first:
+# `arl estop` must still wait for this experiment's bridge (it once took the first match as
+# enough, exited, and the stop never reached hw-estop-hw).
+kill -0 "$PID_bridge_limits" 2>/dev/null || fail "set-up: the hw-limits bridge is not running"
 timeout 30 "$BIN/arl" estop --domain $DOMAIN --experiment hw-estop --reason "hand in the cell" \
   > "$WORK/estop.log" 2>&1 || fail "arl estop failed"
-wait_for "$WORK/bridge-estop.log" "EMERGENCY STOP: arl estop: hand in the cell" 10
+grep -q "heard by hw-estop-hw$" "$WORK/estop.log" || fail "arl estop did not report hw-estop-hw"
+grep -q "EMERGENCY STOP: arl estop: hand in the cell" "$WORK/bridge-estop.log" ||
+  fail "arl estop returned before the bridge had the stop"
+grep -q "hand in the cell" "$WORK/bridge-limits.log" && fail "the stop reached another experiment"
 start reward-estop "$BIN/arl-reward" --domain $DOMAIN --experiment hw-estop "$CFG" --set "$SHORT"
 start expert-estop "$BIN/arl-expert" programmed --domain $DOMAIN --experiment hw-estop "$CFG" --set "$SHORT"
 if timeout 120 "$BIN/arl-policy" --domain $DOMAIN --experiment hw-estop "$CFG" --set "$SHORT" \

@@ -75,11 +75,14 @@ fd::ContentFilteredTopic* Participant::filteredTopic(fd::Topic* related, const s
   return t;
 }
 
-fd::DataWriter* Participant::createWriter(fd::Topic* topic, TopicClass c) {
+fd::DataWriter* Participant::createWriter(fd::Topic* topic, TopicClass c,
+                                          fd::DataWriterListener* listener) {
   fd::DataWriterQos qos = writerQos(c);
   // A profile of the class's name in the loaded XML replaces the compiled-in preset.
   publisher_->get_datawriter_qos_from_profile(profileName(c), qos);
-  fd::DataWriter* w = publisher_->create_datawriter(topic, qos);
+  fd::DataWriter* w = publisher_->create_datawriter(
+      topic, qos, listener,
+      listener ? fd::StatusMask::publication_matched() : fd::StatusMask::all());
   if (!w) throw std::runtime_error(grantHint("writer", topic->get_name()));
   return w;
 }

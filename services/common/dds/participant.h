@@ -14,6 +14,7 @@
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -60,7 +61,9 @@ class Participant {
                                           const std::string& expression,
                                           const std::vector<std::string>& parameters,
                                           const char* filter_class);
-  fd::DataWriter* createWriter(fd::Topic* topic, TopicClass c);
+  // listener: told of publication matches from the writer's first moment (none missed).
+  fd::DataWriter* createWriter(fd::Topic* topic, TopicClass c,
+                               fd::DataWriterListener* listener = nullptr);
   fd::DataReader* createReader(fd::TopicDescription* topic, TopicClass c);
 
   fd::DomainParticipant* get() const { return participant_; }
@@ -94,8 +97,9 @@ bool waitForWriters(fd::DataReader* reader, int count, std::chrono::milliseconds
 template <class T>
 class Writer {
  public:
-  Writer(Participant& p, const std::string& topic, TopicClass c)
-      : writer_(p.createWriter(p.topic<T>(topic), c)) {}
+  Writer(Participant& p, const std::string& topic, TopicClass c,
+         fd::DataWriterListener* listener = nullptr)
+      : writer_(p.createWriter(p.topic<T>(topic), c, listener)) {}
   // False when the sample could not be queued within the reliability's max_blocking_time.
   bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
   bool dispose(const T& sample) {

@@ -10,6 +10,7 @@
 #include <set>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -79,6 +80,31 @@ class MatchedWriters : public eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::DataReader* reader_;
   std::mutex mutex_;
   std::set<WriterId> writers_;
+};
+
+// The participants whose readers a writer has matched: the listener given to the writer at its
+// creation (Writer's `listener`), so that no match is missed.
+class MatchedReaders : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const WriterId r = writerOf(s.last_subscription_handle);  // a reader's GUID, same layout
+    if (s.current_count_change > 0) readers_.insert(r);
+    if (s.current_count_change < 0) readers_.erase(r);
+  }
+  // Whether a reader of participant `p` is matched now.
+  bool participantMatched(const ParticipantId& p) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const WriterId& r : readers_) {
+      if (participantOf(r) == p) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::set<WriterId> readers_;
 };
 
 }  // namespace arl::dds
