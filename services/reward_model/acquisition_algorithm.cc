@@ -34,9 +34,13 @@ double AcquisitionAlgorithm::incumbent() const {
 void AcquisitionAlgorithm::fitAfterRating() {
   if (options_.fit_hyperparameters && model_.size() >= options_.fit_after_ratings &&
       model_.size() > 0) {
+    const int fit_index = fits_++;
+    std::function<void(int)> progress;
+    if (fit_progress_) progress = [&](int evaluations) { fit_progress_(fit_index, evaluations); };
     const RewardModel::FitResult fit =
         model_.fitHyperparameters(options_.bounds, options_.restarts,
-                                  seed_ + static_cast<std::uint64_t>(fits_++), options_.prior);
+                                  seed_ + static_cast<std::uint64_t>(fit_index), options_.prior,
+                                  progress);
     not_positive_definite_ += fit.not_positive_definite;
   }
 }

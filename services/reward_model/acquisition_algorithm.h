@@ -112,6 +112,10 @@ class AcquisitionAlgorithm {
   int fits() const { return fits_; }
   int notPositiveDefinite() const { return not_positive_definite_; }
 
+  // Called during every hyperparameter fit, after each evaluation of its objective, with the
+  // number of fits before this one and the evaluations so far.
+  void onFitProgress(std::function<void(int fit, int evaluations)> f) { fit_progress_ = std::move(f); }
+
   const RewardModel& model() const { return model_; }
   const AcquisitionFunction& function() const { return *function_; }
   int queries() const { return queries_; }
@@ -138,6 +142,7 @@ class AcquisitionAlgorithm {
   int withdrawn_ = 0;  // of which taken back (undo): they no longer count against the budget
   StopCounts stops_;
   int fits_ = 0;
+  std::function<void(int, int)> fit_progress_;
   int not_positive_definite_ = 0;
   double outcome_scale_ = 1.0;
   bool scale_fixed_ = false;

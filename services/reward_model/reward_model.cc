@@ -65,6 +65,7 @@ Hyperparameters fromLog(const std::vector<double>& x) {
 struct FitContext {
   const RewardModel* model;
   const HyperPrior* prior;
+  const std::function<void(int)>* progress;
   int evaluations = 0;
   int not_positive_definite = 0;
   double best_value = -std::numeric_limits<double>::infinity();
@@ -93,6 +94,7 @@ double fitObjective(const std::vector<double>& x, std::vector<double>& grad, voi
     ctx->best_value = value;
     ctx->best_x = x;
   }
+  if (*ctx->progress) (*ctx->progress)(ctx->evaluations);
   return value;
 }
 
@@ -304,7 +306,8 @@ double RewardModel::logPosterior(const HyperPrior& prior) const {
 
 RewardModel::FitResult RewardModel::fitHyperparameters(const HyperparameterBounds& bounds,
                                                        int restarts, std::uint64_t seed,
-                                                       const HyperPrior& prior) {
+                                                       const HyperPrior& prior,
+                                                       const std::function<void(int)>& progress) {
   if (prior.enabled) prior.validate();
   FitResult result;
   if (ratings_.size() == 0) return result;
@@ -328,6 +331,7 @@ RewardModel::FitResult RewardModel::fitHyperparameters(const HyperparameterBound
   FitContext ctx;
   ctx.model = this;
   ctx.prior = &prior;
+  ctx.progress = &progress;
   std::mt19937_64 rng(seed);
   for (int r = 0; r <= restarts; ++r) {
     std::vector<double> x = toLog(hyperparameters_);

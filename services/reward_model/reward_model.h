@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -77,8 +78,11 @@ class RewardModel {
   // Maximises the log marginal likelihood (plus log p(theta) if `prior` is enabled: a MAP fit)
   // with NLopt L-BFGS in log space within `bounds`, from the current theta and `restarts`
   // random starts drawn uniformly in the log box from `seed`. Keeps the best.
+  // `progress`, if set, is called after each evaluation of the objective with the count so far
+  // (a caller may log a slow fit; the crash tests die inside one).
   FitResult fitHyperparameters(const HyperparameterBounds& bounds, int restarts, std::uint64_t seed,
-                               const HyperPrior& prior = HyperPrior{});
+                               const HyperPrior& prior = HyperPrior{},
+                               const std::function<void(int evaluations)>& progress = {});
 
  private:
   double priorMeanValue() const;

@@ -69,6 +69,26 @@ line=$(python3 "$CHECK" "$WORK/$name/store/experiment.sqlite" "$WORK/$name/queri
 echo "$name: arl-reward died after the 5th commit, before its ack; restarted, summary identical, $line"
 passed=$((passed + 1))
 
+# Inside a hyperparameter fit: arl-reward dies at the second evaluation of the objective in the
+# fit that follows its 3rd, then (another run) its 10th stored rating (of 12): after the commit and the
+# ack, with the model's new hyperparameters half-found. The restarted service replays the store
+# and fits again from the same seed: identical result, nothing lost or stored twice.
+for n in 3 10; do
+  name=fit-$n
+  ARL_CRASH_IN_FIT=$n "$BIN/arl" run "$CFG" --set "$SET" --workers 2 --domain $DOMAIN \
+    --out "$WORK/$name" --no-progress > "$WORK/$name.log" 2>&1 || fail "$name: arl run failed"
+  grep -q "ARL_CRASH_IN_FIT=$n: dying inside the hyperparameter fit" "$WORK/$name.log" ||
+    fail "$name: no crash inside a fit"
+  grep -q "restart [0-9]* of" "$WORK/$name.log" || fail "$name: arl-reward was not restarted"
+  same_summary "$WORK/ref/summary.json" "$WORK/$name/summary.json"
+  acked=$(sed -n 's/.* \([0-9]*\) ratings acknowledged as stored/\1/p' "$WORK/$name.log" |
+          paste -sd+ | bc)
+  line=$(python3 "$CHECK" "$WORK/$name/store/experiment.sqlite" "$WORK/$name/queries-1.csv" \
+         "$acked") || fail "$name: $line"
+  echo "$name: arl-reward died inside the fit after rating $n; restarted, summary identical, $line"
+  passed=$((passed + 1))
+done
+
 # Power cut: freeze both services, copy the store files as they are on disk, let them go on.
 for k in 1 2; do
   name="snapshot-$k"

@@ -334,6 +334,25 @@ TEST(RewardModelTest, DuplicateOutcomesStayWellDefined) {
 
 // --- hyperparameter fit -----------------------------------------------------------------------
 
+// The progress callback sees every evaluation, in order, and does not change the fit.
+TEST(RewardModelTest, FitProgressCountsEveryEvaluationAndChangesNothing) {
+  RewardModel a(1, isotropic(30.0, 3.0, 30.0));
+  for (int i = 0; i < 30; ++i) {
+    const double x = 0.3 * i;
+    a.addRating(Eigen::VectorXd::Constant(1, x), 100.0 * std::sin(x) + (i % 3) * 5.0);
+  }
+  RewardModel b = a;
+  std::vector<int> seen;
+  const RewardModel::FitResult with =
+      a.fitHyperparameters(HyperparameterBounds{}, 2, 3, HyperPrior{},
+                           [&](int evaluations) { seen.push_back(evaluations); });
+  const RewardModel::FitResult without = b.fitHyperparameters(HyperparameterBounds{}, 2, 3);
+  ASSERT_EQ(static_cast<int>(seen.size()), with.evaluations);
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], static_cast<int>(i) + 1);
+  EXPECT_EQ(with.evaluations, without.evaluations);
+  EXPECT_EQ(a.hyperparameters().toString(), b.hyperparameters().toString());
+}
+
 TEST(RewardModelTest, FittedNoiseMatchesKnownNoise) {
   // y = 100 sin(x) + N(0, 10^2), 200 points on [0, 10].
   std::mt19937_64 rng(2024);

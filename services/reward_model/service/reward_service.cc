@@ -108,7 +108,21 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
       status_(participant, topics::kModelStatus, dds::TopicClass::kState),
       book_(config.query().scale_min(), config.query().scale_max(), !options_.vanilla),
-      journal_(store_dir, experiment_id_, config, store_options) {}
+      journal_(store_dir, experiment_id_, config, store_options) {
+  // The second fault-injection point: with ARL_CRASH_IN_FIT=N, the process dies (as by kill -9)
+  // in the middle of the hyperparameter fit that follows the N-th stored rating, received live
+  // (the fits of a replay after the restart pass it).
+  if (const char* at = std::getenv("ARL_CRASH_IN_FIT")) {
+    const std::string n = at;
+    acquisition_.onFitProgress([this, n](int, int evaluations) {
+      if (live_ratings_ > 0 && evaluations == 2 && std::to_string(journal_.ratings()) == n) {
+        std::cerr << "[arl-reward] ARL_CRASH_IN_FIT=" << n
+                  << ": dying inside the hyperparameter fit\n";
+        std::_Exit(137);
+      }
+    });
+  }
+}
 
 void RewardService::run() {
   dds::DataWaiter waiter;
@@ -392,6 +406,7 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       try {
         journal_.recordRating(pending_slot_, stored);  // committed before the ack is sent
         crashPoint(journal_.ratings());
+        ++live_ratings_;
         ack.verdict(arl::dds::RATING_ACCEPTED);
         rated_queries_.insert(rating.query_id());
         accepted = stored.rating();

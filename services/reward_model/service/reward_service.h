@@ -105,6 +105,7 @@ class RewardService {
   static constexpr double kRejectedPerSecond = 50.0;
   SenderBudget budget_{kRejectedPerSecond, 2 * kRejectedPerSecond};
   std::uint64_t dropped_ratings_ = 0;
+  std::uint64_t live_ratings_ = 0;  // ratings stored by this process (not replayed)
   std::chrono::steady_clock::time_point last_flood_report_;
   std::map<std::string, dds::ParticipantId> expert_participant_;  // expert_id -> who holds it
   std::map<std::string, std::uint64_t> rejections_;               // refused ratings by reason
