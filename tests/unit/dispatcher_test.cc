@@ -258,5 +258,55 @@ TEST_F(DispatcherTest, AWorkerThatOnlyTimesOutIsQuarantined) {
   EXPECT_EQ(rejected(rejection::kTimeout), 2u);
 }
 
+// Issue 9, point 5: a worker partitioned away (its announcements stop) has its episode
+// re-dispatched; when it is back, its late result for that episode is refused, and the result
+// kept is the one from the worker the episode was re-assigned to.
+TEST_F(DispatcherTest, ALateResultFromAPartitionedWorkerIsIgnored) {
+  options_.worker_lease = 400ms;
+  options_.in_flight = 1;
+  start();
+  Peer w1("dispatch-test-w1"), w2("dispatch-test-w2");
+  join(w1, "w1");
+  join(w2, "w2");
+  d_->submit({episode(1)});
+  const auto first = nextRequest(w1);
+  ASSERT_TRUE(first);
+  const std::string cut_id = first->worker_id(), kept_id = cut_id == "w1" ? "w2" : "w1";
+  Peer& cut = cut_id == "w1" ? w1 : w2;
+  Peer& kept = cut_id == "w1" ? w2 : w1;
+  // The partition: only `kept` is heard until the episode has been sent to it.
+  std::optional<arl::dds::RolloutRequest> again;
+  ASSERT_TRUE(pumpUntil(
+      [&] {
+        kept.announce(kept_id);
+        for (auto& r : kept.requests.take()) {
+          if (r.valid() && r.data.worker_id() == kept_id && r.data.episode_id() == 1) again = r.data;
+        }
+        return again.has_value();
+      },
+      10s))
+      << "episode 1 was not re-assigned after " << cut_id << " fell silent";
+  // The partition heals: the cut worker is heard again (both announce from now on, so that
+  // the episode stays with `kept`) and delivers its late result.
+  const auto both_alive = [&] {
+    kept.announce(kept_id);
+    cut.announce(cut_id);
+    const auto live = d_->liveWorkers();
+    return std::find(live.begin(), live.end(), cut_id) != live.end();
+  };
+  ASSERT_TRUE(pumpUntil(both_alive));
+  const std::uint64_t refused_before = rejected(rejection::kNotAssigned);
+  cut.answer(1, cut_id, {-1.0, -1.0});
+  ASSERT_TRUE(pumpUntil([&] {
+    both_alive();
+    return rejected(rejection::kNotAssigned) == refused_before + 1;
+  })) << "the late result was not refused";
+  EXPECT_FALSE(d_->finished(1));
+  EXPECT_EQ(rejected(rejection::kAuditMismatch), 0u);  // refused unread, not audited
+  kept.answer(1, kept_id, truth(episode(1)));
+  ASSERT_TRUE(finished(1));
+  EXPECT_EQ(d_->collect({1}).at(1).outcome(), truth(episode(1)));
+}
+
 }  // namespace
 }  // namespace arl

@@ -99,6 +99,12 @@ void Dispatcher::expireWorkers(std::vector<std::uint64_t>* orphans) {
       std::cerr << "[arl-policy] worker " << it->first << " lost; re-assigning "
                 << it->second.outstanding.size() << " rollout(s)\n";
       orphans->insert(orphans->end(), it->second.outstanding.begin(), it->second.outstanding.end());
+      // A lost worker forfeits its episodes: when it is back (a partition healed), its late
+      // results for them are refused as not assigned. (A worker only slow keeps its claim: its
+      // timed-out episode goes to another as well, and the first correct result is kept.)
+      for (std::uint64_t id : it->second.outstanding) {
+        if (auto a = assignees_.find(id); a != assignees_.end()) a->second.erase(it->first);
+      }
       it = workers_.erase(it);
     } else {
       ++it;
