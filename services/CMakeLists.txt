@@ -21,6 +21,14 @@ find_package(OpenSSL REQUIRED)
 target_link_libraries(arl_dds PUBLIC arl_idl arl_sim fastrtps PRIVATE OpenSSL::Crypto)
 arl_warnings(arl_dds)
 
+# arl_checks: what services check of each incoming DDS message before using it (pure
+# functions over the IDL types; the services and fuzz/dds_messages_fuzz run the same code).
+add_library(arl_checks STATIC common/message_checks.cc reward_model/service/rating_verdict.cc)
+target_include_directories(arl_checks PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_checks PUBLIC arl_idl)
+arl_warnings(arl_checks)
+target_link_libraries(arl_dds PUBLIC arl_checks)
+
 # arl_report: experiment directories (CSV, summary.json, SVG curves).
 add_library(arl_report STATIC common/report.cc common/grasp_report.cc)
 target_include_directories(arl_report PUBLIC ${PROJECT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 #include "clients/expert/programmed_expert.h"
 #include "services/common/config.h"
 #include "services/common/convert.h"
+#include "services/common/message_checks.h"
 #include "services/common/shutdown.h"
 #include "services/experiment/experiment.h"
 
@@ -32,6 +33,10 @@ void ExpertClient::run(const RatingPolicy& rate) {
       const arl::dds::RewardQuery& query = q.data;
       if (!experiment_id_.empty() && query.experiment_id() != experiment_id_) continue;
       const auto key = std::make_pair(query.experiment_id(), query.query_id());
+      if (const std::string bad = rewardQueryProblem(query); !bad.empty()) {
+        if (unusable_.insert(key).second) std::cerr << "[" << expert_id_ << "] " << bad << "\n";
+        continue;
+      }
       auto it = answers_.find(key);
       if (it == answers_.end()) {
         const std::optional<double> r = rate(query);

@@ -44,6 +44,7 @@ class ExpertClient {
   // Send `a` unless acknowledged; a rating is never asked for twice.
   void send(Answer& a);
   std::map<std::pair<std::string, std::uint64_t>, Answer> answers_;  // by (experiment, query)
+  std::set<std::pair<std::string, std::uint64_t>> unusable_;  // malformed queries, reported once
   int accepted_ = 0;
 };
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <iostream>
 
+#include "services/common/message_checks.h"
+
 namespace arl {
 
 namespace {
@@ -69,6 +71,11 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
       const arl::dds::RewardQuery& query = q.data;
       if (!experiment_id_.empty() && query.experiment_id() != experiment_id_) continue;
       const Key key{query.experiment_id(), query.query_id()};
+      if (const std::string bad = rewardQueryProblem(query); !bad.empty()) {
+        // Not shown: a scale the bar cannot span, or an outcome that cannot be drawn.
+        if (unusable_.insert(key).second) std::cerr << "[" << expert_id_ << "] " << bad << "\n";
+        continue;
+      }
       keys_[q.info.instance_handle] = key;
       if (closed_.count(key)) continue;
       const auto s = sent_.find(key);

@@ -13,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -170,6 +171,7 @@ class RatingDesk {
   std::uint64_t next_ack_ = 1;
   std::map<Key, PendingQuery> pending_;
   std::map<Key, bool> closed_;  // answered (by anyone): a late re-announcement is not news
+  std::set<Key> unusable_;      // malformed queries (rewardQueryProblem), reported once
   std::map<dds::fd::InstanceHandle_t, Key> keys_;  // a dispose carries only the instance
   std::map<Key, Sent> sent_;
   std::deque<AckEvent> acks_seen_;  // the latest few hundred

@@ -62,6 +62,9 @@ TEST(ExpertClientTest, ResendsAnUnacknowledgedRatingOnReannouncementAndStopsOnce
   q.experiment_id("ec-test");
   q.query_id(7);
   q.episode_id(3);
+  q.scale_min(0.0);  // a query as the reward service sends it (clients refuse an empty scale)
+  q.scale_max(1000.0);
+  q.outcome({0.5});
   ASSERT_TRUE(queries.waitForReaders(1, 10s));
   ASSERT_TRUE(queries.write(q));
   // The expert answers into the void: nobody reads ratings yet.

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "services/common/convert.h"
+#include "services/common/message_checks.h"
 #include "services/common/shutdown.h"
 
 namespace arl {
@@ -73,6 +74,10 @@ void Dispatcher::pollWorkers() {
       continue;
     }
     if (!s.data.experiment_id().empty() && s.data.experiment_id() != experiment_id_) continue;
+    if (const std::string bad = workerStatusProblem(s.data); !bad.empty()) {
+      reject(rejection::kBadAnnouncement, "a WorkerStatus refused: " + bad);
+      continue;
+    }
     auto known = workers_.find(id);
     if (known != workers_.end() && known->second.participant != from) {
       // The id is held by a live worker of another participant: an impostor, or a second
@@ -196,20 +201,6 @@ void Dispatcher::requeue(std::uint64_t id) {
   ++reassignments_;
 }
 
-std::string Dispatcher::badOutcome(const arl::dds::RolloutResult& r) const {
-  if (options_.outcome_dim <= 0 || !r.error().empty()) return "";
-  const std::string who =
-      "worker " + r.worker_id() + " returned for episode " + std::to_string(r.episode_id()) + " ";
-  if (static_cast<int>(r.outcome().size()) != options_.outcome_dim) {
-    return who + std::to_string(r.outcome().size()) + " outcome values (the task has " +
-           std::to_string(options_.outcome_dim) + ")";
-  }
-  for (const double v : r.outcome()) {
-    if (!std::isfinite(v)) return who + "a non-finite outcome";
-  }
-  return "";
-}
-
 std::string Dispatcher::unauthorised(const dds::Received<arl::dds::RolloutResult>& r) {
   const std::string& worker = r.data.worker_id();
   const std::uint64_t id = r.data.episode_id();
@@ -266,7 +257,7 @@ void Dispatcher::takeResults() {
       if (w != workers_.end()) w->second.outstanding.erase(id);
       assigned_.erase(a);
     }
-    if (const std::string bad = badOutcome(r.data); !bad.empty()) {
+    if (const std::string bad = rolloutResultProblem(r.data, options_.outcome_dim); !bad.empty()) {
       // The worker's fault, not the episode's: it runs again, and the worker may be quarantined.
       reject(rejection::kBadOutcome, bad + "; episode " + std::to_string(id) + " runs again");
       blame(r.data.worker_id());

@@ -63,6 +63,8 @@ inline constexpr const char* kAuditMismatch = "result_audit_mismatch";  // re-ex
 inline constexpr const char* kTimeout = "result_timeout";               // none in time
 // a WorkerStatus for a worker id another live participant holds
 inline constexpr const char* kWorkerIdTaken = "status_worker_id_taken";
+// a WorkerStatus with an empty or oversized worker id, or an unbounded task list
+inline constexpr const char* kBadAnnouncement = "status_invalid";
 }  // namespace rejection
 
 class Dispatcher {
@@ -117,8 +119,6 @@ class Dispatcher {
   // One round of dispatch: results in, lost or late work re-queued, queued work sent.
   void pump();
   void takeResults();
-  // Why a result cannot be used (empty: it can).
-  std::string badOutcome(const arl::dds::RolloutResult& r) const;
   // Why a result's sender may not answer for the episode (empty: it may); counts the reason.
   std::string unauthorised(const dds::Received<arl::dds::RolloutResult>& r);
   // Whether the audit re-executed the episode and found another outcome.

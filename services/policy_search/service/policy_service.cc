@@ -9,6 +9,7 @@
 #include "services/common/config.h"
 #include "services/common/convert.h"
 #include "services/common/dds/topics.h"
+#include "services/common/message_checks.h"
 #include "services/common/shutdown.h"
 
 namespace arl {
@@ -80,13 +81,9 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
             r.data.iteration() != request.iteration()) {
           continue;
         }
-        if (!r.data.error().empty()) {
-          throw std::runtime_error("reward model: " + r.data.error());
-        }
-        if (r.data.mean().size() != request.episode_ids().size()) {
-          throw std::runtime_error("reward model replied with " +
-                                   std::to_string(r.data.mean().size()) + " rewards for " +
-                                   std::to_string(request.episode_ids().size()) + " episodes");
+        if (const std::string bad = rewardReplyProblem(r.data, request.episode_ids().size());
+            !bad.empty()) {
+          throw std::runtime_error(bad);
         }
         return r.data;
       }

@@ -9,18 +9,15 @@
 
 #include "services/common/config.h"
 #include "services/common/convert.h"
+#include "services/common/message_checks.h"
 #include "services/common/record_convert.h"
 #include "services/common/shutdown.h"
+#include "services/reward_model/service/rating_verdict.h"
 
 namespace arl {
 namespace {
 
 using namespace std::chrono_literals;
-
-// Longer expert ids are refused (and not echoed back): a client's name, not a payload.
-constexpr std::size_t kMaxExpertId = 256;
-// A request is one iteration's sample window: far fewer episodes than this.
-constexpr std::size_t kMaxEpisodesPerRequest = 100000;
 
 // The DDS writer a sample came from: the sender whose cost SenderBudget bounds.
 std::string senderOf(const eprosima::fastdds::dds::SampleInfo& info) {
@@ -167,25 +164,7 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request, bool r
   reply.iteration(request.iteration());
   reply.request_id(request.request_id());
   try {
-    if (static_cast<int>(d) != task_->outcomeDim() || request.outcomes().size() != n * d ||
-        request.seeds().size() != n || request.omegas().size() != n * w ||
-        request.trajectories().size() != n) {
-      throw std::invalid_argument("RewardRequest for iteration " +
-                                  std::to_string(request.iteration()) +
-                                  ": sizes of outcomes, seeds, omegas and trajectories disagree");
-    }
-    if (n > kMaxEpisodesPerRequest) {
-      throw std::invalid_argument(
-          "RewardRequest for iteration " + std::to_string(request.iteration()) + " carries " +
-          std::to_string(n) + " episodes (at most " + std::to_string(kMaxEpisodesPerRequest) + ")");
-    }
-    for (std::size_t i = 0; i < n * d; ++i) {
-      if (!std::isfinite(request.outcomes()[i])) {
-        throw std::invalid_argument(
-            "RewardRequest for iteration " + std::to_string(request.iteration()) + ": episode " +
-            std::to_string(request.episode_ids()[i / d]) + " has a non-finite outcome");
-      }
-    }
+    checkRewardRequest(request, task_->outcomeDim());
     // Stored before the episodes are used: a restart replays exactly what was received.
     if (!replaying) journal_.recordRequest(request);
     current_iteration_ = request.iteration();
@@ -351,17 +330,15 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
     arl::dds::RatingAck ack;
     ack.experiment_id(experiment_id_);
     ack.query_id(rating.query_id());
-    const bool oversized = rating.expert_id().size() > kMaxExpertId;
-    ack.expert_id(oversized ? std::string() : rating.expert_id());
-    const double lo = config_.query().scale_min(), hi = config_.query().scale_max();
+    const std::string form = ratingFormProblem(rating);
+    ack.expert_id(form.empty() ? rating.expert_id() : std::string());  // never echo a huge id
     std::ostringstream why;
     const store::StoredRating* kept = journal_.ratingOf(rating.query_id());
     bool stored_now = false;
     std::string refused;  // the sender may not rate as it claims (counted by unauthorisedSender)
-    if (oversized) {
+    if (!form.empty()) {
       ack.verdict(arl::dds::RATING_INVALID);
-      why << "expert_id has " << rating.expert_id().size() << " characters (at most "
-          << kMaxExpertId << ")";
+      why << form;
     } else if (refused = unauthorisedSender(r); !refused.empty()) {
       // Not acknowledged: the sender learns nothing, and a real client whose rating this was
       // (a match not yet seen) sends it again on the query's next announcement.
@@ -375,51 +352,39 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       continue;
     } else if (rating.amends_version() > 0) {
       stored_now = handleAmendment(rating, ack, why);
-    } else if (kept && kept->expert_id == rating.expert_id() &&
-               (kept->rating == rating.rating() ||
-                (rating.cant_judge() && std::isnan(kept->rating)))) {
-      // The expert's own rating again (its ack was lost, or it re-sent): it is kept, once.
-      ack.verdict(arl::dds::RATING_ACCEPTED);
-      why << "query " << rating.query_id() << ": this rating is already stored";
-    } else if (rated_queries_.count(rating.query_id())) {
-      ack.verdict(arl::dds::RATING_ALREADY_RATED);
-      const RatingRecord* first = book_.ofQuery(rating.query_id());
-      const std::string who = first ? first->expert_id : (kept ? kept->expert_id : "");
-      ack.rated_by(who);
-      why << "query " << rating.query_id() << " was already rated"
-          << (who.empty() ? "" : " by " + who);
-    } else if (!waiting_for || *waiting_for != rating.query_id() || accepted) {
-      ack.verdict(arl::dds::RATING_UNKNOWN_QUERY);
-      why << "query " << rating.query_id() << " is not pending";
-    } else if (rating.cant_judge() && options_.vanilla) {
-      ack.verdict(arl::dds::RATING_NOT_ALLOWED);
-      why << "vanilla RL needs a rating of every rollout: \"can't judge\" is not allowed";
-    } else if (!rating.cant_judge() && !std::isfinite(rating.rating())) {
-      ack.verdict(arl::dds::RATING_NOT_FINITE);
-      why << "the rating is not a finite number";
-    } else if (!rating.cant_judge() && (rating.rating() < lo || rating.rating() > hi)) {
-      ack.verdict(arl::dds::RATING_OUT_OF_RANGE);
-      why << "rating " << rating.rating() << " outside [" << lo << ", " << hi << "]";
     } else {
-      arl::dds::ExpertRating stored = rating;
-      if (rating.cant_judge()) stored.rating(kCantJudge);
-      try {
-        journal_.recordRating(pending_slot_, stored);  // committed before the ack is sent
-        crashPoint(journal_.ratings());
-        ++live_ratings_;
-        ack.verdict(arl::dds::RATING_ACCEPTED);
-        rated_queries_.insert(rating.query_id());
-        accepted = stored.rating();
-        stored_now = true;
-        // The provenance of the record (client, the expert's time, what was visible).
-        book_.submit(RatingSubmission{rating.query_id(), rating.expert_id(), rating.rating(),
-                                      rating.client_kind(), rating.expert_seconds(),
-                                      rating.prediction_visible(), rating.cant_judge()});
-      } catch (const store::StoreError& e) {
-        ack.verdict(arl::dds::RATING_NOT_STORED);
-        why << "the rating could not be stored, send it again later: " << e.what();
-        std::cerr << "[arl-reward] rating of query " << rating.query_id()
-                  << " refused, not stored: " << e.what() << "\n";
+      RatingContext context;
+      context.scale_min = config_.query().scale_min();
+      context.scale_max = config_.query().scale_max();
+      context.vanilla = options_.vanilla;
+      if (waiting_for && !accepted) context.pending = *waiting_for;
+      if (kept) context.kept = RatingContext::Kept{kept->expert_id, kept->rating};
+      context.already_rated = rated_queries_.count(rating.query_id()) > 0;
+      const RatingRecord* first = book_.ofQuery(rating.query_id());
+      context.rated_by = first ? first->expert_id : (kept ? kept->expert_id : "");
+      const RatingJudgement judgement = judgeRating(rating, context);
+      ack.verdict(judgement.verdict);
+      why << judgement.reason;
+      if (judgement.action == RatingAction::kStore) {
+        arl::dds::ExpertRating stored = rating;
+        if (rating.cant_judge()) stored.rating(kCantJudge);
+        try {
+          journal_.recordRating(pending_slot_, stored);  // committed before the ack is sent
+          crashPoint(journal_.ratings());
+          ++live_ratings_;
+          rated_queries_.insert(rating.query_id());
+          accepted = stored.rating();
+          stored_now = true;
+          // The provenance of the record (client, the expert's time, what was visible).
+          book_.submit(RatingSubmission{rating.query_id(), rating.expert_id(), rating.rating(),
+                                        rating.client_kind(), rating.expert_seconds(),
+                                        rating.prediction_visible(), rating.cant_judge()});
+        } catch (const store::StoreError& e) {
+          ack.verdict(arl::dds::RATING_NOT_STORED);
+          why << "the rating could not be stored, send it again later: " << e.what();
+          std::cerr << "[arl-reward] rating of query " << rating.query_id()
+                    << " refused, not stored: " << e.what() << "\n";
+        }
       }
     }
     ack.reason(why.str());
