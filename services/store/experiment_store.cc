@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <thread>
 
 namespace arl::store {
 namespace {
@@ -105,10 +106,28 @@ std::string storeFile(const std::string& dir) {
   return (std::filesystem::path(dir) / "experiment.sqlite").string();
 }
 
+void ExperimentStore::switchToWal(int busy_ms) {
+  // Two processes creating one store at once (arl-reward and arl-policy, or a service restarted
+  // by `arl run` while the other starts) race in the switch to WAL: SQLite answers the loser
+  // SQLITE_BUSY without calling the busy handler, or SQLITE_IOERR while the winner creates the
+  // -wal file. Both are transient: try again until the busy time-out.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(busy_ms);
+  for (int attempt = 0;; ++attempt) {
+    try {
+      db_.exec("PRAGMA journal_mode=WAL");
+      return;
+    } catch (const StoreError& e) {
+      const bool transient = e.code() == SQLITE_BUSY || e.code() == SQLITE_IOERR;
+      if (!transient || std::chrono::steady_clock::now() >= deadline) throw;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::min(2 + 2 * attempt, 50)));
+  }
+}
+
 ExperimentStore::ExperimentStore(const std::string& file, StoreOptions options)
     : db_(file, !options.existing, options.busy_ms) {
   // A power cut loses nothing committed: WAL with a sync of the log on every commit.
-  if (!options.existing) db_.exec("PRAGMA journal_mode=WAL");
+  if (!options.existing) switchToWal(options.busy_ms);
   db_.exec("PRAGMA synchronous=FULL");
   db_.exec("PRAGMA foreign_keys=ON");
   {

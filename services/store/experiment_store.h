@@ -120,6 +120,7 @@ class ExperimentStore {
   std::map<std::uint32_t, pb::PolicyCheckpoint> checkpoints();
 
  private:
+  void switchToWal(int busy_ms);
   void migrate(int target);
   Database db_;
 };

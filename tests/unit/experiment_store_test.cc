@@ -4,11 +4,14 @@
 #include "services/store/experiment_store.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 namespace arl::store {
 namespace {
@@ -194,6 +197,44 @@ TEST_F(StoreTest, KeepsCorrectionsLinkedAndAmendsARatingOnce) {
   EXPECT_EQ(r[5].kind, kAmendCantJudgeKind);
   EXPECT_TRUE(std::isnan(r[5].rating));
   EXPECT_TRUE(isAmendmentKind(r[5].kind) && !isAmendmentKind(r[3].kind));
+}
+
+// arl-reward and arl-policy open one store; after a crash `arl run` restarts one while the other
+// is starting, so two processes create and open the same new file at once. Neither may fail
+// with "database is locked" (seen once in the crash loop: arl-policy's PRAGMA journal_mode=WAL
+// returned SQLITE_BUSY while arl-reward was creating the store).
+TEST_F(StoreTest, TwoProcessesOpeningANewStoreAtOnceBothSucceed) {
+  for (int round = 0; round < 40; ++round) {
+    const std::string file = (dir_ / ("race-" + std::to_string(round) + ".sqlite")).string();
+    int ready[2];
+    ASSERT_EQ(pipe(ready), 0);
+    std::vector<pid_t> children;
+    for (int c = 0; c < 2; ++c) {
+      const pid_t pid = fork();
+      ASSERT_GE(pid, 0);
+      if (pid == 0) {
+        char go;
+        close(ready[1]);
+        if (read(ready[0], &go, 1) != 0) _exit(3);  // both start when the pipe closes
+        try {
+          ExperimentStore s(file);
+          s.openExperiment("exp-race", "seed: 1");
+          _exit(0);
+        } catch (const StoreError& e) {
+          std::fprintf(stderr, "child %d: %s\n", c, e.what());
+          _exit(1);
+        }
+      }
+      children.push_back(pid);
+    }
+    close(ready[0]);
+    close(ready[1]);
+    for (const pid_t pid : children) {
+      int status = 0;
+      ASSERT_EQ(waitpid(pid, &status, 0), pid);
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "round " << round;
+    }
+  }
 }
 
 TEST_F(StoreTest, RefusesNewerSchema) {
