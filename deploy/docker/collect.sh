@@ -8,7 +8,9 @@ PROJECT=$1
 DEST=$2
 EXPERIMENT=${3:-$PROJECT}
 TIMEOUT=${4:-600}
-COMPOSE=(docker-compose -f "$(cd "$(dirname "$0")/.." && pwd)/docker-compose.yml" -p "$PROJECT")
+# ARL_COMPOSE_FILE: another compose file of the experiment (docker-compose.secure.yml).
+COMPOSE=(docker-compose -f "${ARL_COMPOSE_FILE:-$(cd "$(dirname "$0")/.." && pwd)/docker-compose.yml}"
+         -p "$PROJECT")
 policy=$("${COMPOSE[@]}" ps -q policy)
 [ -n "$policy" ] || { echo "collect: project $PROJECT has no policy container" >&2; exit 1; }
 code=$(timeout "$TIMEOUT" docker wait "$policy") ||

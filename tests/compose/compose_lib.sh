@@ -7,7 +7,9 @@ docker image inspect "$IMAGE" > /dev/null 2>&1 ||
   fail "image $IMAGE missing: the compose.image test (ctest fixture) builds it"
 # A project name unique to this run; the experiment id is the same.
 PROJECT="arlt$(printf '%04x%04x' $$ $RANDOM)"
-COMPOSE=(docker-compose -f "$SRC/deploy/docker-compose.yml" -p "$PROJECT")
+# ARL_COMPOSE_FILE (set before sourcing): another compose file, e.g. the secure variant.
+export ARL_COMPOSE_FILE=${ARL_COMPOSE_FILE:-$SRC/deploy/docker-compose.yml}
+COMPOSE=(docker-compose -f "$ARL_COMPOSE_FILE" -p "$PROJECT")
 export ARL_IMAGE=$IMAGE ARL_EXPERIMENT=$PROJECT
 
 # A /24 of 10.78.0.0/16 that no Docker network on this machine uses yet.
@@ -24,6 +26,7 @@ pick_subnet() {
   fail "no free 10.78.x.0/24 subnet"
 }
 export ARL_SUBNET=$(pick_subnet)
+export ARL_NET=${ARL_SUBNET%.0/24}  # its first three octets (the secure variant's fixed addresses)
 
 compose_cleanup() {
   if [ "${KEEP_WORK:-0}" = 1 ]; then "${COMPOSE[@]}" logs --no-color > "$WORK/compose.log" 2>&1 || true; fi

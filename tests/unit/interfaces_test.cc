@@ -35,5 +35,22 @@ TEST(InterfaceWhitelist, UnknownInterfaceIsNamedInTheError) {
   EXPECT_THROW(interfaceWhitelist(","), std::invalid_argument);
 }
 
+TEST(InitialPeers, AddressesInOrderWithoutDuplicates) {
+  EXPECT_TRUE(initialPeers("").empty());
+  EXPECT_EQ(initialPeers("10.79.0.10,10.79.0.11,,10.79.0.10"),
+            (Strings{"10.79.0.10", "10.79.0.11"}));
+}
+
+TEST(InitialPeers, AHostNameIsNamedInTheError) {
+  try {
+    initialPeers("10.79.0.10,reward");
+    FAIL() << "accepted a host name";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'reward' is not an IPv4 address"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("ARL_DDS_PEERS"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace arl::dds

@@ -66,4 +66,20 @@ std::vector<std::string> interfaceWhitelist(const std::string& spec) {
   return out;
 }
 
+std::vector<std::string> initialPeers(const std::string& spec) {
+  std::vector<std::string> out;
+  std::stringstream in(spec);
+  std::string entry;
+  while (std::getline(in, entry, ',')) {
+    if (entry.empty()) continue;
+    if (!isIpv4(entry)) {
+      throw std::invalid_argument(std::string(kPeersVariable) + "='" + spec + "': '" + entry +
+                                  "' is not an IPv4 address (host names are not resolved: a "
+                                  "container not started yet has none)");
+    }
+    if (std::find(out.begin(), out.end(), entry) == out.end()) out.push_back(entry);
+  }
+  return out;
+}
+
 }  // namespace arl::dds

@@ -21,4 +21,13 @@ inline constexpr const char* kInterfacesVariable = "ARL_DDS_INTERFACES";
 // with an IPv4 address on this host.
 std::vector<std::string> interfaceWhitelist(const std::string& spec);
 
+// Discovery by unicast to fixed addresses (Fast DDS's initial peers), for networks that carry no
+// multicast where a Discovery Server cannot be used: DDS Security needs Fast DDS 2.10 for that,
+// so the secure compose variant lists its services' addresses here.
+inline constexpr const char* kPeersVariable = "ARL_DDS_PEERS";
+
+// The IPv4 addresses of a comma-separated ARL_DDS_PEERS spec ("" -> none). Throws
+// std::invalid_argument naming an entry that is not an IPv4 address.
+std::vector<std::string> initialPeers(const std::string& spec);
+
 }  // namespace arl::dds

@@ -29,8 +29,12 @@ Participant::Participant(int domain, const std::string& name, const std::string&
   fd::DomainParticipantQos qos = participantQos(name, lease_seconds);
   if (secure()) {
     // Fast DDS reports bad security material only as an initialization error: check first.
-    checkSecurityFiles(security_dir_);
+    const SecurityIdentity id = checkSecurityFiles(security_dir_);
     addSecurityProperties(qos, security_dir_);
+    // Said once per process, so that an operator (or `docker logs`) can tell a secured service
+    // from one started without --security.
+    std::cerr << "[" << name << "] DDS Security on: identity " << id.subject << " (valid until "
+              << id.not_after << ")\n";
   }
   participant_ = factory->create_participant(domain, qos);
   if (!participant_) {

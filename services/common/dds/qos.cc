@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
@@ -147,6 +148,16 @@ fd::DomainParticipantQos participantQos(const std::string& name, double lease_se
         q.transport().user_transports.push_back(
             std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
       }
+    }
+  }
+  // Initial peers (ARL_DDS_PEERS): announcements also go by unicast to each address, on the
+  // well-known ports of its first participants (port 0: Fast DDS fills them in).
+  if (const char* peers = std::getenv(kPeersVariable)) {
+    for (const std::string& address : initialPeers(peers)) {
+      eprosima::fastrtps::rtps::Locator_t peer;
+      peer.kind = LOCATOR_KIND_UDPv4;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, address);
+      q.wire_protocol().builtin.initialPeersList.push_back(peer);
     }
   }
   const auto whole = static_cast<int32_t>(lease_seconds);
