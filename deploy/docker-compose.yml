@@ -1,5 +1,5 @@
-# One ARL experiment across containers: a Fast DDS Discovery Server (Docker's bridge networks carry
-# no multicast), the reward service, the policy service, N rollout workers and the programmed
+# One ARL experiment across containers: a Fast DDS Discovery Server (container networks need not
+# carry multicast), the reward service, the policy service, N rollout workers and the programmed
 # expert, each in its own container on one compose network. UDP only (no shared memory across
 # containers); the policy writes the experiment directory to the `outputs` volume, and the reward
 # and policy services keep the experiment store (SQLite) in it, so a restarted service resumes.

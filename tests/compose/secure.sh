@@ -8,7 +8,7 @@
 ARL_COMPOSE_FILE="$(cd "$(dirname "$0")/../.." && pwd)/deploy/docker-compose.secure.yml"
 source "$(dirname "$0")/compose_lib.sh" "$@"
 CONFIG=five_link_pi.txtpb
-SET='total_rollouts: 600'
+SET='seed: 1'
 "$BIN/arl" experiment "$SRC/configs/$CONFIG" --set "$SET" --out "$WORK/inproc" --no-progress \
   > /dev/null
 PKI="$WORK/pki"
@@ -31,11 +31,13 @@ look() {  # look NAME [--security DIR]: `arl status` from a fresh container on t
 }
 policy=$(container policy)
 wait_cpu "$policy" 0.3 60  # the experiment is under way
-SECURITY=1 look status -v "$PKI/status:/run/arl/security:ro"
-look open
-is_running "$policy" || cfail "set-up: the experiment ended before both looks (make it longer)"
-grep -q "experiment $PROJECT " "$WORK/status-status.txt" ||
-  { cat "$WORK/status-status.txt"; cfail "the status identity did not see the secure experiment"; }
+# Both at once: the secured look finding the experiment running shows that the open one, over
+# the same seconds, had a running experiment to find.
+SECURITY=1 look status -v "$PKI/status:/run/arl/security:ro" &
+look open &
+wait
+grep -q "experiment $PROJECT (five_link) running" "$WORK/status-status.txt" ||
+  { cat "$WORK/status-status.txt"; cfail "the status identity did not see the running experiment"; }
 grep -q "experiment $PROJECT " "$WORK/status-open.txt" &&
   { cat "$WORK/status-open.txt"; cfail "a participant without credentials saw the secure experiment"; }
 

@@ -150,14 +150,23 @@ fd::DomainParticipantQos participantQos(const std::string& name, double lease_se
       }
     }
   }
-  // Initial peers (ARL_DDS_PEERS): announcements also go by unicast to each address, on the
-  // well-known ports of its first participants (port 0: Fast DDS fills them in).
+  // Initial peers (ARL_DDS_PEERS): announcements go by unicast to each address, on the
+  // well-known ports of its first participants (port 0: Fast DDS fills them in), and multicast
+  // is off: one unicast metatraffic locator (any address of the allowed interfaces, the
+  // well-known port) replaces Fast DDS's default multicast and unicast ones, as in
+  // deploy/profiles/initial-peers.xml. Discovery then rests on the list alone.
   if (const char* peers = std::getenv(kPeersVariable)) {
-    for (const std::string& address : initialPeers(peers)) {
+    const std::vector<std::string> addresses = initialPeers(peers);
+    for (const std::string& address : addresses) {
       eprosima::fastrtps::rtps::Locator_t peer;
       peer.kind = LOCATOR_KIND_UDPv4;
       eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, address);
       q.wire_protocol().builtin.initialPeersList.push_back(peer);
+    }
+    if (!addresses.empty()) {
+      eprosima::fastrtps::rtps::Locator_t any;
+      any.kind = LOCATOR_KIND_UDPv4;
+      q.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(any);
     }
   }
   const auto whole = static_cast<int32_t>(lease_seconds);
