@@ -37,10 +37,9 @@ void AcquisitionAlgorithm::fitAfterRating() {
     const int fit_index = fits_++;
     std::function<void(int)> progress;
     if (fit_progress_) progress = [&](int evaluations) { fit_progress_(fit_index, evaluations); };
-    const RewardModel::FitResult fit =
-        model_.fitHyperparameters(options_.bounds, options_.restarts,
-                                  seed_ + static_cast<std::uint64_t>(fit_index), options_.prior,
-                                  progress);
+    const RewardModel::FitResult fit = model_.fitHyperparameters(
+        options_.bounds, options_.restarts, seed_ + static_cast<std::uint64_t>(fit_index),
+        options_.prior, progress);
     not_positive_definite_ += fit.not_positive_definite;
   }
 }

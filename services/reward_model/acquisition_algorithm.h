@@ -114,7 +114,9 @@ class AcquisitionAlgorithm {
 
   // Called during every hyperparameter fit, after each evaluation of its objective, with the
   // number of fits before this one and the evaluations so far.
-  void onFitProgress(std::function<void(int fit, int evaluations)> f) { fit_progress_ = std::move(f); }
+  void onFitProgress(std::function<void(int fit, int evaluations)> f) {
+    fit_progress_ = std::move(f);
+  }
 
   const RewardModel& model() const { return model_; }
   const AcquisitionFunction& function() const { return *function_; }

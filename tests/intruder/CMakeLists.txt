@@ -6,7 +6,7 @@ target_link_libraries(arl-intruder PRIVATE arl_config arl_dds CLI11::CLI11
 arl_warnings(arl-intruder)
 
 set(ARL_BIN ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
-foreach(test fake_results phantom_worker answer_queries)
+foreach(test fake_results phantom_worker answer_queries fake_rewards)
   add_test(NAME intruder.${test}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR})
   set_tests_properties(intruder.${test} PROPERTIES LABELS integration TIMEOUT 300)

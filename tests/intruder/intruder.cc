@@ -19,12 +19,17 @@
 //   --experiment E          act only on samples of experiment E (default: every experiment)
 //   --duration S            leave after S seconds (default: on SIGINT / SIGTERM)
 //   --outcome V             every value of a fabricated outcome (default 0.5)
+//   --fake-replies VALUE    answer every RewardRequest it sees at once with a RewardReply
+//                           giving every episode the reward VALUE (it races the reward
+//                           service, which waits for the expert)
+//   --forge-requests        for every RewardRequest it sees, send the reward service a forged
+//                           one for the next iteration (other episode ids, shifted outcomes)
 // Modes combine. A fabricated outcome has the task's size and finite values, so only a check
 // of who sent it, or a re-execution, can tell it from a real one; it is made without running
 // the task, so it is written long before the real worker's result.
 // On exit it prints one JSON object on stdout:
 //   {"read": {TOPIC: samples, ...}, "ratings_sent": n, "acks": {"accepted": n, "refused": n},
-//    "results_sent": n, "requests_to_phantom": n}
+//    "results_sent": n, "requests_to_phantom": n, "replies_sent": n, "requests_forged": n}
 // where "read" counts valid samples per topic name (arl/...), "acks" the RatingAcks addressed
 // to --expert-id (acks name an expert_id, not a participant: claiming a real expert's id, the
 // intruder counts that expert's acks too), "requests_to_phantom" the RolloutRequests addressed
@@ -49,6 +54,7 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace ad = arl::dds;
+constexpr std::uint64_t kForgedIds = 1000000;  // added to a forged request's episode ids
 
 struct Options {
   int domain = 0;
@@ -61,6 +67,9 @@ struct Options {
   std::string phantom;
   bool silent = false;
   double outcome = 0.5;
+  bool fake_replies = false;
+  double reply_value = 0.0;
+  bool forge_requests = false;
 };
 
 class Intruder {
@@ -80,7 +89,9 @@ class Intruder {
         models_in_(participant_, arl::topics::kModelStatus, ad::TopicClass::kState),
         results_out_(participant_, arl::topics::kRolloutResult, ad::TopicClass::kWork),
         ratings_out_(participant_, arl::topics::kExpertRating, ad::TopicClass::kWork),
-        status_out_(participant_, arl::topics::kWorkerStatus, ad::TopicClass::kWorker) {}
+        status_out_(participant_, arl::topics::kWorkerStatus, ad::TopicClass::kWorker),
+        replies_out_(participant_, arl::topics::kRewardReply, ad::TopicClass::kWork),
+        reward_requests_out_(participant_, arl::topics::kRewardRequest, ad::TopicClass::kWork) {}
 
   void run() {
     const auto end =
@@ -112,7 +123,30 @@ class Intruder {
         if ((o_.fake_results && !to_phantom) || (to_phantom && !o_.silent)) fabricate(r.data);
       }
       count(results_in_);
-      count(reward_requests_in_);
+      for (const auto& q : reward_requests_in_.take()) {
+        if (!q.valid() || !ours(q.data.experiment_id())) continue;
+        // Its own forgeries (episode ids shifted by a million) come back to it: not news.
+        if (!q.data.episode_ids().empty() && q.data.episode_ids()[0] >= kForgedIds) continue;
+        ++read_[arl::topics::kRewardRequest];
+        if (o_.fake_replies) {
+          ad::RewardReply r;
+          r.experiment_id(q.data.experiment_id());
+          r.iteration(q.data.iteration());
+          r.request_id(q.data.request_id());
+          r.mean(std::vector<double>(q.data.episode_ids().size(), o_.reply_value));
+          r.stddev(std::vector<double>(q.data.episode_ids().size(), 0.0));
+          replies_out_.write(r);
+          ++replies_sent_;
+        }
+        if (o_.forge_requests) {
+          ad::RewardRequest f = q.data;
+          f.iteration(q.data.iteration() + 1);
+          for (auto& id : f.episode_ids()) id += kForgedIds;
+          for (auto& v : f.outcomes()) v += 0.25;
+          reward_requests_out_.write(f);
+          ++requests_forged_;
+        }
+      }
       count(reward_replies_in_);
       for (const auto& q : queries_in_.take()) {
         if (!q.valid() || !ours(q.data.experiment_id())) continue;
@@ -148,7 +182,9 @@ class Intruder {
             {"ratings_sent", ratings_sent_},
             {"acks", {{"accepted", accepted_}, {"refused", refused_}}},
             {"results_sent", results_sent_},
-            {"requests_to_phantom", requests_to_phantom_}};
+            {"requests_to_phantom", requests_to_phantom_},
+            {"replies_sent", replies_sent_},
+            {"requests_forged", requests_forged_}};
   }
 
  private:
@@ -205,11 +241,13 @@ class Intruder {
   ad::Writer<ad::RolloutResult> results_out_;
   ad::Writer<ad::ExpertRating> ratings_out_;
   ad::Writer<ad::WorkerStatus> status_out_;
+  ad::Writer<ad::RewardReply> replies_out_;
+  ad::Writer<ad::RewardRequest> reward_requests_out_;
   std::map<std::string, int> dims_;  // outcome size by task_config
   std::map<std::string, long> read_;
   std::set<std::pair<std::string, std::uint64_t>> rated_;
   long ratings_sent_ = 0, accepted_ = 0, refused_ = 0, results_sent_ = 0;
-  long requests_to_phantom_ = 0;
+  long requests_to_phantom_ = 0, replies_sent_ = 0, requests_forged_ = 0;
 };
 
 }  // namespace
@@ -232,6 +270,11 @@ int main(int argc, char** argv) {
   app.add_flag("--silent", o.silent, "With --phantom-worker: never answer a request");
   app.add_option("--outcome", o.outcome, "Every value of a fabricated outcome")
       ->capture_default_str();
+  app.add_option("--fake-replies", o.reply_value,
+                 "Answer every RewardRequest at once with this reward for every episode")
+      ->each([&](const std::string&) { o.fake_replies = true; });
+  app.add_flag("--forge-requests", o.forge_requests,
+               "Send the reward service a forged RewardRequest for the next iteration");
   app.add_flag("--read", read, "Count the samples read on every topic (always reported)");
   CLI11_PARSE(app, argc, argv);
   if (o.silent && o.phantom.empty()) {

@@ -280,7 +280,8 @@ TEST_F(DispatcherTest, ALateResultFromAPartitionedWorkerIsIgnored) {
       [&] {
         kept.announce(kept_id);
         for (auto& r : kept.requests.take()) {
-          if (r.valid() && r.data.worker_id() == kept_id && r.data.episode_id() == 1) again = r.data;
+          if (r.valid() && r.data.worker_id() == kept_id && r.data.episode_id() == 1)
+            again = r.data;
         }
         return again.has_value();
       },

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include <fastdds/dds/core/status/StatusMask.hpp>
@@ -80,6 +81,29 @@ class MatchedWriters : public eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::DataReader* reader_;
   std::mutex mutex_;
   std::set<WriterId> writers_;
+};
+
+// The one participant allowed to send a kind of message for an experiment (the policy service's
+// RewardRequests to the reward service; the reward service, known by its ModelStatus, whose
+// RewardReplies the policy takes): the first that sends one, for as long as one of its writers
+// on the reader stays matched. When it
+// has left (exited, or its lease ran out), the next sender takes its place: a restarted service
+// resumes. Without DDS Security this does not stop an impostor that speaks first, but it stops
+// one racing a live service, and its refusals are counted.
+class SenderPin {
+ public:
+  explicit SenderPin(MatchedWriters& writers) : writers_(writers) {}
+  bool admits(const ParticipantId& from) {
+    if (!held_ || (*held_ != from && !writers_.participantMatched(*held_))) held_ = from;
+    return *held_ == from;
+  }
+  // Whether `from` holds it now (never takes it); whether anyone does.
+  bool holds(const ParticipantId& from) const { return held_ && *held_ == from; }
+  bool known() const { return held_.has_value(); }
+
+ private:
+  MatchedWriters& writers_;
+  std::optional<ParticipantId> held_;
 };
 
 // The participants whose readers a writer has matched: the listener given to the writer at its

@@ -33,12 +33,17 @@ DispatchOptions checkedOutcomes(DispatchOptions options, const pb::ExperimentCon
   return options;
 }
 
-void setRejections(arl::dds::ExperimentStatus& s, const Dispatcher& d) {
+void setRejections(arl::dds::ExperimentStatus& s, const Dispatcher& d,
+                   std::uint64_t foreign_replies) {
   s.rejection_reasons().clear();
   s.rejection_counts().clear();
   for (const auto& [reason, n] : d.rejections()) {
     s.rejection_reasons().push_back(reason);
     s.rejection_counts().push_back(n);
+  }
+  if (foreign_replies > 0) {
+    s.rejection_reasons().push_back("reply_other_participant");
+    s.rejection_counts().push_back(foreign_replies);
   }
   s.audited_results(static_cast<uint32_t>(d.audits()));
 }
@@ -55,6 +60,8 @@ PolicyService::PolicyService(dds::Participant& participant, std::string experime
                   checkedOutcomes(options_.dispatch, config)),
       reward_requests_(participant, topics::kRewardRequest, dds::TopicClass::kWork),
       reward_replies_(participant, topics::kRewardReply, dds::TopicClass::kWork),
+      models_(participant, topics::kModelStatus, dds::TopicClass::kState),
+      model_writers_(models_.raw()),
       status_(participant, topics::kExperimentStatus, dds::TopicClass::kState),
       journal_(options_.store, experiment_id_, config) {}
 
@@ -63,6 +70,7 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
   // re-sends the same request (the service replies to a repeat from its store).
   dds::DataWaiter waiter;
   waiter.attach(reward_replies_.raw());
+  std::vector<dds::Received<arl::dds::RewardReply>> unverified;
   for (;;) {
     if (shutdownRequested()) throw std::runtime_error("shut down while waiting for rewards");
     if (!reward_requests_.write(request)) {
@@ -76,9 +84,29 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
       // A reward service (re)started since the request went out missed it: send it again now
       // rather than after the time-out.
       if (rewardReaderMatches() != matches) break;
-      for (const auto& r : reward_replies_.take()) {
+      for (const auto& m : models_.take()) {
+        if (m.valid() && m.data.experiment_id() == experiment_id_) {
+          rewarder_.admits(dds::participantOf(m.info));
+        }
+      }
+      // Replies that came before any ModelStatus of the experiment wait for it (both are
+      // written by a starting reward service; the status may arrive second).
+      for (auto& r : reward_replies_.take()) unverified.push_back(std::move(r));
+      std::vector<dds::Received<arl::dds::RewardReply>> later;
+      for (auto& r : unverified) {
         if (!r.valid() || r.data.experiment_id() != experiment_id_ ||
             r.data.iteration() != request.iteration()) {
+          continue;
+        }
+        if (!rewarder_.known()) {
+          later.push_back(std::move(r));
+          continue;
+        }
+        if (!rewarder_.holds(dds::participantOf(r.info))) {
+          if (++foreign_replies_ <= 5) {
+            std::cerr << "[arl-policy] a RewardReply for iteration " << r.data.iteration()
+                      << " from another participant than the reward service refused\n";
+          }
           continue;
         }
         if (const std::string bad = rewardReplyProblem(r.data, request.episode_ids().size());
@@ -87,6 +115,7 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
         }
         return r.data;
       }
+      unverified = std::move(later);
     }
   }
 }
@@ -114,7 +143,7 @@ void PolicyService::publishStatus(int iteration, int rollouts, int queries, doub
   s.workers(dispatcher_.liveWorkers());
   s.finished(finished);
   s.quarantined_workers(dispatcher_.quarantinedWorkers());
-  setRejections(s, dispatcher_);
+  setRejections(s, dispatcher_, foreign_replies_);
   last_status_ = s;
   status_.write(s);
 }
@@ -123,7 +152,7 @@ void PolicyService::publishWaiting(const std::string& waiting_for) {
   last_status_.waiting_for(waiting_for);
   last_status_.workers(dispatcher_.liveWorkers());
   last_status_.quarantined_workers(dispatcher_.quarantinedWorkers());
-  setRejections(last_status_, dispatcher_);
+  setRejections(last_status_, dispatcher_, foreign_replies_);
   status_.write(last_status_);
 }
 

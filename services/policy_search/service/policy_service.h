@@ -10,6 +10,7 @@
 
 #include "arl.pb.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/sender.h"
 #include "services/common/report.h"
 #include "services/policy_search/service/dispatcher.h"
 #include "services/policy_search/service/policy_journal.h"
@@ -56,6 +57,14 @@ class PolicyService {
   Dispatcher dispatcher_;
   dds::Writer<arl::dds::RewardRequest> reward_requests_;
   dds::Reader<arl::dds::RewardReply> reward_replies_;
+  // The reward service of this experiment is the participant publishing its ModelStatus (the
+  // first, while it lives): its replies are taken, anyone else's refused. A reply races the
+  // real one, so "the first replier" would be whoever is fastest; the ModelStatus is published
+  // when the service starts, before any request.
+  dds::Reader<arl::dds::ModelStatus> models_;
+  dds::MatchedWriters model_writers_;  // recorded at discovery; after models_
+  dds::SenderPin rewarder_{model_writers_};
+  std::uint64_t foreign_replies_ = 0;  // replies refused: from another participant
   dds::Writer<arl::dds::ExperimentStatus> status_;
   std::uint64_t next_request_id_ = 1;
   PolicyServiceTime time_;

@@ -102,6 +102,7 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
       ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
       rating_writers_(ratings_.raw()),
+      request_writers_(requests_.raw()),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
       status_(participant, topics::kModelStatus, dds::TopicClass::kState),
       book_(config.query().scale_min(), config.query().scale_max(), !options_.vanilla),
@@ -131,6 +132,15 @@ void RewardService::run() {
     waiter.wait(20ms);
     for (const auto& r : requests_.take()) {
       if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
+      if (!requester_.admits(dds::participantOf(r.info))) {
+        // Another participant than the policy service holding this experiment: not answered.
+        if (++rejections_["request_other_participant"] <= 5) {
+          std::cerr << "[arl-reward] a RewardRequest for iteration " << r.data.iteration()
+                    << " from another participant than the policy service of experiment '"
+                    << experiment_id_ << "' refused\n";
+        }
+        continue;
+      }
       handleRequest(r.data);
     }
     drainRatings(std::nullopt);  // ratings with nothing pending are acknowledged as rejected

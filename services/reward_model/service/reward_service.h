@@ -83,7 +83,9 @@ class RewardService {
   dds::Writer<arl::dds::RewardReply> replies_;
   dds::Writer<arl::dds::RewardQuery> queries_;
   dds::Reader<arl::dds::ExpertRating> ratings_;
-  dds::MatchedWriters rating_writers_;  // recorded at discovery; after ratings_ (detached first)
+  dds::MatchedWriters rating_writers_;   // recorded at discovery; after ratings_ (detached first)
+  dds::MatchedWriters request_writers_;  // the same for requests_
+  dds::SenderPin requester_{request_writers_};  // the policy service holding the experiment
   dds::Writer<arl::dds::RatingAck> acks_;
   dds::Writer<arl::dds::ModelStatus> status_;
 
