@@ -91,10 +91,13 @@ fd::DataWriter* Participant::createWriter(fd::Topic* topic, TopicClass c,
   return w;
 }
 
-fd::DataReader* Participant::createReader(fd::TopicDescription* topic, TopicClass c) {
+fd::DataReader* Participant::createReader(fd::TopicDescription* topic, TopicClass c,
+                                          fd::DataReaderListener* listener) {
   fd::DataReaderQos qos = readerQos(c);
   subscriber_->get_datareader_qos_from_profile(profileName(c), qos);
-  fd::DataReader* r = subscriber_->create_datareader(topic, qos);
+  fd::DataReader* r = subscriber_->create_datareader(
+      topic, qos, listener,
+      listener ? fd::StatusMask::subscription_matched() : fd::StatusMask::all());
   if (!r) throw std::runtime_error(grantHint("reader", topic->get_name()));
   return r;
 }

@@ -17,6 +17,7 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/ContentFilteredTopic.hpp>
@@ -64,7 +65,8 @@ class Participant {
   // listener: told of publication matches from the writer's first moment (none missed).
   fd::DataWriter* createWriter(fd::Topic* topic, TopicClass c,
                                fd::DataWriterListener* listener = nullptr);
-  fd::DataReader* createReader(fd::TopicDescription* topic, TopicClass c);
+  fd::DataReader* createReader(fd::TopicDescription* topic, TopicClass c,
+                               fd::DataReaderListener* listener = nullptr);
 
   fd::DomainParticipant* get() const { return participant_; }
   const std::string& name() const { return name_; }
@@ -134,8 +136,10 @@ struct Received {
 template <class T>
 class Reader {
  public:
-  Reader(Participant& p, const std::string& topic, TopicClass c)
-      : reader_(p.createReader(p.topic<T>(topic), c)) {}
+  // listener: told of subscription matches from the reader's first moment (none missed).
+  Reader(Participant& p, const std::string& topic, TopicClass c,
+         fd::DataReaderListener* listener = nullptr)
+      : reader_(p.createReader(p.topic<T>(topic), c, listener)) {}
   // A reader that only receives samples matching `expression` of the registered content filter
   // `filter_class` (kWorkerFilterClass, or FASTDDS_SQLFILTER_NAME for DDSSQL).
   Reader(Participant& p, const std::string& topic, TopicClass c, const std::string& filter_name,

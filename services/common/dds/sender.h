@@ -42,10 +42,19 @@ inline ParticipantId participantOf(const eprosima::fastdds::dds::SampleInfo& inf
 // first sample: known() says whether every current match has been seen.
 class MatchedWriters : public eprosima::fastdds::dds::DataReaderListener {
  public:
+  // Given to the reader at its creation (Reader's `listener`), then bound to it: no match is
+  // missed. (Attached later, a writer matched during the reader's creation is never recorded,
+  // and participantMatched() is false for it: a SenderPin then dropped a live holder and the
+  // policy service waited for rewards forever.)
+  MatchedWriters() = default;
+  void bind(eprosima::fastdds::dds::DataReader* reader) { reader_ = reader; }
+  // Attached to an existing reader: a match before this is learned from its first sample.
   explicit MatchedWriters(eprosima::fastdds::dds::DataReader* reader) : reader_(reader) {
     reader_->set_listener(this, eprosima::fastdds::dds::StatusMask::subscription_matched());
   }
-  ~MatchedWriters() override { reader_->set_listener(nullptr); }
+  ~MatchedWriters() override {
+    if (reader_) reader_->set_listener(nullptr);
+  }
   MatchedWriters(const MatchedWriters&) = delete;
   MatchedWriters& operator=(const MatchedWriters&) = delete;
 
@@ -78,7 +87,7 @@ class MatchedWriters : public eprosima::fastdds::dds::DataReaderListener {
   }
 
  private:
-  eprosima::fastdds::dds::DataReader* reader_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::mutex mutex_;
   std::set<WriterId> writers_;
 };
@@ -93,17 +102,35 @@ class MatchedWriters : public eprosima::fastdds::dds::DataReaderListener {
 class SenderPin {
  public:
   explicit SenderPin(MatchedWriters& writers) : writers_(writers) {}
+  // Whether `from` may send: it holds the pin, or takes it (nobody holds it). Another sender
+  // while the holder lives is remembered as the next holder: a service restarted before the
+  // lease of its dead predecessor ran out takes over as soon as it does, without sending again.
   bool admits(const ParticipantId& from) {
-    if (!held_ || (*held_ != from && !writers_.participantMatched(*held_))) held_ = from;
+    settle();
+    if (!held_) held_ = from;
+    if (*held_ != from) next_ = from;
     return *held_ == from;
   }
   // Whether `from` holds it now (never takes it); whether anyone does.
-  bool holds(const ParticipantId& from) const { return held_ && *held_ == from; }
-  bool known() const { return held_.has_value(); }
+  bool holds(const ParticipantId& from) {
+    settle();
+    return held_ && *held_ == from;
+  }
+  bool known() {
+    settle();
+    return held_.has_value();
+  }
 
  private:
+  // The holder left (none of its writers matched): the last other sender takes its place.
+  void settle() {
+    if (held_ && !writers_.participantMatched(*held_)) {
+      held_ = next_;
+      next_.reset();
+    }
+  }
   MatchedWriters& writers_;
-  std::optional<ParticipantId> held_;
+  std::optional<ParticipantId> held_, next_;
 };
 
 // The participants whose readers a writer has matched: the listener given to the writer at its

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <deque>
 #include <iostream>
 #include <stdexcept>
 
@@ -60,17 +61,26 @@ PolicyService::PolicyService(dds::Participant& participant, std::string experime
                   checkedOutcomes(options_.dispatch, config)),
       reward_requests_(participant, topics::kRewardRequest, dds::TopicClass::kWork),
       reward_replies_(participant, topics::kRewardReply, dds::TopicClass::kWork),
-      models_(participant, topics::kModelStatus, dds::TopicClass::kState),
-      model_writers_(models_.raw()),
+      models_(participant, topics::kModelStatus, dds::TopicClass::kState, &model_writers_),
       status_(participant, topics::kExperimentStatus, dds::TopicClass::kState),
-      journal_(options_.store, experiment_id_, config) {}
+      journal_(options_.store, experiment_id_, config) {
+  model_writers_.bind(models_.raw());
+}
 
 arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardRequest& request) {
   // The replier answers only after its query loop; a human may take long, so a time-out
   // re-sends the same request (the service replies to a repeat from its store).
   dds::DataWaiter waiter;
   waiter.attach(reward_replies_.raw());
-  std::vector<dds::Received<arl::dds::RewardReply>> unverified;
+  // Replies not yet taken: from before any ModelStatus of the experiment (a starting reward
+  // service writes both; the status may arrive second), or from another participant than the
+  // reward service holding the experiment: refused (counted once), but kept while the iteration
+  // lasts, since a restarted reward service answers before its dead predecessor's lease ends.
+  struct Held {
+    dds::Received<arl::dds::RewardReply> reply;
+    bool counted = false;
+  };
+  std::deque<Held> unverified;
   for (;;) {
     if (shutdownRequested()) throw std::runtime_error("shut down while waiting for rewards");
     if (!reward_requests_.write(request)) {
@@ -89,24 +99,23 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
           rewarder_.admits(dds::participantOf(m.info));
         }
       }
-      // Replies that came before any ModelStatus of the experiment wait for it (both are
-      // written by a starting reward service; the status may arrive second).
-      for (auto& r : reward_replies_.take()) unverified.push_back(std::move(r));
-      std::vector<dds::Received<arl::dds::RewardReply>> later;
-      for (auto& r : unverified) {
+      for (auto& r : reward_replies_.take()) {
         if (!r.valid() || r.data.experiment_id() != experiment_id_ ||
             r.data.iteration() != request.iteration()) {
           continue;
         }
-        if (!rewarder_.known()) {
-          later.push_back(std::move(r));
-          continue;
-        }
+        unverified.push_back(Held{std::move(r), false});
+        if (unverified.size() > 1000) unverified.pop_front();  // a flood costs bounded memory
+      }
+      if (!rewarder_.known()) continue;
+      for (Held& h : unverified) {
+        const dds::Received<arl::dds::RewardReply>& r = h.reply;
         if (!rewarder_.holds(dds::participantOf(r.info))) {
-          if (++foreign_replies_ <= 5) {
+          if (!h.counted && ++foreign_replies_ <= 5) {
             std::cerr << "[arl-policy] a RewardReply for iteration " << r.data.iteration()
                       << " from another participant than the reward service refused\n";
           }
+          h.counted = true;
           continue;
         }
         if (const std::string bad = rewardReplyProblem(r.data, request.episode_ids().size());
@@ -115,7 +124,6 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
         }
         return r.data;
       }
-      unverified = std::move(later);
     }
   }
 }

@@ -61,8 +61,8 @@ class PolicyService {
   // first, while it lives): its replies are taken, anyone else's refused. A reply races the
   // real one, so "the first replier" would be whoever is fastest; the ModelStatus is published
   // when the service starts, before any request.
+  dds::MatchedWriters model_writers_;  // recorded from the creation of models_ (before it)
   dds::Reader<arl::dds::ModelStatus> models_;
-  dds::MatchedWriters model_writers_;  // recorded at discovery; after models_
   dds::SenderPin rewarder_{model_writers_};
   std::uint64_t foreign_replies_ = 0;  // replies refused: from another participant
   dds::Writer<arl::dds::ExperimentStatus> status_;

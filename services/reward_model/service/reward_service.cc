@@ -97,16 +97,16 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
       options_(toExperimentOptions(config)),
       task_(makeTask(config.task())),
       acquisition_(makeAcquisitionAlgorithm(*task_, options_)),
-      requests_(participant, topics::kRewardRequest, dds::TopicClass::kWork),
+      requests_(participant, topics::kRewardRequest, dds::TopicClass::kWork, &request_writers_),
       replies_(participant, topics::kRewardReply, dds::TopicClass::kWork),
       queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
-      ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
-      rating_writers_(ratings_.raw()),
-      request_writers_(requests_.raw()),
+      ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork, &rating_writers_),
       acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
       status_(participant, topics::kModelStatus, dds::TopicClass::kState),
       book_(config.query().scale_min(), config.query().scale_max(), !options_.vanilla),
       journal_(store_dir, experiment_id_, config, store_options) {
+  request_writers_.bind(requests_.raw());
+  rating_writers_.bind(ratings_.raw());
   // The second fault-injection point: with ARL_CRASH_IN_FIT=N, the process dies (as by kill -9)
   // in the middle of the hyperparameter fit that follows the N-th stored rating, received live
   // (the fits of a replay after the restart pass it).
@@ -133,7 +133,10 @@ void RewardService::run() {
     for (const auto& r : requests_.take()) {
       if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
       if (!requester_.admits(dds::participantOf(r.info))) {
-        // Another participant than the policy service holding this experiment: not answered.
+        // Another participant than the policy service holding this experiment: not answered
+        // now. Kept: a policy service restarted before its dead predecessor's lease ran out
+        // is answered as soon as it does, not after its next re-send.
+        deferred_request_ = std::make_pair(dds::participantOf(r.info), r.data);
         if (++rejections_["request_other_participant"] <= 5) {
           std::cerr << "[arl-reward] a RewardRequest for iteration " << r.data.iteration()
                     << " from another participant than the policy service of experiment '"
@@ -142,6 +145,11 @@ void RewardService::run() {
         continue;
       }
       handleRequest(r.data);
+    }
+    if (deferred_request_ && requester_.holds(deferred_request_->first)) {
+      const arl::dds::RewardRequest request = std::move(deferred_request_->second);
+      deferred_request_.reset();
+      handleRequest(request);
     }
     drainRatings(std::nullopt);  // ratings with nothing pending are acknowledged as rejected
   }

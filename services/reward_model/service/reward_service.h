@@ -20,6 +20,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "arl.pb.h"
 #include "services/common/dds/participant.h"
@@ -79,13 +80,15 @@ class RewardService {
   std::unique_ptr<Task> task_;
   AcquisitionAlgorithm acquisition_;
 
+  // Who wrote on requests_ and ratings_, recorded from the readers' creation (before them).
+  dds::MatchedWriters request_writers_, rating_writers_;
   dds::Reader<arl::dds::RewardRequest> requests_;
   dds::Writer<arl::dds::RewardReply> replies_;
   dds::Writer<arl::dds::RewardQuery> queries_;
   dds::Reader<arl::dds::ExpertRating> ratings_;
-  dds::MatchedWriters rating_writers_;   // recorded at discovery; after ratings_ (detached first)
-  dds::MatchedWriters request_writers_;  // the same for requests_
   dds::SenderPin requester_{request_writers_};  // the policy service holding the experiment
+  // The last request refused while another requester held the pin, and who sent it.
+  std::optional<std::pair<dds::ParticipantId, arl::dds::RewardRequest>> deferred_request_;
   dds::Writer<arl::dds::RatingAck> acks_;
   dds::Writer<arl::dds::ModelStatus> status_;
 
