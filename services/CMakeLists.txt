@@ -62,7 +62,8 @@ target_link_libraries(arl-reward PRIVATE arl_service arl_store arl_rating_book)
 arl_warnings(arl-reward)
 
 add_library(arl_policy_service STATIC policy_search/service/dispatcher.cc
-            policy_search/service/policy_service.cc policy_search/service/policy_journal.cc)
+            policy_search/service/policy_service.cc policy_search/service/policy_journal.cc
+            policy_search/service/demonstration_gate.cc)
 target_link_libraries(arl_policy_service PUBLIC arl_service arl_store)
 arl_warnings(arl_policy_service)
 add_executable(arl-policy policy_search/service/policy_main.cc)

@@ -57,6 +57,7 @@ arl::dds::RolloutResult RolloutWorker::execute(const arl::dds::RolloutRequest& r
   result.episode_id(request.episode_id());
   result.worker_id(worker_id_);
   result.iteration(request.iteration());
+  result.demonstration(request.demonstration());  // the policy service keeps it out of learning
   try {
     const Task& t = task(request.task_config());
     const auto t0 = Clock::now();

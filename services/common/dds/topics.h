@@ -16,5 +16,8 @@ inline constexpr const char* kExperimentStatus = "arl/experiment_status";
 inline constexpr const char* kModelStatus = "arl/model_status";
 inline constexpr const char* kEmergencyStop = "arl/emergency_stop";
 inline constexpr const char* kQueryClaim = "arl/query_claim";
+// Demonstration on request: experts -> arl-policy, and its answers back (idl/arl.idl).
+inline constexpr const char* kDemonstrationRequest = "arl/demonstration_request";
+inline constexpr const char* kDemonstration = "arl/demonstration";
 
 }  // namespace arl::topics

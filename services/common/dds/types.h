@@ -26,6 +26,8 @@ ARL_DDS_PUBSUB(ExperimentStatus)
 ARL_DDS_PUBSUB(ModelStatus)
 ARL_DDS_PUBSUB(EmergencyStop)
 ARL_DDS_PUBSUB(QueryClaim)
+ARL_DDS_PUBSUB(DemonstrationRequest)
+ARL_DDS_PUBSUB(Demonstration)
 #undef ARL_DDS_PUBSUB
 
 }  // namespace arl::dds

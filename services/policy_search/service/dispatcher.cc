@@ -140,20 +140,24 @@ bool Dispatcher::waitForWorkers(int count, std::chrono::milliseconds timeout) {
   return false;
 }
 
+bool Dispatcher::eligible(const std::string& id, const Worker& w, Clock::time_point now) const {
+  // With as many matched request readers and result writers as known workers, every worker
+  // can already hear us and be heard (a result written before its writer matches is lost).
+  const int known = static_cast<int>(workers_.size());
+  const bool all_matched = requests_.matched() >= known && results_.matched() >= known;
+  if (quarantined_.count(id)) return false;
+  if (w.load() >= options_.in_flight) return false;
+  return all_matched || now - w.first_seen >= options_.join_grace;
+}
+
 bool Dispatcher::assign(const Episode& e, int attempts) {
   // Least loaded first; ties go to the name, so dispatch is reproducible given the workers.
   Worker* best = nullptr;
   std::string best_id;
   const auto now = Clock::now();
-  // With as many matched request readers and result writers as known workers, every worker
-  // can already hear us and be heard (a result written before its writer matches is lost).
-  const int known = static_cast<int>(workers_.size());
-  const bool all_matched = requests_.matched() >= known && results_.matched() >= known;
   for (auto& [id, w] : workers_) {
-    if (quarantined_.count(id)) continue;
-    if (static_cast<int>(w.outstanding.size()) >= options_.in_flight) continue;
-    if (!all_matched && now - w.first_seen < options_.join_grace) continue;
-    if (!best || w.outstanding.size() < best->outstanding.size()) {
+    if (!eligible(id, w, now)) continue;
+    if (!best || w.load() < best->load()) {
       best = &w;
       best_id = id;
     }
@@ -248,6 +252,10 @@ bool Dispatcher::failsAudit(const arl::dds::RolloutResult& r) {
 void Dispatcher::takeResults() {
   for (auto& r : results_.take()) {
     if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
+    if (r.data.demonstration()) {  // never a learning sample, whatever it says
+      takeDemonstration(r);
+      continue;
+    }
     const std::uint64_t id = r.data.episode_id();
     if (!unauthorised(r).empty()) continue;  // counted; the episode waits for its worker
     workers_.at(r.data.worker_id()).outstanding.erase(id);
@@ -303,6 +311,133 @@ void Dispatcher::sendQueued() {
     if (!assign(pending_.at(*it), attempts_[*it])) break;  // every live worker is full
     it = queue_.erase(it);
   }
+  // Learning first: a demonstration takes a slot only once the learning work has one.
+  sendDemonstrations();
+}
+
+std::string Dispatcher::demonstrate(const Episode& episode, const std::string& preferred) {
+  const auto it = demos_.find(episode.id);
+  if (it != demos_.end()) return it->second.worker;  // one re-execution answers both
+  Demo& d = demos_[episode.id];
+  d.episode = episode;
+  d.preferred = preferred;
+  d.queued = Clock::now();
+  demo_queue_.push_back(episode.id);
+  sendDemonstrations();
+  return d.worker;
+}
+
+void Dispatcher::sendDemonstrations() {
+  const auto now = Clock::now();
+  for (auto it = demo_queue_.begin(); it != demo_queue_.end();) {
+    Demo& d = demos_.at(*it);
+    // The worker that ran the episode, while it is alive and not quarantined (on a robot bridge:
+    // the same robot repeats the motion); if it is busy, the demonstration waits for it.
+    std::string chosen;
+    const auto p = workers_.find(d.preferred);
+    if (p != workers_.end() && !quarantined_.count(d.preferred)) {
+      if (eligible(p->first, p->second, now)) chosen = p->first;
+    } else {
+      const Worker* best = nullptr;
+      for (const auto& [id, w] : workers_) {
+        if (!eligible(id, w, now)) continue;
+        if (!best || w.load() < best->load()) {
+          best = &w;
+          chosen = id;
+        }
+      }
+    }
+    if (chosen.empty()) {
+      ++it;
+      continue;
+    }
+    arl::dds::RolloutRequest r;
+    r.experiment_id(experiment_id_);
+    r.episode_id(d.episode.id);
+    r.worker_id(chosen);
+    r.task_config(task_config_);
+    r.iteration(static_cast<uint32_t>(d.episode.iteration));
+    r.seed(d.episode.seed);
+    r.omega(toWire(d.episode.omega));
+    r.context_features(toWire(d.episode.context));
+    r.demonstration(true);
+    if (!requests_.write(r)) {
+      ++it;
+      continue;
+    }
+    ++workers_.at(chosen).demonstrations;
+    d.worker = chosen;
+    d.sent = now;
+    it = demo_queue_.erase(it);
+  }
+}
+
+void Dispatcher::finishDemonstration(std::uint64_t id, arl::dds::RolloutResult result,
+                                     std::string error) {
+  const auto it = demos_.find(id);
+  if (it == demos_.end()) return;
+  if (!it->second.worker.empty()) {
+    const auto w = workers_.find(it->second.worker);
+    if (w != workers_.end() && w->second.demonstrations > 0) --w->second.demonstrations;
+  }
+  DemonstrationResult done;
+  done.episode_id = id;
+  done.worker_id = it->second.worker;
+  done.result = std::move(result);
+  done.error = std::move(error);
+  demos_done_.push_back(std::move(done));
+  demo_queue_.erase(std::remove(demo_queue_.begin(), demo_queue_.end(), id), demo_queue_.end());
+  demos_.erase(it);
+}
+
+void Dispatcher::takeDemonstration(const dds::Received<arl::dds::RolloutResult>& r) {
+  const std::string& worker = r.data.worker_id();
+  const std::uint64_t id = r.data.episode_id();
+  const std::string what =
+      "a demonstration of episode " + std::to_string(id) + " as worker " + worker;
+  const auto w = workers_.find(worker);
+  if (w == workers_.end()) {
+    return reject(rejection::kUnknownWorker, what + ", which is not a live worker");
+  }
+  if (w->second.participant != dds::participantOf(r.info)) {
+    return reject(rejection::kWrongParticipant,
+                  what + " from another participant than the one that announced the worker");
+  }
+  const auto d = demos_.find(id);
+  if (d == demos_.end() || d->second.worker != worker) {
+    return reject(rejection::kNotAssigned, what + ", which was not asked for it");
+  }
+  std::string error = r.data.error();
+  if (error.empty()) error = rolloutResultProblem(r.data, options_.outcome_dim);
+  finishDemonstration(id, r.data, error);
+}
+
+void Dispatcher::expireDemonstrations() {
+  const auto now = Clock::now();
+  std::vector<std::pair<std::uint64_t, std::string>> failed;
+  for (auto& [id, d] : demos_) {
+    if (!d.worker.empty() && !workers_.count(d.worker)) {
+      // Its worker is lost: queued again, for any worker (the one that ran it is gone too, or
+      // was not the one asked).
+      d.worker.clear();
+      d.preferred.clear();
+      d.queued = now;
+      demo_queue_.push_back(id);
+    } else if (!d.worker.empty() && now - d.sent > options_.rollout_timeout) {
+      failed.emplace_back(id, "worker " + d.worker + " did not return the demonstration within " +
+                                  std::to_string(options_.rollout_timeout.count() / 1000) + " s");
+    } else if (d.worker.empty() && now - d.queued > options_.rollout_timeout) {
+      failed.emplace_back(id, "no worker was free for the demonstration within " +
+                                  std::to_string(options_.rollout_timeout.count() / 1000) + " s");
+    }
+  }
+  for (auto& [id, why] : failed) finishDemonstration(id, {}, why);
+}
+
+std::vector<Dispatcher::DemonstrationResult> Dispatcher::takeDemonstrations() {
+  std::vector<DemonstrationResult> out;
+  out.swap(demos_done_);
+  return out;
 }
 
 void Dispatcher::pump() {
@@ -335,6 +470,7 @@ void Dispatcher::pump() {
     }
     requeue(id);
   }
+  expireDemonstrations();
   sendQueued();
 }
 
@@ -353,6 +489,7 @@ std::map<std::uint64_t, arl::dds::RolloutResult> Dispatcher::collect(
   waiter.attach(workers_in_.raw());
   pump();
   while (!all_done()) {
+    if (idle_) idle_();
     waiter.wait(20ms);
     pump();
   }

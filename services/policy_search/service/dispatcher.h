@@ -14,6 +14,12 @@
 // a mismatch rejects the result, re-runs the episode and quarantines the worker. A worker whose
 // requests keep timing out before it ever returned a result is quarantined too. Every
 // rejection is counted by reason.
+//
+// Demonstrations (an expert asked to watch an episode again) are re-executions with the
+// episode's own omega and seed, sent with RolloutRequest.demonstration = true to the worker that
+// ran the episode while it is alive (on a hardware bridge: the same robot), else to any. They
+// are kept apart from learning: never pending, never collected, never audited; queued behind
+// learning work, and their results come back through takeDemonstrations().
 #pragma once
 
 #include <chrono>
@@ -95,6 +101,29 @@ class Dispatcher {
   const std::map<std::string, std::uint64_t>& rejections() const { return rejections_; }
   int audits() const { return audits_; }
 
+  // One round of dispatch without waiting (results in, lost work moved, queued work sent): lets
+  // the caller keep workers and demonstrations going while it waits for something else.
+  void poll() { pump(); }
+  // Called on every round of collect()'s wait (the policy service answers demonstration
+  // requests there); it must not call collect().
+  void setIdle(std::function<void()> idle) { idle_ = std::move(idle); }
+
+  // A finished demonstration: the worker's result (its error set if it failed), or why none came.
+  struct DemonstrationResult {
+    std::uint64_t episode_id = 0;
+    std::string worker_id;
+    arl::dds::RolloutResult result;
+    std::string error;  // non-empty: no usable result
+  };
+  // Queues a re-execution of `episode` for display, preferably on `preferred` (the worker that
+  // ran it). A demonstration of an episode already queued or running is not queued twice: its
+  // one result answers both. Returns the worker it runs on, or "" while queued.
+  std::string demonstrate(const Episode& episode, const std::string& preferred);
+  // Demonstrations finished since the last call.
+  std::vector<DemonstrationResult> takeDemonstrations();
+  // Demonstrations queued or running.
+  int demonstrationsInFlight() const { return static_cast<int>(demos_.size()); }
+
  private:
   using Clock = std::chrono::steady_clock;
   struct Worker {
@@ -104,8 +133,16 @@ class Dispatcher {
     std::set<std::uint64_t> outstanding;
     dds::ParticipantId participant{};  // whose WorkerStatus writer announced it
     arl::dds::WorkerKind kind = arl::dds::WORKER_SIM;
-    int results = 0;   // accepted so far (the first `probation` are all audited)
-    int timeouts = 0;  // requests it let time out
+    int results = 0;         // accepted so far (the first `probation` are all audited)
+    int timeouts = 0;        // requests it let time out
+    int demonstrations = 0;  // demonstration requests it is running
+    int load() const { return static_cast<int>(outstanding.size()) + demonstrations; }
+  };
+  struct Demo {
+    Episode episode;
+    std::string preferred;
+    std::string worker;  // empty: queued
+    Clock::time_point queued, sent;
   };
   struct Assignment {
     std::string worker;
@@ -128,6 +165,12 @@ class Dispatcher {
   void blame(const std::string& worker, bool at_once = false);
   void requeue(std::uint64_t id);
   void sendQueued();
+  // A worker that may take a request now (free slot, announced long enough), least loaded.
+  bool eligible(const std::string& id, const Worker& w, Clock::time_point now) const;
+  void sendDemonstrations();
+  void expireDemonstrations();
+  void takeDemonstration(const dds::Received<arl::dds::RolloutResult>& r);
+  void finishDemonstration(std::uint64_t id, arl::dds::RolloutResult result, std::string error);
 
   std::string experiment_id_;
   std::string task_config_;
@@ -149,6 +192,10 @@ class Dispatcher {
   std::map<std::string, int> logged_;  // rejections logged per reason (the log is bounded)
   int audits_ = 0;
   std::uint64_t audit_salt_;  // random per process: a worker cannot tell which results are audited
+  std::function<void()> idle_;
+  std::map<std::uint64_t, Demo> demos_;    // by episode id
+  std::vector<std::uint64_t> demo_queue_;  // not yet sent, in order of request
+  std::vector<DemonstrationResult> demos_done_;
 };
 
 }  // namespace arl

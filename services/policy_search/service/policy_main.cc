@@ -34,6 +34,11 @@ int main(int argc, char** argv) {
                  "First results of each simulated worker, all re-executed here")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--demonstrations-per-minute", policy.demonstrations.per_minute,
+                 "Demonstrations (re-executions an expert asks to watch) per expert and minute; "
+                 "0: none")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   bool no_store = false;
   app.add_option("--store", policy.store,
                  "Experiment store directory: a restart continues the experiment it holds "

@@ -63,13 +63,86 @@ PolicyService::PolicyService(dds::Participant& participant, std::string experime
       models_(participant, topics::kModelStatus, dds::TopicClass::kState),
       model_writers_(models_.raw()),
       status_(participant, topics::kExperimentStatus, dds::TopicClass::kState),
-      journal_(options_.store, experiment_id_, config) {}
+      journal_(options_.store, experiment_id_, config),
+      demo_requests_(participant, topics::kDemonstrationRequest, dds::TopicClass::kWork),
+      demos_out_(participant, topics::kDemonstration, dds::TopicClass::kWork),
+      demo_gate_(options_.demonstrations) {
+  dispatcher_.setIdle([this] { serveDemonstrations(); });
+}
+
+void PolicyService::answerDemonstration(const std::string& expert, std::uint64_t request_id,
+                                        std::uint64_t episode,
+                                        arl::dds::DemonstrationVerdict verdict,
+                                        const std::string& reason, const std::string& worker,
+                                        const arl::dds::RolloutResult* result) {
+  arl::dds::Demonstration d;
+  d.experiment_id(experiment_id_);
+  d.expert_id(expert);
+  d.request_id(request_id);
+  d.episode_id(episode);
+  d.verdict(verdict);
+  d.reason(reason);
+  d.worker_id(worker);
+  if (result) {
+    d.outcome(result->outcome());
+    d.trajectory(result->trajectory());
+    d.simulation_seconds(result->simulation_seconds());
+  }
+  demos_out_.write(d);
+}
+
+void PolicyService::serveDemonstrations() {
+  for (const auto& r : demo_requests_.take()) {
+    if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;  // another's
+    const std::string& expert = r.data.expert_id();
+    const std::uint64_t request = r.data.request_id();
+    const std::uint64_t id = r.data.episode_id();
+    if (expert.empty() || expert.size() > 256) continue;  // cannot be answered to anyone
+    const auto e = episodes_.find(id);
+    const auto by = ran_by_.find(id);
+    if (e == episodes_.end() || by == ran_by_.end()) {
+      answerDemonstration(expert, request, id, arl::dds::DEMONSTRATION_UNKNOWN,
+                          "episode " + std::to_string(id) + " is not a finished episode of " +
+                              "experiment '" + experiment_id_ + "' (" +
+                              std::to_string(ran_by_.size()) + " episodes so far)");
+      continue;
+    }
+    if (const std::string why = demo_gate_.admit(expert, Clock::now()); !why.empty()) {
+      answerDemonstration(expert, request, id, arl::dds::DEMONSTRATION_REFUSED, why);
+      continue;
+    }
+    const std::string worker = dispatcher_.demonstrate(e->second, by->second);
+    demo_waiting_[id].push_back(DemoWaiter{expert, request});
+    answerDemonstration(expert, request, id, arl::dds::DEMONSTRATION_QUEUED,
+                        worker.empty()
+                            ? "queued: waiting for a free worker (" + by->second + " ran it)"
+                            : "re-executing on " + worker,
+                        worker);
+  }
+  for (const Dispatcher::DemonstrationResult& d : dispatcher_.takeDemonstrations()) {
+    const auto w = demo_waiting_.find(d.episode_id);
+    if (w == demo_waiting_.end()) continue;
+    for (const DemoWaiter& who : w->second) {
+      demo_gate_.finished(who.expert);
+      if (d.error.empty()) {
+        answerDemonstration(who.expert, who.request_id, d.episode_id, arl::dds::DEMONSTRATION_DONE,
+                            "re-executed on " + d.worker_id + " with the episode's omega and seed",
+                            d.worker_id, &d.result);
+      } else {
+        answerDemonstration(who.expert, who.request_id, d.episode_id,
+                            arl::dds::DEMONSTRATION_FAILED, d.error, d.worker_id);
+      }
+    }
+    demo_waiting_.erase(w);
+  }
+}
 
 arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardRequest& request) {
   // The replier answers only after its query loop; a human may take long, so a time-out
   // re-sends the same request (the service replies to a repeat from its store).
   dds::DataWaiter waiter;
   waiter.attach(reward_replies_.raw());
+  waiter.attach(demo_requests_.raw());
   std::vector<dds::Received<arl::dds::RewardReply>> unverified;
   for (;;) {
     if (shutdownRequested()) throw std::runtime_error("shut down while waiting for rewards");
@@ -81,6 +154,10 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
     const int matches = rewardReaderMatches();
     while (Clock::now() < deadline && !shutdownRequested()) {
       waiter.wait(20ms);
+      // The expert may be looking at a query now, and ask to see its episode again: the
+      // workers (and demonstrations) keep going while the rewards are awaited.
+      dispatcher_.poll();
+      serveDemonstrations();
       // A reward service (re)started since the request went out missed it: send it again now
       // rather than after the time-out.
       if (rewardReaderMatches() != matches) break;
@@ -195,6 +272,7 @@ SeedRun PolicyService::run() {
   // per iteration (a few ms for the planar tasks) on this service.
   for (int it = 0; it < iterations; ++it) {
     const std::vector<Episode> episodes = search.sampleIteration();
+    for (const Episode& e : episodes) episodes_.emplace(e.id, e);  // a copy, for demonstrations
     // Episodes with a stored result (a restart) are not run again; the others are dispatched
     // with their ids, hence their original seeds.
     std::vector<Episode> to_run;
@@ -211,6 +289,7 @@ SeedRun PolicyService::run() {
     for (const Episode& e : episodes) {
       if (!results.count(e.id)) results.emplace(e.id, *journal_.result(e.id));
     }
+    for (const auto& [id, r] : results) ran_by_[id] = r.worker_id();
     time_.rollouts += std::chrono::duration<double>(Clock::now() - dispatched).count();
     for (const Episode& e : episodes) {  // consumed in episode-id order
       const arl::dds::RolloutResult& r = results.at(e.id);
@@ -289,6 +368,12 @@ SeedRun PolicyService::run() {
     }
   }
   if (tty) std::fprintf(stderr, "\n");
+  for (const auto& [id, waiting] : demo_waiting_) {
+    for (const DemoWaiter& who : waiting) {
+      answerDemonstration(who.expert, who.request_id, id, arl::dds::DEMONSTRATION_FAILED,
+                          "the experiment finished before the demonstration came back");
+    }
+  }
   result.final_true_reward =
       result.iterations.empty() ? result.initial_true_reward : result.iterations.back().true_reward;
   run.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();

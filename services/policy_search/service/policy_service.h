@@ -6,12 +6,15 @@
 #pragma once
 
 #include <chrono>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "arl.pb.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/sender.h"
 #include "services/common/report.h"
+#include "services/policy_search/service/demonstration_gate.h"
 #include "services/policy_search/service/dispatcher.h"
 #include "services/policy_search/service/policy_journal.h"
 
@@ -26,6 +29,7 @@ struct PolicyServiceOptions {
   DispatchOptions dispatch;
   // Experiment store directory (policy_journal.h); empty: nothing durable.
   std::string store;
+  DemonstrationLimits demonstrations;
 };
 
 // Where an experiment's wall time went, as the policy service saw it.
@@ -49,6 +53,15 @@ class PolicyService {
   void publishStatus(int iteration, int rollouts, int queries, double predicted, bool finished);
   // The last status again, saying what the service now waits for.
   void publishWaiting(const std::string& waiting_for);
+  // Demonstration on request: takes the experts' DemonstrationRequests, hands admitted ones to
+  // the dispatcher and answers finished ones. Called wherever the service waits (for rollouts,
+  // for rewards, i.e. while an expert has a query pending). Reads only the episodes sampled so
+  // far; it never touches the policy search, its RNG or the store.
+  void serveDemonstrations();
+  void answerDemonstration(const std::string& expert, std::uint64_t request_id,
+                           std::uint64_t episode, arl::dds::DemonstrationVerdict verdict,
+                           const std::string& reason, const std::string& worker = "",
+                           const arl::dds::RolloutResult* result = nullptr);
 
   dds::Participant& participant_;
   std::string experiment_id_;
@@ -70,6 +83,16 @@ class PolicyService {
   PolicyServiceTime time_;
   PolicyJournal journal_;
   arl::dds::ExperimentStatus last_status_;
+  dds::Reader<arl::dds::DemonstrationRequest> demo_requests_;
+  dds::Writer<arl::dds::Demonstration> demos_out_;
+  DemonstrationGate demo_gate_;
+  std::map<std::uint64_t, Episode> episodes_;    // every episode sampled, as sampled
+  std::map<std::uint64_t, std::string> ran_by_;  // the worker whose result was used
+  struct DemoWaiter {
+    std::string expert;
+    std::uint64_t request_id = 0;
+  };
+  std::map<std::uint64_t, std::vector<DemoWaiter>> demo_waiting_;  // by episode
 };
 
 }  // namespace arl
