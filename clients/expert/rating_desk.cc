@@ -23,8 +23,17 @@ RatingDesk::RatingDesk(dds::Participant& participant, std::string expert_id,
       status_(participant, topics::kExperimentStatus, dds::TopicClass::kState),
       estop_(participant, experiment_id_, client_kind_ + ":" + expert_id_),
       claims_out_(participant, topics::kQueryClaim, dds::TopicClass::kState),
-      claims_in_(participant, topics::kQueryClaim, dds::TopicClass::kState) {
+      claims_in_(participant, topics::kQueryClaim, dds::TopicClass::kState),
+      demo_requests_(participant, topics::kDemonstrationRequest, dds::TopicClass::kWork),
+      demos_in_(participant, topics::kDemonstration, dds::TopicClass::kWork),
+      // Milliseconds since the epoch: new across restarts, and exact in the page's JavaScript
+      // numbers (< 2^53).
+      next_demo_id_(static_cast<std::uint64_t>(
+          std::chrono::duration_cast<std::chrono::milliseconds>(
+              std::chrono::system_clock::now().time_since_epoch())
+              .count())) {
   waiter_.attach(claims_in_.raw());
+  waiter_.attach(demos_in_.raw());
   waiter_.attach(queries_.raw());
   waiter_.attach(acks_.raw());
   waiter_.attach(status_.raw());
@@ -36,11 +45,50 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
   const auto acks = acks_.take();
   const auto statuses = status_.take();
   const auto claims = claims_in_.take();
+  const auto demos = demos_in_.take();
   std::vector<arl::dds::ExpertRating> resend;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     bool any = false;
     const auto now = std::chrono::steady_clock::now();
+    for (const auto& d : demos) {
+      if (!d.valid() || d.data.expert_id() != expert_id_) continue;
+      for (DemoEvent& e : demos_) {
+        // A late answer to a request this client gave up on is still news: it shows.
+        if (e.request_id != d.data.request_id() || e.experiment_id != d.data.experiment_id() ||
+            (e.finished() && e.state != DemoEvent::State::kFailed)) {
+          continue;
+        }
+        using V = arl::dds::DemonstrationVerdict;
+        switch (d.data.verdict()) {
+          case V::DEMONSTRATION_QUEUED: e.state = DemoEvent::State::kQueued; break;
+          case V::DEMONSTRATION_DONE: e.state = DemoEvent::State::kDone; break;
+          case V::DEMONSTRATION_REFUSED:
+          case V::DEMONSTRATION_UNKNOWN: e.state = DemoEvent::State::kRefused; break;
+          default: e.state = DemoEvent::State::kFailed; break;
+        }
+        e.reason = d.data.reason();
+        e.worker_id = d.data.worker_id();
+        e.trajectory = d.data.trajectory();
+        e.outcome.assign(d.data.outcome().begin(), d.data.outcome().end());
+        e.round_trip_ms = std::chrono::duration<double, std::milli>(now - e.sent).count();
+        e.sequence = next_demo_seq_++;
+        any = true;
+      }
+    }
+    for (DemoEvent& e : demos_) {
+      const auto waited = now - e.sent;
+      if ((e.state == DemoEvent::State::kRequested && waited > kDemoAnswerTimeout) ||
+          (e.state == DemoEvent::State::kQueued && waited > kDemoRunTimeout)) {
+        e.state = DemoEvent::State::kFailed;
+        e.reason = e.worker_id.empty()
+                       ? "no answer from arl-policy of experiment '" + e.experiment_id +
+                             "' (it is not running, or has finished)"
+                       : "no demonstration from " + e.worker_id + " in time";
+        e.sequence = next_demo_seq_++;
+        any = true;
+      }
+    }
     for (const auto& c : claims) {
       if (!c.valid() || c.data.expert_id() == expert_id_) continue;
       const Key key{c.data.experiment_id(), c.data.query_id()};
@@ -214,6 +262,59 @@ std::optional<std::string> RatingDesk::claimedByOther(const std::string& experim
     }
   }
   return first;
+}
+
+const char* demoStateName(DemoEvent::State s) {
+  switch (s) {
+    case DemoEvent::State::kRequested: return "requested";
+    case DemoEvent::State::kQueued: return "queued";
+    case DemoEvent::State::kDone: return "done";
+    case DemoEvent::State::kRefused: return "refused";
+    case DemoEvent::State::kFailed: return "failed";
+  }
+  return "?";
+}
+
+std::pair<std::optional<std::uint64_t>, std::string> RatingDesk::requestDemonstration(
+    const std::string& experiment_id, std::uint64_t episode_id,
+    std::optional<std::uint64_t> query_id) {
+  arl::dds::DemonstrationRequest r;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const DemoEvent& e : demos_) {
+      if (!e.finished()) {
+        return {std::nullopt, "your demonstration of episode " + std::to_string(e.episode_id) +
+                                  " is still on its way; wait for it"};
+      }
+    }
+    DemoEvent e;
+    e.request_id = next_demo_id_++;
+    e.sequence = next_demo_seq_++;
+    e.experiment_id = experiment_id;
+    e.episode_id = episode_id;
+    e.query_id = query_id;
+    e.sent = std::chrono::steady_clock::now();
+    demos_.push_back(e);
+    if (demos_.size() > 20) demos_.pop_front();
+    r.experiment_id(experiment_id);
+    r.expert_id(expert_id_);
+    r.request_id(e.request_id);
+    r.episode_id(episode_id);
+    changed();
+  }
+  if (!demo_requests_.write(r)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (DemoEvent& e : demos_) {
+      if (e.request_id == r.request_id()) e.state = DemoEvent::State::kFailed;
+    }
+    return {std::nullopt, "the request could not be sent now"};
+  }
+  return {r.request_id(), ""};
+}
+
+std::vector<DemoEvent> RatingDesk::demonstrations() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return std::vector<DemoEvent>(demos_.begin(), demos_.end());
 }
 
 std::vector<PendingQuery> RatingDesk::pending() const {

@@ -70,6 +70,26 @@ struct Answered {
   std::string expert_id;
 };
 
+// A demonstration this client asked for (idl/arl.idl: DemonstrationRequest to arl-policy, which
+// has a worker re-execute the episode and answers on Demonstration).
+struct DemoEvent {
+  enum class State { kRequested, kQueued, kDone, kRefused, kFailed };
+  std::uint64_t request_id = 0;
+  std::uint64_t sequence = 0;  // increases on every change of any demonstration of this client
+  std::string experiment_id;
+  std::uint64_t episode_id = 0;
+  std::optional<std::uint64_t> query_id;  // the query it was asked from, if any
+  State state = State::kRequested;
+  std::string reason;  // the policy service's words (or this client's, on a time-out)
+  std::string worker_id;
+  arl::dds::DisplayTrajectory trajectory;  // kDone: the fresh rollout
+  std::vector<double> outcome;
+  double round_trip_ms = 0.0;  // request -> the last answer
+  std::chrono::steady_clock::time_point sent;
+  bool finished() const { return state != State::kRequested && state != State::kQueued; }
+};
+const char* demoStateName(DemoEvent::State s);
+
 // A rating a person gave, with what the record keeps about how.
 struct PersonRating {
   std::string experiment_id;
@@ -109,6 +129,19 @@ class RatingDesk {
   std::vector<arl::dds::ExperimentStatus> experiments() const;
   // Acks received after `after` (a sequence number), oldest first.
   std::vector<AckEvent> acksAfter(std::uint64_t after) const;
+
+  // Asks the policy service of `experiment_id` to re-execute `episode_id` for this expert to
+  // watch. Returns the request id, or an error sentence (one demonstration at a time).
+  std::pair<std::optional<std::uint64_t>, std::string> requestDemonstration(
+      const std::string& experiment_id, std::uint64_t episode_id,
+      std::optional<std::uint64_t> query_id = std::nullopt);
+  // This client's latest demonstrations, oldest first.
+  std::vector<DemoEvent> demonstrations() const;
+  // No answer from a policy service in this long: the request is given up (none is running).
+  static constexpr std::chrono::seconds kDemoAnswerTimeout{10};
+  // A queued demonstration unanswered this long is given up (the policy service's own time-out
+  // answers first).
+  static constexpr std::chrono::seconds kDemoRunTimeout{180};
 
   // Increases on every change of the queue or the acks; waitForChange blocks until it passes
   // `seen` (or the timeout). Lets the page's event stream sleep between changes.
@@ -162,6 +195,8 @@ class RatingDesk {
   dds::EmergencyStopButton estop_;
   dds::Writer<arl::dds::QueryClaim> claims_out_;
   dds::Reader<arl::dds::QueryClaim> claims_in_;
+  dds::Writer<arl::dds::DemonstrationRequest> demo_requests_;
+  dds::Reader<arl::dds::Demonstration> demos_in_;
   dds::DataWaiter waiter_;
 
   mutable std::mutex mutex_;
@@ -184,6 +219,9 @@ class RatingDesk {
   };
   std::map<Key, std::map<std::string, Claim>> claims_;  // live claims of other experts
   std::optional<Key> own_claim_;
+  std::deque<DemoEvent> demos_;  // the latest few
+  std::uint64_t next_demo_id_;   // from the clock: a restarted client does not reuse ids
+  std::uint64_t next_demo_seq_ = 1;
   std::chrono::steady_clock::time_point own_claim_since_;
 };
 

@@ -137,13 +137,14 @@ chmod 0644 "$out/governance.xml" "$out/governance.smime"
 # Each role publishes and subscribes exactly what its processes use; anything else is denied.
 # EmergencyStop may be sent by the policy service, experts and the operator (`arl estop`, role
 # status); every worker (sim or hardware bridge) listens to it. Experts publish and read each
-# other's QueryClaims (who is looking at which query).
+# other's QueryClaims (who is looking at which query). Demonstrations go through the policy
+# service: experts write DemonstrationRequests and read Demonstrations, never RolloutRequests.
 grant_topics() {  # ROLE -> "publish topics|subscribe topics"
   case $1 in
     reward) echo "arl/reward_reply arl/reward_query arl/rating_ack arl/model_status|arl/reward_request arl/expert_rating arl/experiment_status" ;;
-    policy) echo "arl/rollout_request arl/reward_request arl/experiment_status arl/emergency_stop|arl/worker_status arl/rollout_result arl/reward_reply arl/model_status" ;;
+    policy) echo "arl/rollout_request arl/reward_request arl/experiment_status arl/emergency_stop arl/demonstration|arl/worker_status arl/rollout_result arl/reward_reply arl/model_status arl/demonstration_request" ;;
     worker-*) echo "arl/worker_status arl/rollout_result|arl/rollout_request arl/emergency_stop" ;;
-    expert-*) echo "arl/expert_rating arl/emergency_stop arl/query_claim|arl/reward_query arl/rating_ack arl/experiment_status arl/query_claim" ;;
+    expert-*) echo "arl/expert_rating arl/emergency_stop arl/query_claim arl/demonstration_request|arl/reward_query arl/rating_ack arl/experiment_status arl/query_claim arl/demonstration" ;;
     status) echo "arl/emergency_stop|arl/experiment_status arl/model_status arl/worker_status" ;;
     *) return 1 ;;
   esac

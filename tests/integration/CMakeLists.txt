@@ -89,3 +89,9 @@ add_test(NAME integration.web_amend
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_amend.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_amend_screens)
 set_tests_properties(integration.web_amend PROPERTIES LABELS integration TIMEOUT 300)
+# Demonstration on request through the page (headless Chromium): frames bit for bit, the limit,
+# and the summary unchanged by demonstrations.
+add_test(NAME integration.web_demo
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_demo.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_demo_screens)
+set_tests_properties(integration.web_demo PROPERTIES LABELS integration TIMEOUT 400)

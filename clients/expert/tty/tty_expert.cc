@@ -82,7 +82,7 @@ void TtyExpert::prompt() {
   if (!current_) return;
   out_ << "Rating " << number(current_->query.scale_min()) << " .. "
        << number(current_->query.scale_max())
-       << " (s skip, c can't judge, u undo, a N amend, r redraw, ! stop, ? help, q quit) > "
+       << " (s skip, c can't judge, u undo, a N amend, r redraw, d demo, ! stop, ? help, q quit) > "
        << std::flush;
 }
 
@@ -96,6 +96,8 @@ void TtyExpert::handle(const std::string& raw) {
     out_ << "  A number (Enter) rates the query shown; s skips it (it stays in the queue);\n"
             "  c: can't judge (it is not asked again and adds nothing to the model);\n"
             "  r redraws; q quits; h lists your ratings;\n"
+            "  d: demonstration: a worker re-executes the episode shown (d N: episode N) with its\n"
+            "  own omega and seed, and its trajectory is drawn when it arrives;\n"
             "  u takes back (undoes) your latest rating that stands; a VALUE amends it to VALUE,\n"
             "  a c to \"can't judge\" (the model uses a correction from its next iteration);\n"
             "  ! is the emergency stop: every robot of the experiment stops at once.\n";
@@ -110,6 +112,7 @@ void TtyExpert::handle(const std::string& raw) {
   }
   if (line == "u") return undo();
   if (line == "h") return history();
+  if (line == "d" || line.rfind("d ", 0) == 0) return demonstrate(trim(line.substr(1)));
   if (line == "a" || line.rfind("a ", 0) == 0) return amendLast(trim(line.substr(1)));
   if (!current_) {
     if (!line.empty()) out_ << "  Nothing to rate yet.\n" << std::flush;
@@ -256,6 +259,91 @@ void TtyExpert::history() {
   prompt();
 }
 
+void TtyExpert::demonstrate(const std::string& what) {
+  std::string experiment;
+  std::uint64_t episode = 0;
+  std::optional<std::uint64_t> query;
+  if (what.empty()) {
+    if (!current_) {
+      out_ << "  Nothing shown to demonstrate (d N asks for episode N).\n" << std::flush;
+      return;
+    }
+    experiment = current_->query.experiment_id();
+    episode = current_->query.episode_id();
+    query = current_->query.query_id();
+  } else {
+    const std::optional<double> v = parseNumber(what);
+    if (!v || *v < 0 || *v != std::floor(*v) || *v > 9e15) {
+      out_ << "  'd " << what << "': name an episode number (or d alone for the one shown).\n";
+      return prompt();
+    }
+    episode = static_cast<std::uint64_t>(*v);
+    experiment = current_ ? current_->query.experiment_id() : desk_.experimentFilter();
+    if (experiment.empty()) {
+      out_ << "  Which experiment? Rate with --experiment, or ask while a query is shown.\n";
+      return prompt();
+    }
+  }
+  const auto [request, error] = desk_.requestDemonstration(experiment, episode, query);
+  if (!request) {
+    out_ << "  Demonstration not asked: " << error << ".\n";
+    return prompt();
+  }
+  if (current_ && query) demo_of_[*request] = current_->query;
+  out_ << "  Demonstration of episode " << episode << " asked for; it is drawn when it arrives.\n";
+  prompt();
+}
+
+void TtyExpert::reportDemonstrations() {
+  bool printed = false;
+  for (const DemoEvent& d : desk_.demonstrations()) {
+    if (d.sequence <= demo_seen_) continue;
+    demo_seen_ = std::max(demo_seen_, d.sequence);
+    const std::string what = "Demonstration of episode " + std::to_string(d.episode_id);
+    switch (d.state) {
+      case DemoEvent::State::kRequested:
+        continue;
+      case DemoEvent::State::kQueued:
+        out_ << "\n  " << what << ": " << d.reason << "...\n";
+        break;
+      case DemoEvent::State::kRefused:
+        out_ << "\n  " << what << " refused: " << d.reason << ".\n";
+        break;
+      case DemoEvent::State::kFailed:
+        out_ << "\n  " << what << " failed: " << d.reason << ".\n";
+        break;
+      case DemoEvent::State::kDone: {
+        const arl::dds::DisplayTrajectory& t = d.trajectory;
+        out_ << "\n  " << what << " arrived: re-executed on " << d.worker_id << ", " << t.frame_count()
+             << " frames over " << number(t.duration()) << " s (round trip " << std::fixed
+             << std::setprecision(0) << d.round_trip_ms << " ms)" << std::defaultfloat;
+        const auto q = demo_of_.find(d.request_id);
+        if (q != demo_of_.end()) {
+          const bool same = q->second.trajectory() == t;
+          out_ << "; " << (same ? "identical to" : "differs from") << " the rollout of query "
+               << q->second.query_id() << "\n";
+          arl::dds::RewardQuery shown = q->second;
+          shown.trajectory(t);
+          if (!d.outcome.empty()) shown.outcome(d.outcome);
+          out_ << drawRollout(shown);
+          demo_of_.erase(q);
+        } else {
+          out_ << "\n";
+          if (t.end_effector().size() >= 2) {
+            const std::size_t n = t.end_effector().size();
+            out_ << "  end effector from (" << number(t.end_effector()[0]) << ", "
+                 << number(t.end_effector()[1]) << ") to (" << number(t.end_effector()[n - 2])
+                 << ", " << number(t.end_effector()[n - 1]) << ")\n";
+          }
+        }
+        break;
+      }
+    }
+    printed = true;
+  }
+  if (printed) prompt();
+}
+
 std::optional<AckEvent> TtyExpert::awaitAck(const Key& key) {
   const auto deadline = Clock::now() + 15s;
   while (Clock::now() < deadline && !shutdownRequested()) {
@@ -294,6 +382,7 @@ int TtyExpert::run() {
         waiting_shown_ = true;
       }
     }
+    reportDemonstrations();
     pollfd pfd{fd_, POLLIN, 0};
     if (::poll(&pfd, 1, 50) <= 0) continue;
     char chunk[256];

@@ -3,7 +3,9 @@
 // and re-asked on bad input; `s` skips (the query stays in the queue), `c` says "can't judge"
 // (never asked again, no observation), `r` redraws, `?` helps, `q` quits; `u` takes back the
 // latest rating that stands (undo), `a VALUE` (or `a c`) amends it, `h` lists this session's
-// ratings with their versions. Line-based, so that any terminal can have it.
+// ratings with their versions; `d` asks for a demonstration of the episode shown (`d N`: of
+// episode N): a worker re-executes it through arl-policy, and its trajectory is drawn when it
+// arrives. Line-based, so that any terminal can have it.
 #pragma once
 
 #include <map>
@@ -32,6 +34,9 @@ class TtyExpert {
   void undo();
   void amendLast(const std::string& what);
   void history();
+  void demonstrate(const std::string& what);
+  // Prints what became of the demonstrations asked for (queued, arrived, refused) since last time.
+  void reportDemonstrations();
   // Sends nothing itself: waits for and prints the answer to an amendment or undo just sent.
   void reportCorrection(const Key& key, const std::chrono::steady_clock::time_point& sent);
   // Waits for the ack of the rating just sent; prints it in words.
@@ -50,6 +55,8 @@ class TtyExpert {
   bool waiting_shown_ = false;
   bool quit_ = false;
   std::optional<AckEvent> last_accepted_;
+  std::uint64_t demo_seen_ = 0;  // DemoEvent sequence printed so far
+  std::map<std::uint64_t, arl::dds::RewardQuery> demo_of_;  // request -> the query it was asked from
 };
 
 }  // namespace arl

@@ -49,9 +49,31 @@ nlohmann::json scene(const std::string& task_config) {
 
 }  // namespace
 
+nlohmann::json trajectoryView(const arl::dds::DisplayTrajectory& t) {
+  return {{"duration", t.duration()},
+          {"frame_count", t.frame_count()},
+          {"joint_count", t.joint_count()},
+          {"joint_angles", array(t.joint_angles())},
+          {"end_effector", array(t.end_effector())}};
+}
+
+nlohmann::json demoView(const DemoEvent& d) {
+  const bool done = d.state == DemoEvent::State::kDone;
+  return {{"request_id", d.request_id},
+          {"sequence", d.sequence},
+          {"experiment_id", d.experiment_id},
+          {"episode_id", d.episode_id},
+          {"query_id", d.query_id ? nlohmann::json(*d.query_id) : nlohmann::json(nullptr)},
+          {"state", demoStateName(d.state)},
+          {"reason", d.reason},
+          {"worker_id", d.worker_id},
+          {"round_trip_ms", d.round_trip_ms},
+          {"outcome", done ? array(d.outcome) : nlohmann::json::array()},
+          {"trajectory", done ? trajectoryView(d.trajectory) : nlohmann::json(nullptr)}};
+}
+
 nlohmann::json queryView(const PendingQuery& p) {
   const arl::dds::RewardQuery& q = p.query;
-  const arl::dds::DisplayTrajectory& t = q.trajectory();
   return {{"experiment_id", q.experiment_id()},
           {"query_id", q.query_id()},
           {"episode_id", q.episode_id()},
@@ -65,12 +87,7 @@ nlohmann::json queryView(const PendingQuery& p) {
                                                                     {"std", q.prediction_std()}}
                                                    : nlohmann::json(nullptr)},
           {"scene", scene(q.task_config())},
-          {"trajectory",
-           {{"duration", t.duration()},
-            {"frame_count", t.frame_count()},
-            {"joint_count", t.joint_count()},
-            {"joint_angles", array(t.joint_angles())},
-            {"end_effector", array(t.end_effector())}}}};
+          {"trajectory", trajectoryView(q.trajectory())}};
 }
 
 std::string verdictWords(const AckEvent& a) {

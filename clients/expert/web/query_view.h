@@ -12,6 +12,9 @@ namespace arl {
 
 nlohmann::json queryView(const PendingQuery& p);
 nlohmann::json ackView(const AckEvent& a);
+// A demonstration this client asked for; the fresh trajectory once it is done.
+nlohmann::json demoView(const DemoEvent& d);
+nlohmann::json trajectoryView(const arl::dds::DisplayTrajectory& t);
 // One of the expert's own ratings with its versions (the page's history, amend and undo).
 nlohmann::json ownView(const OwnRating& r);
 // The verdict in plain words ("accepted", "already rated by alice", ...).

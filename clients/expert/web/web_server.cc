@@ -2,6 +2,7 @@
 
 #include <httplib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -67,7 +68,14 @@ std::string stateEvent(const RatingDesk& desk) {
   json history = json::array();
   const std::vector<OwnRating> own = desk.history();
   for (std::size_t i = 0; i < own.size() && i < 50; ++i) history.push_back(ownView(own[i]));
+  json demos = json::array();
+  const std::vector<DemoEvent> asked = desk.demonstrations();
+  // The latest few: each done one carries its trajectory.
+  for (std::size_t i = asked.size() > 5 ? asked.size() - 5 : 0; i < asked.size(); ++i) {
+    demos.push_back(demoView(asked[i]));
+  }
   const json state{{"expert_id", desk.expertId()},
+                   {"demonstrations", demos},
                    {"experiments", experiments},
                    {"history", history},
                    {"answered", answered},
@@ -325,6 +333,59 @@ void WebServer::routes() {
     }
     desk_.claim(e, q);
     reply(res, 200, json{{"ok", true}});
+  });
+
+  // Demonstration on request: the query shown (or, with episode_id, any episode of a known
+  // experiment) re-executed by a worker through arl-policy; the answer arrives in the state.
+  server_->Post("/api/demonstrate", [this](const httplib::Request& req, httplib::Response& res) {
+    if (req.body.size() > kMaxBody) return refuse(res, 413, "request too large");
+    json body;
+    try {
+      body = json::parse(req.body);
+    } catch (const json::exception&) {
+      return refuse(res, 400, "the request is not JSON");
+    }
+    if (!body.is_object()) return refuse(res, 400, "the request is not a JSON object");
+    const auto experiment = body.find("experiment_id");
+    const auto query = body.find("query_id");
+    const auto episode = body.find("episode_id");
+    if (experiment == body.end() || !experiment->is_string() ||
+        experiment->get_ref<const std::string&>().size() > kMaxExperimentId) {
+      return refuse(res, 400, "experiment_id must be a string of at most 256 characters");
+    }
+    const std::string& e = experiment->get_ref<const std::string&>();
+    std::optional<std::uint64_t> query_id;
+    std::uint64_t episode_id = 0;
+    if (query != body.end()) {
+      if (!query->is_number_unsigned()) {
+        return refuse(res, 400, "query_id must be a non-negative integer");
+      }
+      query_id = query->get<std::uint64_t>();
+      // A pending query, or one this expert rated (the viewer can show either).
+      if (const auto p = desk_.find(e, *query_id)) {
+        episode_id = p->query.episode_id();
+      } else if (const auto own = desk_.own(e, *query_id)) {
+        episode_id = own->query.query.episode_id();
+      } else {
+        return refuse(res, 404,
+                      "query " + std::to_string(*query_id) + " is neither pending nor yours");
+      }
+    } else if (episode != body.end()) {
+      if (!episode->is_number_unsigned()) {
+        return refuse(res, 400, "episode_id must be a non-negative integer");
+      }
+      episode_id = episode->get<std::uint64_t>();
+      const auto known = desk_.experiments();
+      if (std::none_of(known.begin(), known.end(),
+                       [&](const arl::dds::ExperimentStatus& s) { return s.experiment_id() == e; })) {
+        return refuse(res, 404, "experiment '" + e + "' is not running on this domain");
+      }
+    } else {
+      return refuse(res, 400, "name the query_id (or the episode_id) to demonstrate");
+    }
+    const auto [request, error] = desk_.requestDemonstration(e, episode_id, query_id);
+    if (!request) return refuse(res, 409, error);
+    reply(res, 200, json{{"ok", true}, {"request_id", *request}, {"episode_id", episode_id}});
   });
 
   // The emergency stop: honoured whatever the body says (an empty or odd reason still stops the

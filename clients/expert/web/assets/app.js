@@ -68,6 +68,8 @@ function onState(s) {
   chooseCurrent();
   renderProgress(s.experiments || []);
   renderHistory();
+  state.demos = s.demonstrations || [];
+  onDemos(state.demos);
 }
 
 // The learner's progress (ExperimentStatus) and a small curve of its predicted reward.
@@ -168,7 +170,12 @@ function chooseCurrent() {
 
 function show(q) {
   const same = state.current && keyOf(state.current) === keyOf(q);
-  if (!same) { state.anchorShown = null; $("anchor-banner").classList.add("hidden"); }
+  if (!same) {
+    state.anchorShown = null;
+    $("anchor-banner").classList.add("hidden");
+    state.demoShown = null;
+    if (!state.demo || state.demo.finished) $("demo-banner").classList.add("hidden");
+  }
   state.current = q;
   if (q.trajectory.frame_count > 0) state.seen.set(keyOf(q), q);
   if (!same) {
@@ -752,8 +759,98 @@ const viewer = (() => {
     step(d) { if (!q) return; playing = false; frame = Math.min(frames() - 1, Math.max(0, frame + d)); draw(); controls(); },
     replay() { if (!q) return; frame = 0; acc = 0; playing = true; draw(); controls(); },
     seek(f) { if (!q) return; playing = false; frame = f; draw(); controls(); },
+    shown() { return q; },
   };
 })();
+window.arlViewer = viewer;  // lets a test see what the viewer draws
+
+// ---------- demonstration on request ----------
+// `d` asks for the episode shown (the query, or the calibration anchor in the viewer) to be
+// re-executed by a worker with its own omega and seed (arl-expert asks arl-policy, which asks
+// the worker; on a robot bridge the robot repeats the motion). The fresh trajectory plays in the
+// viewer when it arrives; Esc returns to the query.
+function showDemo(kind, text) {
+  const b = $("demo-banner");
+  b.classList.remove("hidden");
+  b.dataset.state = kind;
+  b.textContent = text;
+}
+function hideDemo() {
+  if (!state.demoShown) { if (state.demo == null) $("demo-banner").classList.add("hidden"); return false; }
+  state.demoShown = null;
+  $("demo-banner").classList.add("hidden");
+  viewer.load(state.anchorShown ? state.anchorShown.q : state.current);
+  return true;
+}
+async function demonstrate() {
+  const q = state.anchorShown ? state.anchorShown.q : state.current;
+  if (!q) { showDemo("refused", "Nothing is shown to demonstrate."); return; }
+  if (state.demo && !state.demo.finished) {
+    showDemo(state.demo.kind || "requested", "A demonstration of episode " + state.demo.q.episode_id + " is on its way; wait for it.");
+    return;
+  }
+  state.demo = { q, t0: performance.now(), request_id: null, seen: 0, finished: false, kind: "requested" };
+  showDemo("requested", "Asking for a demonstration of episode " + q.episode_id + " (query " + q.query_id + ")…");
+  let res, data;
+  try {
+    res = await fetch("/api/demonstrate", { method: "POST", headers: { "Content-Type": "application/json" },
+                                            body: JSON.stringify({ experiment_id: q.experiment_id, query_id: q.query_id }) });
+    data = await res.json();
+  } catch (err) {
+    state.demo.finished = true;
+    showDemo("failed", "Demonstration not asked: the link to arl-expert is down (" + err + ").");
+    return;
+  }
+  if (!res.ok) {
+    state.demo.finished = true;
+    showDemo("refused", "Demonstration refused: " + data.error + ".");
+    return;
+  }
+  state.demo.request_id = data.request_id;
+  // The answer may have come by the event stream before this reply (a refusal is immediate).
+  onDemos(state.demos || []);
+}
+// Whether two trajectories are the same to the last bit (JSON carries doubles exactly).
+function sameTrajectory(a, b) {
+  if (!a || !b || a.frame_count !== b.frame_count || a.joint_count !== b.joint_count) return false;
+  const eq = (x, y) => x.length === y.length && x.every((v, i) => v === y[i]);
+  return eq(a.joint_angles, b.joint_angles) && eq(a.end_effector, b.end_effector);
+}
+function largestDeviation(a, b) {
+  let m = 0;
+  const n = Math.min(a.end_effector.length, b.end_effector.length);
+  for (let i = 0; i + 1 < n; i += 2) {
+    m = Math.max(m, Math.hypot(a.end_effector[i] - b.end_effector[i], a.end_effector[i + 1] - b.end_effector[i + 1]));
+  }
+  return m;
+}
+function onDemos(list) {
+  const mine = state.demo;
+  if (!mine || mine.request_id == null) return;
+  const d = list.find((x) => x.request_id === mine.request_id);
+  if (!d || d.sequence === mine.seen) return;
+  mine.seen = d.sequence;
+  mine.kind = d.state;
+  const q = mine.q, what = "Demonstration of episode " + d.episode_id + " (query " + q.query_id + ")";
+  if (d.state === "requested") return;
+  if (d.state === "queued") { showDemo("queued", what + ": " + d.reason + "…"); return; }
+  mine.finished = true;
+  if (d.state !== "done") {
+    showDemo(d.state, what + " " + (d.state === "refused" ? "refused" : "failed") + ": " + d.reason + ".");
+    return;
+  }
+  const shown = Object.assign({}, q, { trajectory: d.trajectory, outcome: d.outcome.length ? d.outcome : q.outcome });
+  const same = sameTrajectory(d.trajectory, q.trajectory);
+  window.arlDemo = { request_id: d.request_id, episode_id: d.episode_id, worker_id: d.worker_id,
+                     trajectory: d.trajectory, original: q.trajectory, identical: same };
+  state.demoShown = { d, q: shown };
+  viewer.load(shown);
+  showDemo("done", what + ": re-executed on " + d.worker_id + " · " + d.trajectory.frame_count + " frames · " +
+      (same ? "identical to the rollout shown" : "differs from the rollout shown by up to " +
+       (+largestDeviation(d.trajectory, q.trajectory).toPrecision(3)) + " (end effector)") +
+      " · round trip " + d.round_trip_ms.toFixed(0) + " ms. Press r to replay it, Esc to return to the query.");
+}
+$("demo-banner").onclick = hideDemo;
 
 // ---------- the outcome vector ----------
 function drawOutcome(q) {
@@ -854,13 +951,14 @@ document.addEventListener("keydown", (e) => {
     case "s": skip(); break;
     case "a": startAmend(); break;
     case "u": undo(); break;
+    case "d": demonstrate(); break;
     case "!": emergencyStop(); break;
     case " ": viewer.toggle(); break;
     case ",": viewer.step(-1); break;
     case ".": viewer.step(1); break;
     case "r": viewer.replay(); break;
     case "?": help.classList.remove("hidden"); break;
-    case "Escape": hideAnchor(); endAmend(); $("value").blur(); break;
+    case "Escape": if (!hideDemo()) { hideAnchor(); endAmend(); } $("value").blur(); break;
     default: return;  // let the browser have every other key
   }
   e.preventDefault();
@@ -877,6 +975,7 @@ $("value").addEventListener("input", () => {
 $("submit").onclick = () => submit(false);
 $("cant").onclick = () => submit(true);
 $("skip").onclick = skip;
+$("demo").onclick = demonstrate;
 $("play").onclick = () => viewer.toggle();
 $("step-back").onclick = () => viewer.step(-1);
 $("step-fwd").onclick = () => viewer.step(1);
