@@ -60,6 +60,11 @@ add_test(NAME integration.tty_expert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tty_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/tty_expert_panes)
 set_tests_properties(integration.tty_expert PROPERTIES LABELS integration TIMEOUT 300)
+# Demonstration on request in the terminal (tmux): d, d N, refusals, the record unchanged.
+add_test(NAME integration.tty_demo
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tty_demo.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/tty_demo_panes)
+set_tests_properties(integration.tty_demo PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME integration.run_expert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/run_expert_screens)
