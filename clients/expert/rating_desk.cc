@@ -28,10 +28,10 @@ RatingDesk::RatingDesk(dds::Participant& participant, std::string expert_id,
       demos_in_(participant, topics::kDemonstration, dds::TopicClass::kWork),
       // Milliseconds since the epoch: new across restarts, and exact in the page's JavaScript
       // numbers (< 2^53).
-      next_demo_id_(static_cast<std::uint64_t>(
-          std::chrono::duration_cast<std::chrono::milliseconds>(
-              std::chrono::system_clock::now().time_since_epoch())
-              .count())) {
+      next_demo_id_(
+          static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                         std::chrono::system_clock::now().time_since_epoch())
+                                         .count())) {
   waiter_.attach(claims_in_.raw());
   waiter_.attach(demos_in_.raw());
   waiter_.attach(queries_.raw());
@@ -61,11 +61,19 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
         }
         using V = arl::dds::DemonstrationVerdict;
         switch (d.data.verdict()) {
-          case V::DEMONSTRATION_QUEUED: e.state = DemoEvent::State::kQueued; break;
-          case V::DEMONSTRATION_DONE: e.state = DemoEvent::State::kDone; break;
+          case V::DEMONSTRATION_QUEUED:
+            e.state = DemoEvent::State::kQueued;
+            break;
+          case V::DEMONSTRATION_DONE:
+            e.state = DemoEvent::State::kDone;
+            break;
           case V::DEMONSTRATION_REFUSED:
-          case V::DEMONSTRATION_UNKNOWN: e.state = DemoEvent::State::kRefused; break;
-          default: e.state = DemoEvent::State::kFailed; break;
+          case V::DEMONSTRATION_UNKNOWN:
+            e.state = DemoEvent::State::kRefused;
+            break;
+          default:
+            e.state = DemoEvent::State::kFailed;
+            break;
         }
         e.reason = d.data.reason();
         e.worker_id = d.data.worker_id();
@@ -266,11 +274,16 @@ std::optional<std::string> RatingDesk::claimedByOther(const std::string& experim
 
 const char* demoStateName(DemoEvent::State s) {
   switch (s) {
-    case DemoEvent::State::kRequested: return "requested";
-    case DemoEvent::State::kQueued: return "queued";
-    case DemoEvent::State::kDone: return "done";
-    case DemoEvent::State::kRefused: return "refused";
-    case DemoEvent::State::kFailed: return "failed";
+    case DemoEvent::State::kRequested:
+      return "requested";
+    case DemoEvent::State::kQueued:
+      return "queued";
+    case DemoEvent::State::kDone:
+      return "done";
+    case DemoEvent::State::kRefused:
+      return "refused";
+    case DemoEvent::State::kFailed:
+      return "failed";
   }
   return "?";
 }

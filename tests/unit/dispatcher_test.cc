@@ -3,6 +3,8 @@
 // an episode assigned to that worker, once; an announcement of a held id from another
 // participant is refused; audited results that differ from their re-execution are refused and
 // quarantine the worker; a worker that only times out is quarantined. Each refusal is counted.
+// Demonstrations go to the worker that ran the episode, with its seed and omega, and their
+// results never become learning results.
 #include <unistd.h>
 
 #include <algorithm>
@@ -46,12 +48,14 @@ struct Peer {
     s.kind(arl::dds::WORKER_SIM);
     status.write(s);
   }
-  void answer(std::uint64_t episode, const std::string& as, std::vector<double> outcome) {
+  void answer(std::uint64_t episode, const std::string& as, std::vector<double> outcome,
+              bool demonstration = false) {
     arl::dds::RolloutResult r;
     r.experiment_id(kExperiment);
     r.episode_id(episode);
     r.worker_id(as);
     r.outcome(std::move(outcome));
+    r.demonstration(demonstration);
     results.write(r);
   }
   dds::Participant p;
@@ -168,6 +172,67 @@ TEST_F(DispatcherTest, AcceptsOnlyTheAssignedWorkersParticipantOnce) {
   w1.answer(1, "w1", truth(episode(1)));
   ASSERT_TRUE(pumpUntil([&] { return rejected(rejection::kDuplicate) == 1; }));
   EXPECT_EQ(d_->audits(), 1);
+}
+
+TEST_F(DispatcherTest, ADemonstrationGoesToTheWorkerThatRanItAndNeverIntoLearning) {
+  start();
+  Peer w1("dispatch-test-w1"), w2("dispatch-test-w2");
+  join(w1, "w1");
+  join(w2, "w2");
+  Episode e = episode(7);
+  e.omega = Eigen::VectorXd::Constant(3, 0.25);
+  d_->submit({e});
+  // Whoever gets episode 7 answers it; the demonstration is asked of the other one (as if it
+  // had run it), so that the preference, not the load, decides.
+  std::optional<arl::dds::RolloutRequest> first;
+  ASSERT_TRUE(pumpUntil([&] {
+    for (Peer* p : {&w1, &w2}) {
+      for (auto& r : p->requests.take()) {
+        if (r.valid() && !first) first = r.data;
+      }
+    }
+    return first.has_value();
+  }));
+  Peer& ran = first->worker_id() == "w1" ? w1 : w2;
+  ran.answer(7, first->worker_id(), truth(e));
+  ASSERT_TRUE(finished(7));
+  d_->collect({7});
+  const std::string preferred = first->worker_id() == "w1" ? "w2" : "w1";
+  Peer& demo_peer = preferred == "w1" ? w1 : w2;
+  Peer& other = preferred == "w1" ? w2 : w1;
+  const int audits = d_->audits();
+  EXPECT_EQ(d_->demonstrate(e, preferred), preferred);
+  EXPECT_EQ(d_->demonstrate(e, preferred), preferred);  // asked twice: one re-execution
+  const auto request = nextRequest(demo_peer, preferred);
+  ASSERT_TRUE(request);
+  EXPECT_TRUE(request->demonstration());
+  EXPECT_EQ(request->seed(), e.seed);
+  EXPECT_EQ(request->omega(), std::vector<double>(3, 0.25));
+  // The other worker was not asked: its answer is refused.
+  other.answer(7, first->worker_id(), truth(e), true);
+  ASSERT_TRUE(pumpUntil([&] { return rejected(rejection::kNotAssigned) == 1; }));
+  demo_peer.answer(7, preferred, truth(e), true);
+  std::vector<Dispatcher::DemonstrationResult> done;
+  ASSERT_TRUE(pumpUntil([&] {
+    for (auto& r : d_->takeDemonstrations()) done.push_back(std::move(r));
+    return !done.empty();
+  }));
+  ASSERT_EQ(done.size(), 1u);
+  EXPECT_EQ(done[0].worker_id, preferred);
+  EXPECT_EQ(done[0].error, "");
+  EXPECT_EQ(done[0].result.outcome(), truth(e));
+  // Not a learning result: nothing new to collect, no duplicate, no audit.
+  EXPECT_EQ(rejected(rejection::kDuplicate), 0u);
+  EXPECT_EQ(d_->audits(), audits);
+  EXPECT_EQ(d_->demonstrationsInFlight(), 0);
+  // A learning result that says it is a demonstration is not one that was asked for.
+  d_->submit({episode(8)});
+  ASSERT_TRUE(pumpUntil([&] {
+    demo_peer.answer(8, preferred, truth(episode(8)), true);
+    other.answer(8, preferred == "w1" ? "w2" : "w1", truth(episode(8)), true);
+    return rejected(rejection::kNotAssigned) >= 3;
+  }));
+  EXPECT_FALSE(d_->finished(8));
 }
 
 TEST_F(DispatcherTest, RefusesAResultFromAWorkerNotSentTheEpisode) {

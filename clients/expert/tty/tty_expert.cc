@@ -314,9 +314,10 @@ void TtyExpert::reportDemonstrations() {
         break;
       case DemoEvent::State::kDone: {
         const arl::dds::DisplayTrajectory& t = d.trajectory;
-        out_ << "\n  " << what << " arrived: re-executed on " << d.worker_id << ", " << t.frame_count()
-             << " frames over " << number(t.duration()) << " s (round trip " << std::fixed
-             << std::setprecision(0) << d.round_trip_ms << " ms)" << std::defaultfloat;
+        out_ << "\n  " << what << " arrived: re-executed on " << d.worker_id << ", "
+             << t.frame_count() << " frames over " << number(t.duration()) << " s (round trip "
+             << std::fixed << std::setprecision(0) << d.round_trip_ms << " ms)"
+             << std::defaultfloat;
         const auto q = demo_of_.find(d.request_id);
         if (q != demo_of_.end()) {
           const bool same = q->second.trajectory() == t;

@@ -56,7 +56,8 @@ class TtyExpert {
   bool quit_ = false;
   std::optional<AckEvent> last_accepted_;
   std::uint64_t demo_seen_ = 0;  // DemoEvent sequence printed so far
-  std::map<std::uint64_t, arl::dds::RewardQuery> demo_of_;  // request -> the query it was asked from
+  std::map<std::uint64_t, arl::dds::RewardQuery>
+      demo_of_;  // request -> the query it was asked from
 };
 
 }  // namespace arl

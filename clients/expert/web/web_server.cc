@@ -74,14 +74,10 @@ std::string stateEvent(const RatingDesk& desk) {
   for (std::size_t i = asked.size() > 5 ? asked.size() - 5 : 0; i < asked.size(); ++i) {
     demos.push_back(demoView(asked[i]));
   }
-  const json state{{"expert_id", desk.expertId()},
-                   {"demonstrations", demos},
-                   {"experiments", experiments},
-                   {"history", history},
-                   {"answered", answered},
-                   {"experiment_filter", desk.experimentFilter()},
-                   {"queries", queries},
-                   {"acks", acks}};
+  const json state{{"expert_id", desk.expertId()}, {"demonstrations", demos},
+                   {"experiments", experiments},   {"history", history},
+                   {"answered", answered},         {"experiment_filter", desk.experimentFilter()},
+                   {"queries", queries},           {"acks", acks}};
   return "event: state\ndata: " + state.dump() + "\n\n";
 }
 
@@ -376,8 +372,9 @@ void WebServer::routes() {
       }
       episode_id = episode->get<std::uint64_t>();
       const auto known = desk_.experiments();
-      if (std::none_of(known.begin(), known.end(),
-                       [&](const arl::dds::ExperimentStatus& s) { return s.experiment_id() == e; })) {
+      if (std::none_of(known.begin(), known.end(), [&](const arl::dds::ExperimentStatus& s) {
+            return s.experiment_id() == e;
+          })) {
         return refuse(res, 404, "experiment '" + e + "' is not running on this domain");
       }
     } else {
