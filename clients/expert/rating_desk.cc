@@ -47,6 +47,7 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
   const auto claims = claims_in_.take();
   const auto demos = demos_in_.take();
   std::vector<arl::dds::ExpertRating> resend;
+  std::vector<arl::dds::DemonstrationRequest> resend_demos;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     bool any = false;
@@ -86,6 +87,18 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
     }
     for (DemoEvent& e : demos_) {
       const auto waited = now - e.sent;
+      // Unanswered for a second: the request may have gone out before the policy service's
+      // reader matched (VOLATILE: lost). The same request again; the service answers one copy.
+      if (e.state == DemoEvent::State::kRequested && waited < kDemoAnswerTimeout &&
+          now - e.last_sent > std::chrono::seconds(1)) {
+        arl::dds::DemonstrationRequest r;
+        r.experiment_id(e.experiment_id);
+        r.expert_id(expert_id_);
+        r.request_id(e.request_id);
+        r.episode_id(e.episode_id);
+        resend_demos.push_back(r);
+        e.last_sent = now;
+      }
       if ((e.state == DemoEvent::State::kRequested && waited > kDemoAnswerTimeout) ||
           (e.state == DemoEvent::State::kQueued && waited > kDemoRunTimeout)) {
         e.state = DemoEvent::State::kFailed;
@@ -216,6 +229,7 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
     if (any) changed();
   }
   for (const auto& r : resend) ratings_.write(r);
+  for (const auto& r : resend_demos) demo_requests_.write(r);
 }
 
 void RatingDesk::claim(const std::string& experiment_id, std::uint64_t query_id,
@@ -300,13 +314,17 @@ std::pair<std::optional<std::uint64_t>, std::string> RatingDesk::requestDemonstr
                                   " is still on its way; wait for it"};
       }
     }
+    if (demo_requests_.matched() == 0) {
+      return {std::nullopt,
+              "no arl-policy is listening on this domain (not started, or its experiment ended)"};
+    }
     DemoEvent e;
     e.request_id = next_demo_id_++;
     e.sequence = next_demo_seq_++;
     e.experiment_id = experiment_id;
     e.episode_id = episode_id;
     e.query_id = query_id;
-    e.sent = std::chrono::steady_clock::now();
+    e.sent = e.last_sent = std::chrono::steady_clock::now();
     demos_.push_back(e);
     if (demos_.size() > 20) demos_.pop_front();
     r.experiment_id(experiment_id);

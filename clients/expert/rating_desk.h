@@ -85,7 +85,7 @@ struct DemoEvent {
   arl::dds::DisplayTrajectory trajectory;  // kDone: the fresh rollout
   std::vector<double> outcome;
   double round_trip_ms = 0.0;  // request -> the last answer
-  std::chrono::steady_clock::time_point sent;
+  std::chrono::steady_clock::time_point sent, last_sent;
   bool finished() const { return state != State::kRequested && state != State::kQueued; }
 };
 const char* demoStateName(DemoEvent::State s);

@@ -343,6 +343,7 @@ void TtyExpert::reportDemonstrations() {
     printed = true;
   }
   if (printed) prompt();
+  out_ << std::flush;  // it arrived between keystrokes: show it now, not with the next line
 }
 
 std::optional<AckEvent> TtyExpert::awaitAck(const Key& key) {

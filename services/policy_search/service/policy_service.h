@@ -6,7 +6,9 @@
 #pragma once
 
 #include <chrono>
+#include <deque>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -93,6 +95,11 @@ class PolicyService {
     std::uint64_t request_id = 0;
   };
   std::map<std::uint64_t, std::vector<DemoWaiter>> demo_waiting_;  // by episode
+  // Requests answered (expert, request id), the latest few thousand: a client re-sends an
+  // unanswered request (it may have been lost before our reader matched), and a copy that
+  // arrives after all is answered once.
+  std::set<std::pair<std::string, std::uint64_t>> demo_seen_;
+  std::deque<std::pair<std::string, std::uint64_t>> demo_seen_order_;
 };
 
 }  // namespace arl
