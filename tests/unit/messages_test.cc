@@ -26,9 +26,10 @@ namespace {
 
 // The DDS types this file round-trips; checked against the structs declared in idl/arl.idl.
 const std::set<std::string> kTestedDdsTypes = {
-    "DisplayTrajectory", "WorkerStatus",  "RolloutRequest", "RolloutResult", "RewardRequest",
-    "RewardReply",       "RewardQuery",   "ExpertRating",   "RatingAck",     "ExperimentStatus",
-    "ModelStatus",       "EmergencyStop", "QueryClaim"};
+    "DisplayTrajectory", "WorkerStatus",         "RolloutRequest", "RolloutResult",
+    "RewardRequest",     "RewardReply",          "RewardQuery",    "ExpertRating",
+    "RatingAck",         "ExperimentStatus",     "ModelStatus",    "EmergencyStop",
+    "QueryClaim",        "DemonstrationRequest", "Demonstration"};
 
 // Serialises `in` with its PubSubType into a payload of the size the type asks for, then
 // deserialises it into a fresh sample.
@@ -129,7 +130,9 @@ TEST(DdsMessagesTest, RolloutResult) {
   in.trajectory(trajectory());
   in.simulation_seconds(0.0123);
   in.error("diverged: non-finite joint angles");
+  in.demonstration(true);
   const dds::RolloutResult out = cdrRoundTrip<dds::RolloutResultPubSubType>(in);
+  EXPECT_TRUE(out.demonstration());
   EXPECT_EQ(out.experiment_id(), "exp-42");
   EXPECT_EQ(out.episode_id(), 99u);
   EXPECT_EQ(out.worker_id(), "w2");
@@ -319,6 +322,44 @@ TEST(DdsMessagesTest, QueryClaim) {
   EXPECT_TRUE(out.released());
 }
 
+TEST(DdsMessagesTest, DemonstrationRequest) {
+  dds::DemonstrationRequest in;
+  in.experiment_id("exp-42");
+  in.expert_id("dana");
+  in.request_id(1765000000123ULL);
+  in.episode_id(17);
+  const dds::DemonstrationRequest out = cdrRoundTrip<dds::DemonstrationRequestPubSubType>(in);
+  EXPECT_EQ(out.experiment_id(), "exp-42");
+  EXPECT_EQ(out.expert_id(), "dana");
+  EXPECT_EQ(out.request_id(), 1765000000123ULL);
+  EXPECT_EQ(out.episode_id(), 17u);
+}
+
+TEST(DdsMessagesTest, Demonstration) {
+  dds::Demonstration in;
+  in.experiment_id("exp-42");
+  in.expert_id("dana");
+  in.request_id(5);
+  in.episode_id(17);
+  in.verdict(dds::DEMONSTRATION_DONE);
+  in.reason("re-executed on w1");
+  in.worker_id("w1");
+  in.outcome({0.25, -0.0});
+  in.trajectory(trajectory());
+  in.simulation_seconds(0.5);
+  const dds::Demonstration out = cdrRoundTrip<dds::DemonstrationPubSubType>(in);
+  EXPECT_EQ(out.experiment_id(), "exp-42");
+  EXPECT_EQ(out.expert_id(), "dana");
+  EXPECT_EQ(out.request_id(), 5u);
+  EXPECT_EQ(out.episode_id(), 17u);
+  EXPECT_EQ(out.verdict(), dds::DEMONSTRATION_DONE);
+  EXPECT_EQ(out.reason(), "re-executed on w1");
+  EXPECT_EQ(out.worker_id(), "w1");
+  EXPECT_EQ(out.outcome(), in.outcome());
+  expectTrajectory(out.trajectory(), in.trajectory());
+  EXPECT_EQ(out.simulation_seconds(), 0.5);
+}
+
 TEST(DdsMessagesTest, EmptySampleRoundTrips) {
   const dds::RolloutResult out = cdrRoundTrip<dds::RolloutResultPubSubType>(dds::RolloutResult{});
   EXPECT_TRUE(out.outcome().empty());
@@ -359,7 +400,7 @@ std::set<std::string> idlStructs() {
 
 TEST(DdsMessagesTest, EveryIdlStructIsRoundTripped) {
   const std::set<std::string> declared = idlStructs();
-  EXPECT_EQ(declared.size(), 13u);
+  EXPECT_EQ(declared.size(), 15u);
   EXPECT_EQ(declared, kTestedDdsTypes);
 }
 
