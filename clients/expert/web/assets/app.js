@@ -776,7 +776,11 @@ function showDemo(kind, text) {
   b.textContent = text;
 }
 function hideDemo() {
-  if (!state.demoShown) { if (state.demo == null) $("demo-banner").classList.add("hidden"); return false; }
+  if (!state.demoShown) {
+    // A refusal or failure is put away too; one on its way keeps its banner.
+    if (!state.demo || state.demo.finished) $("demo-banner").classList.add("hidden");
+    return false;
+  }
   state.demoShown = null;
   $("demo-banner").classList.add("hidden");
   viewer.load(state.anchorShown ? state.anchorShown.q : state.current);
