@@ -77,6 +77,10 @@ std::string workerStatusProblem(const arl::dds::WorkerStatus& s) {
   return "";
 }
 
+std::string demonstrationRequestProblem(const arl::dds::DemonstrationRequest& r) {
+  return idProblem("expert_id", r.expert_id());
+}
+
 std::string rewardReplyProblem(const arl::dds::RewardReply& r, std::size_t episodes) {
   if (!r.error().empty()) return "reward model: " + r.error();
   if (r.mean().size() != episodes) {

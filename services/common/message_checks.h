@@ -35,4 +35,8 @@ std::string rewardReplyProblem(const arl::dds::RewardReply& reply, std::size_t e
 // outcome, bounded ids. Empty if it can be shown and rated.
 std::string rewardQueryProblem(const arl::dds::RewardQuery& query);
 
+// The policy service, a DemonstrationRequest: an expert id of 1..kMaxIdLength characters (the
+// answer is addressed to it). Empty if it can be answered.
+std::string demonstrationRequestProblem(const arl::dds::DemonstrationRequest& request);
+
 }  // namespace arl

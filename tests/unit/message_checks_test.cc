@@ -83,6 +83,15 @@ TEST(MessageChecksTest, WorkerStatus) {
   EXPECT_NE(workerStatusProblem(s).find("1001 tasks"), std::string::npos);
 }
 
+TEST(MessageChecksTest, DemonstrationRequest) {
+  arl::dds::DemonstrationRequest r;
+  EXPECT_EQ(demonstrationRequestProblem(r), "expert_id is empty");
+  r.expert_id(std::string(257, 'e'));
+  EXPECT_EQ(demonstrationRequestProblem(r), "expert_id has 257 characters (at most 256)");
+  r.expert_id("dana");
+  EXPECT_EQ(demonstrationRequestProblem(r), "");
+}
+
 TEST(MessageChecksTest, RewardReply) {
   arl::dds::RewardReply r;
   r.mean({1.0, 2.0});

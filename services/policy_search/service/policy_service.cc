@@ -97,7 +97,7 @@ void PolicyService::serveDemonstrations() {
     const std::string& expert = r.data.expert_id();
     const std::uint64_t request = r.data.request_id();
     const std::uint64_t id = r.data.episode_id();
-    if (expert.empty() || expert.size() > 256) continue;         // cannot be answered to anyone
+    if (!demonstrationRequestProblem(r.data).empty()) continue;  // cannot be answered to anyone
     if (!demo_seen_.insert({expert, request}).second) continue;  // a copy: answered already
     demo_seen_order_.emplace_back(expert, request);
     if (demo_seen_order_.size() > 4096) {
