@@ -2,7 +2,7 @@
 include(GoogleTest)
 set(ARL_BIN ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 foreach(test equivalence worker_failure isolation crash_resume status_waits export_replay
-             network_faults hw_bridge transfer)
+             network_faults hw_bridge hw_demo transfer)
   add_test(NAME integration.${test}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR})
   set_tests_properties(integration.${test} PROPERTIES LABELS integration TIMEOUT 300)
@@ -60,6 +60,11 @@ add_test(NAME integration.tty_expert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tty_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/tty_expert_panes)
 set_tests_properties(integration.tty_expert PROPERTIES LABELS integration TIMEOUT 300)
+# Demonstration on request in the terminal (tmux): d, d N, refusals, the record unchanged.
+add_test(NAME integration.tty_demo
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tty_demo.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/tty_demo_panes)
+set_tests_properties(integration.tty_demo PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME integration.run_expert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/run_expert_screens)
@@ -89,3 +94,9 @@ add_test(NAME integration.web_amend
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_amend.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_amend_screens)
 set_tests_properties(integration.web_amend PROPERTIES LABELS integration TIMEOUT 300)
+# Demonstration on request through the page (headless Chromium): frames bit for bit, the limit,
+# and the summary unchanged by demonstrations.
+add_test(NAME integration.web_demo
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_demo.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_demo_screens)
+set_tests_properties(integration.web_demo PROPERTIES LABELS integration TIMEOUT 400)
