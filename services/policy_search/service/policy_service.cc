@@ -161,9 +161,12 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
   std::deque<Held> unverified;
   for (;;) {
     if (shutdownRequested()) throw std::runtime_error("shut down while waiting for rewards");
+    // A re-send that cannot be queued within max_blocking_time (the copies sent before are
+    // still unacknowledged: seen once in CI while the expert was cut off) is not fatal: those
+    // copies carry the same request, and the wait below goes on.
     if (!reward_requests_.write(request)) {
-      throw std::runtime_error("could not send the reward request of iteration " +
-                               std::to_string(request.iteration()));
+      std::cerr << "[arl-policy] the reward request of iteration " << request.iteration()
+                << " could not be queued again (earlier copies not yet acknowledged); waiting\n";
     }
     const auto deadline = Clock::now() + options_.reward_timeout;
     const int matches = rewardReaderMatches();
