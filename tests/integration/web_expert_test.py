@@ -68,6 +68,14 @@ try:
     q1 = wait(lambda: current(), "the first query to appear")
     wait(lambda: driver.title.startswith("(1)"), "the title to count 1 query, got " + driver.title)
     wait(lambda: "connected" in text("health"), "the link indicator to say connected")
+    # The progress panel is current while the first query is shown: its iteration's 20 rollouts
+    # are done and it is the first of the 4 queries of the budget (not "0 queries", as when the
+    # count came only with the iteration's RewardReply).
+    progress_1 = "iteration 0 · rollouts 20/60 · 1 query so far, 3 left of 4"
+    poll(lambda: progress_1 in text("progress"), 10) or \
+        fail("the progress panel says %r while query 1 is shown, not %r" % (text("progress"), progress_1))
+    if current() != q1:
+        fail("query 1 went away before it was rated")
     time.sleep(0.4)  # let the animation draw a few frames
     # Blind: the model's prediction is not shown before the rating.
     if "hidden" not in attr("prediction", "class"):
@@ -130,11 +138,13 @@ try:
     if "795" not in text("history"):
         fail("the history does not list the rating")
     shot("accepted")
-    # The learner's progress, from ExperimentStatus (the run is 60 rollouts long).
-    wait(lambda: "/60 · " in text("progress") and "queries so far" in text("progress"),
-         "the progress panel (ExperimentStatus)")
     # 5. The next query: "can't judge" (c), told in words that it is not asked again.
     q2 = wait(lambda: current() != q1 and current(), "the second query")
+    # The learner's progress, from ExperimentStatus (the run is 60 rollouts long), counts the
+    # second query (a warm-start one, in the same iteration) as soon as it is shown.
+    progress_2 = "iteration 0 · rollouts 20/60 · 2 queries so far, 2 left of 4"
+    poll(lambda: progress_2 in text("progress"), 10) or \
+        fail("the progress panel says %r while query 2 is shown, not %r" % (text("progress"), progress_2))
     episode2 = int(driver.find_element(By.ID, "current").text.split("episode ")[1].split(",")[0])
     if "hidden" not in attr("prediction", "class"):
         fail("the prediction of a new query is visible before rating")

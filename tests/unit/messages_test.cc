@@ -285,6 +285,7 @@ TEST(DdsMessagesTest, ModelStatus) {
   in.length_scales({0.5, 1.5, 2.5, 3.5, 4.5});
   in.noise_std(20.0);
   in.log_marginal_likelihood(-57.25);
+  in.queries(12);
   const dds::ModelStatus out = cdrRoundTrip<dds::ModelStatusPubSubType>(in);
   EXPECT_EQ(out.experiment_id(), "exp-42");
   EXPECT_EQ(out.ratings(), 11u);
@@ -294,6 +295,7 @@ TEST(DdsMessagesTest, ModelStatus) {
   EXPECT_EQ(out.length_scales(), (std::vector<double>{0.5, 1.5, 2.5, 3.5, 4.5}));
   EXPECT_EQ(out.noise_std(), 20.0);
   EXPECT_EQ(out.log_marginal_likelihood(), -57.25);
+  EXPECT_EQ(out.queries(), 12u);
 }
 
 TEST(DdsMessagesTest, EmergencyStop) {

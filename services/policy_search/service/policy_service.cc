@@ -180,8 +180,9 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
       // rather than after the time-out.
       if (rewardReaderMatches() != matches) break;
       for (const auto& m : models_.take()) {
-        if (m.valid() && m.data.experiment_id() == experiment_id_) {
-          rewarder_.admits(dds::participantOf(m.info));
+        if (m.valid() && m.data.experiment_id() == experiment_id_ &&
+            rewarder_.admits(dds::participantOf(m.info))) {
+          relayQueries(m.data.queries());
         }
       }
       for (auto& r : reward_replies_.take()) {
@@ -239,6 +240,12 @@ void PolicyService::publishStatus(int iteration, int rollouts, int queries, doub
   setRejections(s, dispatcher_, foreign_replies_);
   last_status_ = s;
   status_.write(s);
+}
+
+void PolicyService::relayQueries(std::uint32_t queries) {
+  if (queries == last_status_.queries()) return;
+  last_status_.queries(queries);
+  status_.write(last_status_);
 }
 
 void PolicyService::publishWaiting(const std::string& waiting_for) {
@@ -340,6 +347,8 @@ SeedRun PolicyService::run() {
     }
     const auto requested = Clock::now();
     const std::optional<arl::dds::RewardReply> stored_reply = journal_.reply(it);
+    // The experts see the rollouts they are asked about as done, not one iteration late.
+    last_status_.rollouts(static_cast<uint32_t>((it + 1) * per_iteration));
     if (!stored_reply) publishWaiting("rewards");
     const arl::dds::RewardReply reply = stored_reply ? *stored_reply : requestRewards(request);
     time_.rewards += std::chrono::duration<double>(Clock::now() - requested).count();

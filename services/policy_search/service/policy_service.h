@@ -53,6 +53,10 @@ class PolicyService {
   arl::dds::RewardReply requestRewards(const arl::dds::RewardRequest& request);
   int rewardReaderMatches() const;  // reward-request readers matched so far, ever
   void publishStatus(int iteration, int rollouts, int queries, double predicted, bool finished);
+  // The reward service's count of queries asked (ModelStatus.queries, the pending one
+  // included) in the status, written again when it changed: the experts' pages show it while
+  // they rate, not after the iteration.
+  void relayQueries(std::uint32_t queries);
   // The last status again, saying what the service now waits for.
   void publishWaiting(const std::string& waiting_for);
   // Demonstration on request: takes the experts' DemonstrationRequests, hands admitted ones to

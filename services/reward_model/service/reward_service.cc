@@ -559,6 +559,10 @@ void RewardService::publishModelStatus(int pending) {
   s.ratings(static_cast<uint32_t>(options_.vanilla ? vanilla_ratings_.size() : m.size()));
   s.candidates(static_cast<uint32_t>(acquisition_.candidates()));
   s.pending_queries(static_cast<uint32_t>(pending));
+  // Asked so far: those answered (can't judge and undone included) and the one pending.
+  const std::size_t answered =
+      options_.vanilla ? vanilla_ratings_.size() : static_cast<std::size_t>(acquisition_.queries());
+  s.queries(static_cast<uint32_t>(answered + static_cast<std::size_t>(pending)));
   s.signal_std(m.hyperparameters().signal_std);
   s.length_scales(toWire(m.hyperparameters().length_scales));
   s.noise_std(m.hyperparameters().noise_std);

@@ -82,7 +82,7 @@ function renderProgress(list) {
     if (!c.length || c[c.length - 1][0] !== e.iteration) c.push([e.iteration, e.mean_predicted_reward]);
     return "<div><b>" + esc(e.experiment_id) + "</b> (" + esc(e.task) + ")" + (e.finished ? " finished" : "") +
         '<div class="sub">iteration ' + e.iteration + " · rollouts " + e.rollouts + "/" + e.total_rollouts +
-        " · " + e.queries + " queries so far" +
+        " · " + e.queries + (e.queries === 1 ? " query" : " queries") + " so far" +
         (e.query_budget > 0 ? ", " + Math.max(0, e.query_budget - e.queries) + " left of " + e.query_budget : " (no budget limit)") +
         " · predicted reward " + fmt(e.mean_predicted_reward) + "</div></div>";
   }).join("");
