@@ -122,7 +122,16 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
       // A lease is at most a minute, whatever a client says: a crashed page frees its query.
       const auto lease = std::chrono::milliseconds(
           static_cast<long>(1000.0 * std::min(c.data.lease_seconds(), 60.0)));
-      auto [it, fresh] = of_query.try_emplace(c.data.expert_id(), Claim{now, now + lease});
+      // Since when: the claim's age by its writer's clock (never negative, at most a lease), so
+      // that a claim made before this client's own but delivered later (from the history of a
+      // client that started first) still counts as first.
+      const auto age = std::chrono::nanoseconds(std::clamp<long long>(
+          std::chrono::duration_cast<std::chrono::nanoseconds>(
+              std::chrono::system_clock::now().time_since_epoch())
+                  .count() -
+              static_cast<long long>(c.info.source_timestamp.to_ns()),
+          0LL, std::chrono::duration_cast<std::chrono::nanoseconds>(lease).count()));
+      auto [it, fresh] = of_query.try_emplace(c.data.expert_id(), Claim{now - age, now + lease});
       if (!fresh) it->second.until = now + lease;
       if (fresh) any = true;
     }
@@ -156,8 +165,11 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
         any = true;
       }
     }
-    // Claims of queries no longer pending, or whose lease ran out, are forgotten (an expired
-    // lease is news: the page may now show that query).
+    // Claims whose lease ran out are forgotten (an expired lease is news: the page may now show
+    // that query). A claim on a query not pending here is kept while its lease runs: a client
+    // starting up may learn of the claim before the query itself; past a bound (a flood),
+    // claims of queries not pending go.
+    const bool crowded = claims_.size() > kMaxClaimedQueries;
     for (auto c = claims_.begin(); c != claims_.end();) {
       for (auto e = c->second.begin(); e != c->second.end();) {
         if (e->second.until < now) {
@@ -167,7 +179,8 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
           ++e;
         }
       }
-      c = (c->second.empty() || !pending_.count(c->first)) ? claims_.erase(c) : std::next(c);
+      c = (c->second.empty() || (crowded && !pending_.count(c->first))) ? claims_.erase(c)
+                                                                        : std::next(c);
     }
     for (const auto& a : acks) {
       if (!a.valid()) continue;

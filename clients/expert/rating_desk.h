@@ -164,6 +164,7 @@ class RatingDesk {
   std::optional<std::string> claimedByOther(const std::string& experiment_id,
                                             std::uint64_t query_id) const;
   static constexpr std::chrono::milliseconds kClaimLease{30000};
+  static constexpr std::size_t kMaxClaimedQueries = 1024;  // claims kept of queries not pending
 
   // The expert's emergency stop: every robot bridge of the desk's experiment (of the whole
   // domain when the desk shows every experiment) stops at once. Returns the bridges on the domain

@@ -60,6 +60,12 @@ add_test(NAME integration.tty_expert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tty_expert.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/tty_expert_panes)
 set_tests_properties(integration.tty_expert PROPERTIES LABELS integration TIMEOUT 300)
+# Claims in the terminal (tmux, three clients): the second expert is shown the other query, the
+# third is told who is looking at the one it is shown.
+add_test(NAME integration.tty_claims
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tty_claims.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/tty_claims_panes)
+set_tests_properties(integration.tty_claims PROPERTIES LABELS integration TIMEOUT 300)
 # Demonstration on request in the terminal (tmux): d, d N, refusals, the record unchanged.
 add_test(NAME integration.tty_demo
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tty_demo.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}

@@ -63,6 +63,10 @@ std::optional<PendingQuery> TtyExpert::next() const {
 
 void TtyExpert::show(const PendingQuery& p) {
   const arl::dds::RewardQuery& q = p.query;
+  const Key key{q.experiment_id(), q.query_id()};
+  if (!current_ || Key{current_->query.experiment_id(), current_->query.query_id()} != key) {
+    started_ = false;
+  }
   current_ = p;
   desk_.claim(q.experiment_id(), q.query_id());
   claimed_at_ = Clock::now();
@@ -75,7 +79,31 @@ void TtyExpert::show(const PendingQuery& p) {
        << " in the queue) ==\n"
        << drawRollout(q) << "  Outcome the model rates:\n"
        << drawOutcome(q);
+  // Shown although another expert claimed it first: no free query is waiting.
+  looking_noted_ = desk_.claimedByOther(q.experiment_id(), q.query_id());
+  if (looking_noted_) out_ << "  " << *looking_noted_ << " is looking at it too (claimed first).\n";
   prompt();
+}
+
+void TtyExpert::followClaims() {
+  if (!current_) return;
+  const arl::dds::RewardQuery& q = current_->query;
+  const std::optional<std::string> by = desk_.claimedByOther(q.experiment_id(), q.query_id());
+  if (!by) return;
+  // Another expert's claim came first (both clients showed it at once): while this expert has
+  // not started on it, a free query is shown instead, as the page does.
+  const std::optional<PendingQuery> free = next();
+  if (!started_ && free &&
+      !desk_.claimedByOther(free->query.experiment_id(), free->query.query_id())) {
+    out_ << "\n  " << *by << " is looking at query " << q.query_id() << " (claimed first); query "
+         << free->query.query_id() << " is free.\n";
+    return show(*free);
+  }
+  if (by != looking_noted_) {
+    looking_noted_ = by;
+    out_ << "\n  " << *by << " is looking at query " << q.query_id() << " too (claimed first).\n";
+    prompt();
+  }
 }
 
 void TtyExpert::prompt() {
@@ -376,6 +404,7 @@ int TtyExpert::run() {
       desk_.claim(current_->query.experiment_id(), current_->query.query_id());
       claimed_at_ = Clock::now();
     }
+    followClaims();
     if (!current_) {
       if (const std::optional<PendingQuery> p = next()) {
         show(*p);
@@ -389,7 +418,8 @@ int TtyExpert::run() {
     if (::poll(&pfd, 1, 50) <= 0) continue;
     char chunk[256];
     const ssize_t n = ::read(fd_, chunk, sizeof chunk);
-    if (n <= 0) break;  // end of input
+    if (n <= 0) break;              // end of input
+    if (current_) started_ = true;  // typing on the query shown: it is no longer given away
     buffer.append(chunk, static_cast<std::size_t>(n));
     for (auto nl = buffer.find('\n'); nl != std::string::npos; nl = buffer.find('\n')) {
       const std::string line = buffer.substr(0, nl);

@@ -5,7 +5,9 @@
 // latest rating that stands (undo), `a VALUE` (or `a c`) amends it, `h` lists this session's
 // ratings with their versions; `d` asks for a demonstration of the episode shown (`d N`: of
 // episode N): a worker re-executes it through arl-policy, and its trajectory is drawn when it
-// arrives. Line-based, so that any terminal can have it.
+// arrives. Several experts: the query shown is claimed (QueryClaim); queries another expert
+// claimed first are shown last, and when one is shown all the same the expert is told who is
+// looking at it. Line-based, so that any terminal can have it.
 #pragma once
 
 #include <map>
@@ -28,6 +30,9 @@ class TtyExpert {
   using Key = std::pair<std::string, std::uint64_t>;
   std::optional<PendingQuery> next() const;
   void show(const PendingQuery& p);
+  // Claims of other experts on the query shown: moves to a free query if another expert's claim
+  // came first and this one has not typed anything yet; otherwise says who is looking at it.
+  void followClaims();
   void prompt();
   void handle(const std::string& line);
   void rate(double value, bool cant_judge = false);
@@ -48,6 +53,8 @@ class TtyExpert {
   std::optional<PendingQuery> current_;
   std::chrono::steady_clock::time_point shown_at_;
   std::chrono::steady_clock::time_point claimed_at_;  // the claim on current_ last written
+  bool started_ = false;                      // the expert typed something while current_ was shown
+  std::optional<std::string> looking_noted_;  // the other expert last said to look at current_
   // When each query was first shown: the expert's time counts from there, across skips.
   std::map<Key, std::chrono::steady_clock::time_point> first_shown_;
   std::map<Key, int> skipped_;
