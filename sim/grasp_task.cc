@@ -19,6 +19,7 @@ constexpr double kLinkLength[kLinks] = {0.030, 0.025, 0.020};
 constexpr double kLinkMass[kLinks] = {0.030, 0.020, 0.015};
 constexpr double kLinkRadius = 0.006;
 constexpr double kPalmBottom = 0.083;  // m above the table
+constexpr double kPalmWidthX = 0.10, kPalmWidthY = 0.12, kPalmThickness = 0.02;  // m
 constexpr double kFingerX[kFingers] = {0.025, -0.025, 0.0};
 constexpr double kFingerY[kFingers] = {0.045, 0.045, -0.045};
 // Timeline, seconds.
@@ -117,6 +118,46 @@ double rotationAngleDegrees(const dReal* r0, const dReal* r1) {
 }
 
 }  // namespace
+
+GraspHandGeometry graspHandGeometry() {
+  GraspHandGeometry g;
+  for (int f = 0; f < kFingers; ++f) {
+    g.finger_x[f] = kFingerX[f];
+    g.finger_y[f] = kFingerY[f];
+  }
+  for (int l = 0; l < kLinks; ++l) g.link_length[l] = kLinkLength[l];
+  g.link_radius = kLinkRadius;
+  g.palm_bottom = kPalmBottom;
+  g.palm_size = Eigen::Vector3d(kPalmWidthX, kPalmWidthY, kPalmThickness);
+  g.force_window = kWindow;
+  return g;
+}
+
+double GraspTask::duration() const {
+  return kClose + kLift + 2.0 * options_.shake_duration + kHold;
+}
+
+std::vector<std::pair<std::string, double>> GraspTask::phases() const {
+  return {{"closing", 0.0},
+          {"lifting", kClose},
+          {"shaking", kClose + kLift},
+          {"holding", kClose + kLift + 2.0 * options_.shake_duration}};
+}
+
+Eigen::Vector3d GraspTask::palmPosition(double t) const {
+  const GraspOptions& o = options_;
+  const double shake_start = kClose + kLift;
+  const double hold_start = shake_start + 2.0 * o.shake_duration;
+  Eigen::Vector3d p(0, 0, kPalmBottom + kPalmThickness / 2);
+  p.z() += o.lift_height * smoothStep((t - kClose) / kLift);
+  const double w = 2.0 * kPi * o.shake_frequency;
+  if (t >= shake_start && t < shake_start + o.shake_duration) {
+    p.x() += o.shake_amplitude * std::sin(w * (t - shake_start));
+  } else if (t >= shake_start + o.shake_duration && t < hold_start) {
+    p.y() += o.shake_amplitude * std::sin(w * (t - shake_start - o.shake_duration));
+  }
+  return p;
+}
 
 int graspLabel(double ground_truth) {
   if (ground_truth < -400.0) return -1;
@@ -283,10 +324,10 @@ Rollout GraspTask::simulate(const Eigen::VectorXd& omega, GraspState* state) con
   // The palm: kinematic (infinite mass), its velocity set each step to land on the script.
   dBodyID palm = dBodyCreate(sim.world());
   dBodySetKinematic(palm);
-  const double palm_z = kPalmBottom + 0.01;
+  const double palm_z = kPalmBottom + kPalmThickness / 2;
   dBodySetPosition(palm, 0, 0, palm_z);
   {
-    dGeomID g = dCreateBox(sim.space(), 0.10, 0.12, 0.02);
+    dGeomID g = dCreateBox(sim.space(), kPalmWidthX, kPalmWidthY, kPalmThickness);
     dGeomSetBody(g, palm);
     tag(g, GeomTag::kPalm, -1);
   }
@@ -318,22 +359,9 @@ Rollout GraspTask::simulate(const Eigen::VectorXd& omega, GraspState* state) con
     }
   }
 
-  const double shake_start = kClose + kLift;
-  const double hold_start = shake_start + 2.0 * o.shake_duration;
-  const double end = hold_start + kHold;
+  const double end = duration();
   const int steps = static_cast<int>(std::lround(end / dt));
   const int window_start = static_cast<int>(std::lround((end - kWindow) / dt));
-  auto palmTarget = [&](double t) -> Eigen::Vector3d {
-    Eigen::Vector3d p(0, 0, palm_z);
-    p.z() += o.lift_height * smoothStep((t - kClose) / kLift);
-    const double w = 2.0 * kPi * o.shake_frequency;
-    if (t >= shake_start && t < shake_start + o.shake_duration) {
-      p.x() += o.shake_amplitude * std::sin(w * (t - shake_start));
-    } else if (t >= shake_start + o.shake_duration && t < hold_start) {
-      p.y() += o.shake_amplitude * std::sin(w * (t - shake_start - o.shake_duration));
-    }
-    return p;
-  };
 
   Contacts contacts;
   contacts.sim = &sim;
@@ -352,7 +380,7 @@ Rollout GraspTask::simulate(const Eigen::VectorXd& omega, GraspState* state) con
     object_log(s, 1) = dBodyGetPosition(object)[2];
     if (s == steps) break;
 
-    const Eigen::Vector3d next = palmTarget(t + dt);
+    const Eigen::Vector3d next = palmPosition(t + dt);
     const dReal* now = dBodyGetPosition(palm);
     dBodySetLinearVel(palm, (next.x() - now[0]) / dt, (next.y() - now[1]) / dt,
                       (next.z() - now[2]) / dt);

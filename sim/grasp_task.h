@@ -17,6 +17,8 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sim/task.h"
 
@@ -93,10 +95,28 @@ class GraspTask final : public Task {
   Rollout simulate(const Eigen::VectorXd& omega, GraspState* state) const;
   // The Fig. 3 grade of a final state.
   double grade(const GraspState& state) const;
+  // The wrist's script: the palm's centre at time t (s) of a rollout (close, lift, shake, hold).
+  Eigen::Vector3d palmPosition(double t) const;
+  double duration() const;  // s, of every rollout
+  // The script's phases in words with their start times (s): closing, lifting, shaking, holding.
+  std::vector<std::pair<std::string, double>> phases() const;
 
  private:
   GraspOptions options_;
 };
+
+// The hand's fixed geometry, for drawing it (the rating page): three fingers of three links
+// hang from the palm's underside at (finger_x, finger_y); joint angle 0 is straight down, a
+// positive angle curls the finger about x toward y = 0 (each angle relative to its parent).
+struct GraspHandGeometry {
+  std::array<double, 3> finger_x, finger_y;  // m, on the palm; fingers 0, 1 and the thumb
+  std::array<double, 3> link_length;         // m, proximal .. distal
+  double link_radius = 0.0;                  // m
+  double palm_bottom = 0.0;                  // m: the palm's underside above the table at rest
+  Eigen::Vector3d palm_size{0, 0, 0};        // m
+  double force_window = 0.0;                 // s: the outcome is the mean over the rollout's last
+};
+GraspHandGeometry graspHandGeometry();
 
 // -1 failed, 0 stable but rotated, 1 stable and upright, from a GraspTask ground truth.
 int graspLabel(double ground_truth);

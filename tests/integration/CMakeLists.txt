@@ -83,6 +83,11 @@ add_test(NAME integration.web_two_experts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_two_experts.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_two_experts_screens)
 set_tests_properties(integration.web_two_experts PROPERTIES LABELS integration TIMEOUT 300)
+# The page draws the grasping task (issue 12.8): the hand, the box, the fingertip forces.
+add_test(NAME integration.web_grasp
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_grasp.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_grasp_screens)
+set_tests_properties(integration.web_grasp PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME integration.web_claims
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_claims.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_claims_screens)

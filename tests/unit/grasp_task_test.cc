@@ -1,6 +1,7 @@
 // Tests the grasping task in ODE (sim/grasp_task): determinism, physics sanity (a closed grasp
 // lifts the box and the pestle, an open hand leaves them on the table), the Fig. 3 grading and
-// its labels, a failed joint, and the task's configuration.
+// its labels, a failed joint, the geometry the rating page draws it with, and the task's
+// configuration.
 #include <cmath>
 #include <thread>
 
@@ -54,6 +55,53 @@ TEST(GraspTaskTest, ClosedGraspLiftsTheBoxUpright) {
   for (int f = 0; f < 3; ++f) EXPECT_GT(r.outcome[f], 2.0) << "finger " << f;
   // The thumb opposes two fingers: its force balances theirs.
   EXPECT_NEAR(r.outcome[2], r.outcome[0] + r.outcome[1], 0.25 * r.outcome[2]);
+}
+
+// What the rating page draws (graspHandGeometry, palmPosition, the frames) is where the
+// simulation put things: in a closed grasp that lifts the box, the last frame's fingertips,
+// placed by forward kinematics from the palm and the joint angles, hold the box between them at
+// its height; at rest the fingers hang straight down, clear of the table.
+TEST(GraspTaskTest, DrawingGeometryMatchesTheSimulation) {
+  const GraspTask task{GraspOptions{}};
+  const GraspHandGeometry g = graspHandGeometry();
+  GraspState s;
+  const Rollout r = task.simulate(perFinger(task, 25, 30, 30), &s);
+  const auto& t = r.trajectory;
+  ASSERT_EQ(t.joint_angles.cols(), 9);
+  EXPECT_DOUBLE_EQ(t.duration, task.duration());
+  EXPECT_DOUBLE_EQ(task.palmPosition(0.0).z(), g.palm_bottom + g.palm_size.z() / 2);
+  EXPECT_NEAR(task.palmPosition(task.duration()).z() - task.palmPosition(0.0).z(),
+              task.options().lift_height, 1e-12);
+  const auto phases = task.phases();
+  ASSERT_EQ(phases.size(), 4u);
+  for (std::size_t i = 1; i < phases.size(); ++i) EXPECT_GT(phases[i].second, phases[i - 1].second);
+  EXPECT_LT(phases.back().second, task.duration() - g.force_window + 1e-9);
+  const auto tip = [&](int frame, int f) {
+    const Eigen::Vector3d palm =
+        task.palmPosition(t.duration * frame / (t.joint_angles.rows() - 1));
+    double y = palm.y() + g.finger_y[f], z = palm.z() - g.palm_size.z() / 2, a = 0.0;
+    const double toward = g.finger_y[f] > 0 ? -1.0 : 1.0;
+    for (int l = 0; l < 3; ++l) {
+      a += t.joint_angles(frame, 3 * f + l);
+      y += toward * g.link_length[l] * std::sin(a);
+      z -= g.link_length[l] * std::cos(a);
+    }
+    return Eigen::Vector2d(y, z);  // (y, z)
+  };
+  const double rest_length = g.link_length[0] + g.link_length[1] + g.link_length[2];
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_NEAR(tip(0, f)[0], g.finger_y[f], 1e-9) << "finger " << f;
+    EXPECT_NEAR(tip(0, f)[1], g.palm_bottom - rest_length, 1e-9) << "finger " << f;
+    EXPECT_GT(tip(0, f)[1], 0.0) << "finger " << f;
+  }
+  const int last = static_cast<int>(t.joint_angles.rows()) - 1;
+  const Eigen::Vector2d box = t.end_effector.row(last).transpose();  // the object's (y, z)
+  const double half_width = task.options().box_size.y() / 2, reach = 2 * g.link_radius + 0.005;
+  for (int f : {0, 2}) {  // a finger (finger 2 sits behind it) and the thumb
+    const Eigen::Vector2d p = tip(last, f);
+    EXPECT_NEAR(std::abs(p[0] - box[0]), half_width, reach) << "finger " << f << " at " << p;
+    EXPECT_NEAR(p[1], box[1], 0.02) << "finger " << f << " at " << p;
+  }
 }
 
 TEST(GraspTaskTest, OpenHandLeavesTheBoxOnTheTable) {
@@ -133,9 +181,9 @@ TEST(GraspTaskTest, WeakThumbJointBreaksTheBoxGraspAndIsConfigurable) {
   ASSERT_TRUE(o.failure.has_value());
   EXPECT_EQ(o.failure->mode, JointFailureMode::kWeak);
   const GraspTask broken{o};
-  EXPECT_EQ(graspLabel(broken.execute(perFinger(broken, 25, 30, 30), Eigen::VectorXd(0), 0)
-                           .ground_truth),
-            -1);
+  EXPECT_EQ(
+      graspLabel(broken.execute(perFinger(broken, 25, 30, 30), Eigen::VectorXd(0), 0).ground_truth),
+      -1);
 }
 
 TEST(GraspConfigTest, ParsesIntoTheTask) {

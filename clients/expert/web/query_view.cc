@@ -1,9 +1,11 @@
 #include "clients/expert/web/query_view.h"
 
+#include <cmath>
 #include <exception>
 
 #include "services/common/config.h"
 #include "sim/five_link_task.h"
+#include "sim/grasp_task.h"
 #include "sim/via_point_task.h"
 
 namespace arl {
@@ -18,7 +20,58 @@ nlohmann::json array(const Seq& s) {
   return a;
 }
 
-nlohmann::json scene(const std::string& task_config) {
+// The grasping task seen from the side (looking along x): the fingers curl in the y-z plane.
+// The frames carry the nine joint angles and the object's centre (y, z); the palm's height
+// follows the wrist's script, resolved here per frame so that the page only draws.
+nlohmann::json graspScene(const GraspTask& grasp, const arl::dds::DisplayTrajectory& t) {
+  const GraspOptions& o = grasp.options();
+  const GraspHandGeometry g = graspHandGeometry();
+  nlohmann::json fingers = nlohmann::json::array();
+  const char* names[3] = {"finger 1", "finger 2", "thumb"};
+  for (int f = 0; f < 3; ++f) {
+    fingers.push_back({{"name", names[f]}, {"x", g.finger_x[f]}, {"y", g.finger_y[f]}});
+  }
+  // The palm's centre (y, z) at each frame's time, sampled as the worker samples its frames.
+  nlohmann::json palm = nlohmann::json::array();
+  const double duration = grasp.duration();
+  const long steps = std::lround(duration / o.time_step);
+  const long frames = t.frame_count();
+  for (long fr = 0; fr < frames; ++fr) {
+    const long s = frames > 1 ? std::lround(static_cast<double>(fr) * steps / (frames - 1)) : 0;
+    const Eigen::Vector3d p = grasp.palmPosition(static_cast<double>(s) * o.time_step);
+    palm.push_back({p.y(), p.z()});
+  }
+  nlohmann::json outcome_names = {"finger 1 force (N)", "finger 2 force (N)", "thumb force (N)"};
+  if (o.outcome_rotation) outcome_names.push_back("rotation (10°)");
+  nlohmann::json phases = nlohmann::json::array();
+  for (const auto& [name, from] : grasp.phases()) phases.push_back({name, from});
+  nlohmann::json object;
+  if (o.object == GraspObject::kBox) {
+    object = {{"kind", "box"},
+              {"width", o.box_size.y()},
+              {"height", o.box_size.z()},
+              {"label", "box 7.5 × 5.5 × 2 cm"}};
+  } else {
+    // Seen end on: the cross-section between the fingers (x = 0, halfway along the taper).
+    object = {{"kind", "pestle"},
+              {"radius", 0.5 * (o.pestle_thin_radius + o.pestle_thick_radius)},
+              {"label", "pestle, seen end on"}};
+  }
+  return {{"kind", "grasp"},
+          {"object", object},
+          {"fingers", fingers},
+          {"link_length", array(g.link_length)},
+          {"link_radius", g.link_radius},
+          {"palm_size", {g.palm_size.y(), g.palm_size.z()}},
+          {"palm", palm},
+          {"lift_height", o.lift_height},
+          {"duration", duration},
+          {"force_window", g.force_window},
+          {"phases", phases},
+          {"outcome_names", outcome_names}};
+}
+
+nlohmann::json scene(const std::string& task_config, const arl::dds::DisplayTrajectory& t) {
   try {
     const std::unique_ptr<Task> task = makeTask(parseTaskConfig(task_config));
     if (const auto* arm = dynamic_cast<const FiveLinkTask*>(task.get())) {
@@ -39,6 +92,9 @@ nlohmann::json scene(const std::string& task_config) {
       for (const auto& p : o.points) points.push_back(point(p));
       return {{"kind", "via_point"},     {"via_points", points},  {"via_times", array(o.times)},
               {"start", point(o.start)}, {"goal", point(o.goal)}, {"duration", o.duration}};
+    }
+    if (const auto* grasp = dynamic_cast<const GraspTask*>(task.get())) {
+      return graspScene(*grasp, t);
     }
     return {{"kind", task->name()}};
   } catch (const std::exception& e) {
@@ -86,7 +142,7 @@ nlohmann::json queryView(const PendingQuery& p) {
           {"prediction", q.prediction_std() >= 0.0 ? nlohmann::json{{"mean", q.prediction_mean()},
                                                                     {"std", q.prediction_std()}}
                                                    : nlohmann::json(nullptr)},
-          {"scene", scene(q.task_config())},
+          {"scene", scene(q.task_config(), q.trajectory())},
           {"trajectory", trajectoryView(q.trajectory())}};
 }
 

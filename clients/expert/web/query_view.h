@@ -1,6 +1,7 @@
 // What the rating page needs to show a query, as JSON: the query itself, and the task's scene
 // resolved from its config (the five-link arm's link length, the via point it should pass and
-// the end-effector position of the DMP goal; the via-point task's via points, start and goal).
+// the end-effector position of the DMP goal; the via-point task's via points, start and goal;
+// the grasping task's hand geometry, the palm's height per frame and the object).
 // The page only draws; every number it draws comes from here.
 #pragma once
 

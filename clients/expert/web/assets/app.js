@@ -212,7 +212,7 @@ function showNothing() {
 }
 
 function taskName(q) {
-  return { five_link: "five-link arm", via_point: "via-point task" }[q.scene.kind] || q.scene.kind;
+  return { five_link: "five-link arm", via_point: "via-point task", grasp: "grasping" }[q.scene.kind] || q.scene.kind;
 }
 
 // ---------- the rating bar ----------
@@ -586,6 +586,7 @@ function skip() {
 const viewer = (() => {
   const cv = $("viewer"), ctx = cv.getContext("2d");
   let q = null, frame = 0, playing = true, last = 0, acc = 0;
+  let drawn = null;  // the world geometry last drawn (grasping), for tests
   const frames = () => (q ? q.trajectory.frame_count : 0);
   const dt = () => (q && frames() > 1 ? q.trajectory.duration / (frames() - 1) : 0.02);
 
@@ -665,11 +666,13 @@ const viewer = (() => {
   }
   function draw() {
     ctx.clearRect(0, 0, cv.width, cv.height);
+    drawn = null;
     if (!q) { empty("Nothing to rate: waiting for the learner's next query."); return; }
     const n = frames();
     const kind = q.scene.kind;
     if (kind === "five_link" && n && q.trajectory.joint_count) return drawArm();
     if (kind === "via_point" && n) return drawVia();
+    if (kind === "grasp" && n && q.trajectory.joint_count === 9) return drawGrasp();
     if (n && q.trajectory.end_effector.length >= 2 * n) return drawGeneric();
     empty("This task sends no trajectory: judge it by its outcome below.");
   }
@@ -721,6 +724,100 @@ const viewer = (() => {
     const [x, y] = T(ee(frame));
     ctx.fillStyle = "#1f6feb"; ctx.beginPath(); ctx.arc(x, y, 6, 0, 2 * Math.PI); ctx.fill();
   }
+  // The grasping task from the side (world y to the right, z up): the table, the palm at its
+  // scripted height, each finger's three links from the frame's joint angles (0 = straight
+  // down, positive curls toward y = 0, each relative to its parent), the object at its centre
+  // (the frames carry no rotation) with its path, and during the last force_window seconds, over
+  // which the outcome averages them, the fingertip forces as discs with their values.
+  const FINGER_COLOURS = ["#3b4450", "#8c959f", "#8250df"];
+  function graspFinger(i, f) {
+    const s = q.scene, a0 = 9 * i + 3 * f, finger = s.fingers[f];
+    const dir = finger.y > 0 ? -1 : 1;  // toward y = 0
+    let [y, z] = s.palm[i];
+    y += finger.y; z -= s.palm_size[1] / 2;
+    const pts = [[y, z]];
+    let a = 0;
+    for (let l = 0; l < 3; ++l) {
+      a += q.trajectory.joint_angles[a0 + l];
+      y += dir * s.link_length[l] * Math.sin(a); z -= s.link_length[l] * Math.cos(a);
+      pts.push([y, z]);
+    }
+    return pts;
+  }
+  function drawGrasp() {
+    const s = q.scene, n = frames(), obj = s.object;
+    const half = obj.kind === "box" ? [obj.width / 2, obj.height / 2] : [obj.radius, obj.radius];
+    const pts = [[-0.08, 0], [0.08, 0]];
+    for (let i = 0; i < n; ++i) {
+      const [py, pz] = s.palm[i];
+      pts.push([py - s.palm_size[0] / 2, pz + s.palm_size[1] / 2], [py + s.palm_size[0] / 2, pz + s.palm_size[1] / 2]);
+      const [oy, oz] = ee(i);
+      pts.push([oy - half[0], oz - half[1]], [oy + half[0], oz + half[1]]);
+    }
+    const T = fit(pts), scale = Math.abs(T([1, 0])[0] - T([0, 0])[0]);
+    // The table, and the height the wrist lifts to (measured from the object's start).
+    const [tx0, ty] = T([-0.08, 0]), [tx1] = T([0.08, 0]);
+    ctx.fillStyle = "#e6e9ed"; ctx.fillRect(tx0, ty, tx1 - tx0, 8);
+    ctx.strokeStyle = "#9aa4ae"; ctx.lineWidth = 1.5;
+    ctx.beginPath(); ctx.moveTo(tx0, ty); ctx.lineTo(tx1, ty); ctx.stroke();
+    const z0 = ee(0)[1], [, ly] = T([0, z0 + s.lift_height]);
+    ctx.setLineDash([3, 4]); ctx.strokeStyle = "#1a7f37"; ctx.lineWidth = 1;
+    ctx.beginPath(); ctx.moveTo(tx0, ly); ctx.lineTo(tx1, ly); ctx.stroke(); ctx.setLineDash([]);
+    ctx.fillStyle = "#1a7f37"; ctx.font = "12px system-ui, sans-serif";
+    ctx.fillText("lift " + (100 * s.lift_height).toFixed(0) + " cm", tx1 + 6, ly + 4);  // beside the hand
+    path(T, 0, n - 1, "rgba(31,111,235,0.25)", 2, [4, 4]);  // the object's path, faint
+    // The object.
+    const [oy, oz] = ee(frame), [cx, cy] = T([oy, oz]);
+    ctx.fillStyle = "rgba(191,135,0,0.35)"; ctx.strokeStyle = "#9a6700"; ctx.lineWidth = 2;
+    ctx.beginPath();
+    if (obj.kind === "box") ctx.rect(cx - half[0] * scale, cy - half[1] * scale, 2 * half[0] * scale, 2 * half[1] * scale);
+    else ctx.arc(cx, cy, obj.radius * scale, 0, 2 * Math.PI);
+    ctx.fill(); ctx.stroke();
+    // The palm.
+    const [py, pz] = s.palm[frame];
+    const [px0, pyTop] = T([py - s.palm_size[0] / 2, pz + s.palm_size[1] / 2]);
+    ctx.fillStyle = "#3b4450";
+    ctx.fillRect(px0, pyTop, s.palm_size[0] * scale, s.palm_size[1] * scale);
+    // The fingers: finger 2 stands behind finger 1 (same y, another x), drawn first, lighter.
+    const window0 = s.duration - s.force_window, t = frame * dt();
+    const inWindow = t >= window0 - 1e-9;
+    const fmax = Math.max(...q.outcome.slice(0, 3), 1e-9);
+    drawn = { frame, palm: s.palm[frame], object: [oy, oz], fingers: [0, 1, 2].map((f) => graspFinger(frame, f)) };
+    for (const f of [1, 0, 2]) {
+      const P = graspFinger(frame, f).map(T);
+      ctx.strokeStyle = FINGER_COLOURS[f]; ctx.globalAlpha = f === 1 ? 0.7 : 0.9;
+      ctx.lineWidth = Math.max(3, 2 * s.link_radius * scale); ctx.lineCap = "round";
+      ctx.beginPath(); P.forEach(([x, y], k) => (k ? ctx.lineTo(x, y) : ctx.moveTo(x, y))); ctx.stroke();
+      ctx.globalAlpha = 1;
+      ctx.fillStyle = "#fff"; ctx.strokeStyle = FINGER_COLOURS[f]; ctx.lineWidth = 1.5;
+      for (const [x, y] of P.slice(0, 3)) { ctx.beginPath(); ctx.arc(x, y, 2.5, 0, 2 * Math.PI); ctx.fill(); ctx.stroke(); }
+      // The fingertip force (the outcome: its mean over the force window).
+      const [fx, fy] = P[3], force = q.outcome[f];
+      ctx.globalAlpha = inWindow ? 0.85 : 0.25;
+      ctx.fillStyle = "#cf222e";
+      ctx.beginPath(); ctx.arc(fx, fy, 3 + 11 * Math.sqrt(force / fmax), 0, 2 * Math.PI); ctx.fill();
+      ctx.globalAlpha = 1;
+    }
+    // The forces in numbers, in a corner (the fingertips of fingers 1 and 2 coincide here).
+    ctx.font = "12px system-ui, sans-serif"; ctx.textAlign = "right";
+    ctx.fillStyle = inWindow ? "#1d232b" : "#9aa4ae";
+    ctx.fillText("fingertip forces" + (inWindow ? "" : " (from t = " + window0.toFixed(1) + " s)"), cv.width - 10, 36);
+    [0, 1, 2].forEach((f) => {
+      ctx.fillStyle = FINGER_COLOURS[f];
+      ctx.fillText(s.fingers[f].name + "  " + q.outcome[f].toFixed(2) + " N", cv.width - 10, 52 + 15 * f);
+    });
+    ctx.textAlign = "left";
+    // What is happening, and how high the object is.
+    let phase = "";
+    for (const [name, from] of s.phases) if (t >= from - 1e-9) phase = name;
+    ctx.fillStyle = "#1d232b"; ctx.font = "13px system-ui, sans-serif";
+    // The frames carry no rotation of the object: the outcome's rotation feature (if it has one)
+    // says how far it turned by the end.
+    const rot = s.outcome_names.length > 3 ? q.outcome[3] * 10 : null;
+    ctx.fillText(phase + " · object " + (100 * (oz - z0)).toFixed(1) + " cm above its start" +
+        (rot !== null && frame === n - 1 ? ", turned " + rot.toFixed(0) + "° by the end" : "") +
+        (inWindow ? " · forces: mean over the last " + s.force_window + " s" : ""), 10, 18);
+  }
   function drawGeneric() {
     const n = frames(), pts = [];
     for (let i = 0; i < n; ++i) pts.push(ee(i));
@@ -750,6 +847,10 @@ const viewer = (() => {
         ? [["#3b4450", "arm"], ["#1f6feb", "end-effector path"], ["#cf222e", "via point"], ["#9a6700", "end effector at the via time"], ["#1a7f37", "goal (end of the motion)"]]
         : q.scene.kind === "via_point"
         ? [["#1f6feb", "path"], ["#cf222e", "via points"], ["#9a6700", "position at each via time"], ["#1a7f37", "goal"]]
+        : q.scene.kind === "grasp"
+        ? [["#3b4450", "finger 1, palm"], ["#8c959f", "finger 2 (behind finger 1)"], ["#8250df", "thumb"],
+           ["#9a6700", q.scene.object.label + " (its centre; no rotation in the frames)"], ["#1f6feb", "object's path"],
+           ["#cf222e", "fingertip force"], ["#1a7f37", "lift height"]]
         : [["#1f6feb", "path"]];
     l.innerHTML = items.map(([c, t]) => '<span><i style="background:' + c + '"></i>' + t + "</span>").join("");
   }
@@ -760,6 +861,7 @@ const viewer = (() => {
     replay() { if (!q) return; frame = 0; acc = 0; playing = true; draw(); controls(); },
     seek(f) { if (!q) return; playing = false; frame = f; draw(); controls(); },
     shown() { return q; },
+    drawn() { return drawn; },
   };
 })();
 window.arlViewer = viewer;  // lets a test see what the viewer draws
@@ -869,10 +971,11 @@ function drawOutcome(q) {
   state.outcomeRange[q.experiment_id] = r;
   const lo = r.lo, hi = r.hi;
   const span = hi - lo || 1;
-  const x0 = 96, x1 = W - 70;
+  const x0 = Math.max(96, 8 + 6.6 * Math.max(0, ...(q.scene.outcome_names || []).map((t) => t.length))), x1 = W - 70;
   const X = (v) => x0 + (v - lo) / span * (x1 - x0);
   const names = q.scene.kind === "five_link" ? o.map((_, i) => "joint " + (i + 1) + " (rad)")
       : q.scene.kind === "via_point" && n === q.scene.via_points.length ? o.map((_, i) => "distance " + (i + 1))
+      : q.scene.kind === "grasp" && n === q.scene.outcome_names.length ? q.scene.outcome_names
       : o.map((_, i) => "o" + (i + 1));
   let s = '<line x1="' + X(0) + '" y1="4" x2="' + X(0) + '" y2="' + (n * rowH + 6) + '" stroke="#9aa4ae"/>';
   o.forEach((v, i) => {

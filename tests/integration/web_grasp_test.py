@@ -1,0 +1,123 @@
+#!/usr/bin/python3
+"""The rating page draws the grasping task (issue 12, point 8), played by headless Chromium.
+
+Usage: web_grasp_test.py URL SHOTS_DIR
+Against a running grasp experiment over DDS (arl-reward, arl-policy, a worker, arl-expert web):
+the first query is drawn as the hand seen from the side: every finger's links where the query's
+joint angles put them (forward kinematics computed here, independently of the page, at the first,
+a middle and the last frame), the palm at its scripted height, the object at the frame's centre;
+the fingertip forces shown during the force window only; the outcome bars named by finger. Then
+the query is rated with the keyboard and accepted. A screenshot per step goes to SHOTS_DIR.
+"""
+import math
+import sys
+
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+
+from browser_lib import Session, keys
+
+URL, SHOTS = sys.argv[1:3]
+S = Session(SHOTS)
+driver = S.browser()
+fail, wait = S.fail, S.wait
+
+
+def shot(name):
+    S.shot(driver, name)
+
+
+def js(code):
+    return driver.execute_script(code)
+
+
+def kinematics(q, frame, f):
+    """Finger f's four joint points (y, z) at `frame`: from the palm's underside, each link turned
+    by the sum of the angles so far, curling toward y = 0."""
+    s = q["scene"]
+    finger = s["fingers"][f]
+    y, z = s["palm"][frame]
+    y += finger["y"]
+    z -= s["palm_size"][1] / 2
+    toward = -1.0 if finger["y"] > 0 else 1.0
+    pts, a = [(y, z)], 0.0
+    for link in range(3):
+        a += q["trajectory"]["joint_angles"][9 * frame + 3 * f + link]
+        y += toward * s["link_length"][link] * math.sin(a)
+        z -= s["link_length"][link] * math.cos(a)
+        pts.append((y, z))
+    return pts
+
+
+def colour_pixels(rgb, tol=40):
+    """Opaque-ish canvas pixels within tol of rgb in every channel."""
+    return js("""
+      const c = document.getElementById('viewer'), d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4)
+        if (Math.abs(d[i] - %d) < %d && Math.abs(d[i + 1] - %d) < %d && Math.abs(d[i + 2] - %d) < %d && d[i + 3] > 200) ++n;
+      return n;""" % (rgb[0], tol, rgb[1], tol, rgb[2], tol))
+
+
+try:
+    driver.get(URL)
+    wait(lambda: driver.find_element(By.ID, "current").get_attribute("data-query-id"), "the first query")
+    q = js("return arlViewer.shown()")
+    if q["scene"]["kind"] != "grasp":
+        fail("the scene is %r, not the grasping task" % q["scene"])
+    n = q["trajectory"]["frame_count"]
+    if q["trajectory"]["joint_count"] != 9 or n < 3 or len(q["scene"]["palm"]) != n:
+        fail("a grasp query with %d joints, %d frames, %d palm positions"
+             % (q["trajectory"]["joint_count"], n, len(q["scene"]["palm"])))
+    legend = driver.find_element(By.ID, "legend").text
+    for word in ("thumb", "finger 2 (behind finger 1)", "box", "fingertip force"):
+        if word not in legend:
+            fail("the legend %r lacks %r" % (legend, word))
+    outcome = driver.find_element(By.ID, "outcome").text
+    for name in ("finger 1 force (N)", "finger 2 force (N)", "thumb force (N)", "rotation (10°)"):
+        if name not in outcome:
+            fail("the outcome bars %r are not named %r" % (outcome, name))
+    # The palm starts at rest and is lifted by the end (the wrist's script: 10 cm).
+    z_start, z_end = q["scene"]["palm"][0][1], q["scene"]["palm"][-1][1]
+    if abs((z_end - z_start) - q["scene"]["lift_height"]) > 1e-6:
+        fail("the palm rises %.4f m, the script %.4f m" % (z_end - z_start, q["scene"]["lift_height"]))
+
+    red = {}
+    for frame, name in ((0, "first-frame"), (n // 3, "lifting"), (n - 1, "last-frame")):
+        js("arlViewer.seek(%d)" % frame)
+        d = wait(lambda: (js("return arlViewer.drawn()") or {}).get("frame") == frame and
+                 js("return arlViewer.drawn()"), "the hand drawn at frame %d" % frame)
+        for f in range(3):
+            want = kinematics(q, frame, f)
+            got = d["fingers"][f]
+            err = max(math.hypot(a[0] - b[0], a[1] - b[1]) for a, b in zip(want, got))
+            if err > 1e-9:
+                fail("frame %d, finger %d drawn at %r, its joint angles put it at %r" % (frame, f, got, want))
+            if not all(p[1] < want[0][1] for p in want[1:]):
+                fail("frame %d, finger %d reaches above the palm: %r" % (frame, f, want))
+        ee = q["trajectory"]["end_effector"]
+        if d["object"] != [ee[2 * frame], ee[2 * frame + 1]] or d["palm"] != q["scene"]["palm"][frame]:
+            fail("frame %d: object %r / palm %r, not the frame's" % (frame, d["object"], d["palm"]))
+        if colour_pixels((0x82, 0x50, 0xdf)) < 30:
+            fail("frame %d: no thumb drawn (purple pixels)" % frame)
+        if colour_pixels((0x9a, 0x67, 0x00), 50) < 20:
+            fail("frame %d: no object outline drawn" % frame)
+        red[frame] = colour_pixels((0xcf, 0x22, 0x2e))
+        shot(name)
+    # The fingertip forces are the outcome's window: faint before it, drawn in it.
+    if not red[n - 1] > 2 * red[0] + 20:
+        fail("the fingertip forces are not shown in the force window (red pixels %r)" % red)
+
+    # The query is rated like any other.
+    driver.find_element(By.TAG_NAME, "body").click()
+    keys(driver, "5", "0", "0", Keys.ENTER)
+    v = wait(lambda: driver.find_element(By.ID, "ack").get_attribute("data-verdict") in ("accepted", "surprise") and
+             driver.find_element(By.ID, "ack").get_attribute("data-verdict"), "the ack of 500")
+    if v == "surprise":
+        keys(driver, Keys.ENTER)
+        wait(lambda: driver.find_element(By.ID, "ack").get_attribute("data-verdict") == "accepted", "the ack of 500")
+    shot("accepted")
+    print("web_grasp_test: query %s drawn at frames 0, %d, %d (red force pixels %r) and rated"
+          % (q["query_id"], n // 3, n - 1, red))
+finally:
+    S.quit()
