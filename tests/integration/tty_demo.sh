@@ -8,33 +8,19 @@
 # experiment's episodes only.
 # Usage: tty_demo.sh BIN SRC [PANES_DIR] (the captured panes are kept there).
 source "$(dirname "$0")/lib.sh" "$@"
+source "$(dirname "$0")/tty_lib.sh"
 PANES=${3:-$WORK/panes}
 rm -rf "$PANES"; mkdir -p "$PANES"
 CFG="$SRC/configs/via1_budget10.txtpb"
 SET='query { budget: 4 initial_ratings: 3 scale_min: 0 scale_max: 1000 } reward_model { signal_std: 0.1 }'
 E=tty-demo
-TMUX_SOCK="arl-ttydemo-$$"
-tmx() { tmux -L "$TMUX_SOCK" "$@"; }
-trap 'tmx kill-server 2>/dev/null || true; cleanup' EXIT
 start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CFG" --set "$SET" \
   --set "total_rollouts: 60" --store "$WORK/out/store"
 start worker "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w1 --experiment $E
 start policy "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CFG" --set "$SET" \
   --set 'total_rollouts: 60' --out "$WORK/out" --no-progress --demonstrations-per-minute 2
-tmx new-session -d -s rate -x 110 -y 60 \
+tty_session rate \
   "$BIN/arl-expert tty --domain $DOMAIN --experiment $E --expert-id erin 2> $WORK/tty-stderr.log"
-step=0
-pane() { tmx capture-pane -p -J -t rate -S -400; }  # -J: wrapped lines joined
-expect() {
-  local deadline=$(( $(date +%s) + ${2:-30} ))
-  until pane | grep -qF -- "$1"; do
-    [ "$(date +%s)" -lt "$deadline" ] || { pane; fail "the terminal never showed '$1'"; }
-    sleep 0.1
-  done
-  step=$((step + 1)); pane > "$PANES/$(printf %02d $step).txt"
-}
-send() { tmx send-keys -t rate -l -- "$1"; tmx send-keys -t rate Enter; }
-count() { pane | grep -cF -- "$1" || true; }
 
 expect "== Query 1 - episode" 60
 expect "r redraw, d demo,"

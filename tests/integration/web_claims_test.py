@@ -6,41 +6,17 @@ Carol's page opens first and shows the oldest query; Dan's page, opened next, sh
 (Carol's claim puts hers last in his queue, marked as hers). When Carol rates hers, Dan's page keeps
 his. Then each rates what is shown until nothing is pending; every rating is accepted.
 """
-import os
 import sys
 import time
 
 from selenium.webdriver.common.by import By
 
-from browser_lib import chrome, poll
+from browser_lib import Session
 from selenium.webdriver.common.keys import Keys
 
 URL_C, URL_D, SHOTS = sys.argv[1:4]
-os.makedirs(SHOTS, exist_ok=True)
-step = [0]
-drivers = []
-
-
-def browser():
-    d = chrome()
-    drivers.append(d)
-    return d
-
-
-def shot(d, name):
-    step[0] += 1
-    d.save_screenshot(os.path.join(SHOTS, "%02d-%s.png" % (step[0], name)))
-
-
-def fail(msg):
-    for i, d in enumerate(drivers):
-        shot(d, "failure-%d" % i)
-    print("FAIL:", msg, file=sys.stderr)
-    sys.exit(1)
-
-
-def wait(pred, what, timeout=30.0):
-    return poll(pred, timeout) or fail("timed out waiting for " + what)
+S = Session(SHOTS)
+browser, shot, fail, wait = S.browser, S.shot, S.fail, S.wait
 
 
 def shown(d):
@@ -114,5 +90,4 @@ try:
     shot(dan, "dan-done")
     print("web_claims_test: carol first %s, dan first %s" % (c_first, d_first))
 finally:
-    for d in drivers:
-        d.quit()
+    S.quit()

@@ -14,40 +14,23 @@ import os
 import sys
 import time
 
-from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 
-from browser_lib import chrome, poll
+from browser_lib import Session, keys as send_keys
 
 URL, SHOTS, SUMMARY, RESULT = sys.argv[1:5]
 DEMO = "--no-demo" not in sys.argv[5:]
-os.makedirs(SHOTS, exist_ok=True)
-step = [0]
-
-
-def fail(msg):
-    shot("failure")
-    print("FAIL:", msg, file=sys.stderr)
-    try:
-        for entry in driver.get_log("browser"):
-            print("browser console:", entry, file=sys.stderr)
-    except Exception:
-        pass
-    sys.exit(1)
+S = Session(SHOTS)
+fail, wait = S.fail, S.wait
 
 
 def shot(name):
-    step[0] += 1
-    driver.save_screenshot(os.path.join(SHOTS, "%02d-%s.png" % (step[0], name)))
-
-
-def wait(pred, what, timeout=30.0):
-    return poll(pred, timeout) or fail("timed out waiting for " + what)
+    S.shot(driver, name)
 
 
 def keys(*ks):
-    ActionChains(driver).send_keys(*ks).perform()
+    send_keys(driver, *ks)
 
 
 def attr(id_, name):
@@ -84,7 +67,7 @@ def demonstrate(expect):
     return text("demo-banner")
 
 
-driver = chrome()
+driver = S.browser()
 seen = {}
 try:
     driver.get(URL)
@@ -160,4 +143,4 @@ try:
         json.dump(seen, f)
     print("web_demo_test: %s; rated %d queries" % (json.dumps(seen) if DEMO else "no demonstrations", len(rated)))
 finally:
-    driver.quit()
+    S.quit()

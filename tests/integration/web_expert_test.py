@@ -14,39 +14,22 @@ import os
 import sys
 import time
 
-from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 
-from browser_lib import chrome, poll
+from browser_lib import Session, keys as send_keys, poll
 from selenium.webdriver.common.keys import Keys
 
 URL, SHOTS, SUMMARY, RESULT = sys.argv[1:5]
-os.makedirs(SHOTS, exist_ok=True)
-step = [0]
-
-
-def fail(msg):
-    shot("failure")
-    print("FAIL:", msg, file=sys.stderr)
-    try:
-        for entry in driver.get_log("browser"):
-            print("browser console:", entry, file=sys.stderr)
-    except Exception:
-        pass
-    sys.exit(1)
+S = Session(SHOTS)
+fail, wait = S.fail, S.wait
 
 
 def shot(name):
-    step[0] += 1
-    driver.save_screenshot(os.path.join(SHOTS, "%02d-%s.png" % (step[0], name)))
-
-
-def wait(pred, what, timeout=30.0):
-    return poll(pred, timeout) or fail("timed out waiting for " + what)
+    S.shot(driver, name)
 
 
 def keys(*ks):
-    ActionChains(driver).send_keys(*ks).perform()
+    send_keys(driver, *ks)
 
 
 def text(id_):
@@ -61,7 +44,7 @@ def current():
     return attr("current", "data-query-id")
 
 
-driver = chrome()
+driver = S.browser()
 try:
     driver.get(URL)
     # 1. The pending query appears, and the title counts it.
@@ -202,4 +185,4 @@ try:
     shot("finished")
     print("web_expert_test: rated %d queries" % len(rated))
 finally:
-    driver.quit()
+    S.quit()

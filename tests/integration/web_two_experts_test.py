@@ -10,35 +10,14 @@ import os
 import sys
 import time
 
-from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 
-from browser_lib import chrome, poll
+from browser_lib import Session, keys
 from selenium.webdriver.common.keys import Keys
 
 URL_A, URL_B, SHOTS, SUMMARY, RESULT = sys.argv[1:6]
-os.makedirs(SHOTS, exist_ok=True)
-step = [0]
-
-
-def browser():
-    return chrome()
-
-
-def shot(d, name):
-    step[0] += 1
-    d.save_screenshot(os.path.join(SHOTS, "%02d-%s.png" % (step[0], name)))
-
-
-def fail(msg):
-    shot(alice, "failure-alice")
-    shot(bob, "failure-bob")
-    print("FAIL:", msg, file=sys.stderr)
-    sys.exit(1)
-
-
-def wait(pred, what, timeout=30.0):
-    return poll(pred, timeout) or fail("timed out waiting for " + what)
+S = Session(SHOTS)
+browser, shot, fail, wait = S.browser, S.shot, S.fail, S.wait
 
 
 def attr(d, id_, name):
@@ -56,12 +35,12 @@ def current(d):
 def rate(d, digits):
     """Types a rating and submits it, confirming a 'look again?' question."""
     q = current(d)
-    ActionChains(d).send_keys(*digits, Keys.ENTER).perform()
+    keys(d, *digits, Keys.ENTER)
     v = wait(lambda: attr(d, "ack", "data-verdict") == "surprise" and "surprise" or
              attr(d, "ack", "data-verdict") == "accepted" and current(d) != q and "accepted" or
              os.path.exists(SUMMARY) and "done", "the ack of query " + q)
     if v == "surprise":
-        ActionChains(d).send_keys(Keys.ENTER).perform()
+        keys(d, Keys.ENTER)
         wait(lambda: attr(d, "ack", "data-verdict") == "accepted" and current(d) != q or
              os.path.exists(SUMMARY), "the ack of query " + q)
 
@@ -101,5 +80,4 @@ try:
         time.sleep(0.05)
     print("web_two_experts_test: Alice rated %d queries" % len(rated))
 finally:
-    alice.quit()
-    bob.quit()
+    S.quit()
