@@ -1,12 +1,15 @@
 // libFuzzer target: every DDS message type a service receives (RewardRequest, ExpertRating,
-// RolloutResult, WorkerStatus, RewardReply, RewardQuery, RatingAck), fed through the same
+// RolloutResult, WorkerStatus, RewardReply, RewardQuery, DemonstrationRequest, RatingAck), fed
+// through the same
 // deserialisation as on the wire (the generated PubSubType from a serialized payload with its
 // CDR encapsulation), then through the very checks the services run before using a sample
 // (services/common/message_checks.h, and arl-reward's verdict on a rating,
 // services/reward_model/service/rating_verdict.h), and into the store records they are kept as.
 // Beyond crashes and sanitizer reports, the target aborts when a check lets through what the
 // service would then misuse: a stored rating that is not pending, not finite or off the scale;
-// a request or reply accepted with sequences that disagree. The first byte picks the type.
+// a request or reply accepted with sequences that disagree; a rating or a demonstration request
+// accepted whose answer cannot reach the expert id it names (an id with a NUL character: found
+// by this target), or a well-formed one refused. The first byte picks the type.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -14,6 +17,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <fastcdr/exceptions/Exception.h>
@@ -75,7 +79,7 @@ arl::RatingContext contextFor(const arl::dds::ExpertRating& r) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const std::uint8_t kind = data[0] % 7;
+  const std::uint8_t kind = data[0] % 8;
   ++data;
   --size;
   using namespace arl::dds;
@@ -103,8 +107,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       ExpertRating r;
       if (!deserialize<ExpertRatingPubSubType>(data, size, &r)) break;
       if (!arl::ratingFormProblem(r).empty()) {
-        require(r.expert_id().size() > arl::kMaxIdLength, "a well-formed rating refused");
+        require(r.expert_id().size() > arl::kMaxIdLength ||
+                    r.expert_id().find('\0') != std::string::npos,
+                "a well-formed rating refused");
         break;
+      }
+      {
+        // arl-reward acknowledges it to the expert id it names: the ack must carry that id.
+        RatingAck ack;
+        ack.experiment_id(r.experiment_id());
+        ack.query_id(r.query_id());
+        ack.expert_id(r.expert_id());
+        RatingAckPubSubType type;
+        eprosima::fastrtps::rtps::SerializedPayload_t payload(
+            type.getSerializedSizeProvider(&ack)());
+        RatingAck back;
+        require(type.serialize(&ack, &payload) && type.deserialize(&payload, &back) &&
+                    back.expert_id() == r.expert_id(),
+                "the ack of a well-formed rating does not reach its expert");
       }
       const arl::RatingContext c = contextFor(r);
       const arl::RatingJudgement j = arl::judgeRating(r, c);
@@ -164,6 +184,35 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         require(r.scale_min() < r.scale_max() && std::isfinite(r.scale_max() - r.scale_min()) &&
                     !r.outcome().empty() && finite(r.outcome()),
                 "a RewardQuery shown that the rating bar or the viewer cannot use");
+      }
+      break;
+    }
+    case 6: {
+      DemonstrationRequest r;
+      if (!deserialize<DemonstrationRequestPubSubType>(data, size, &r)) break;
+      const std::string problem = arl::demonstrationRequestProblem(r);
+      const bool usable_id = !r.expert_id().empty() && r.expert_id().size() <= arl::kMaxIdLength &&
+                             r.expert_id().find('\0') == std::string::npos;
+      require(problem.empty() == usable_id,
+              problem.empty() ? "a DemonstrationRequest accepted with an unusable expert id"
+                              : "a well-formed DemonstrationRequest refused");
+      if (problem.empty()) {
+        // arl-policy answers it on Demonstration, addressed to the expert id: it must go out.
+        Demonstration d;
+        d.experiment_id(r.experiment_id());
+        d.expert_id(r.expert_id());
+        d.request_id(r.request_id());
+        d.episode_id(r.episode_id());
+        d.verdict(DEMONSTRATION_UNKNOWN);
+        d.reason("episode " + std::to_string(r.episode_id()) + " is not a finished episode");
+        DemonstrationPubSubType type;
+        eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&d)());
+        require(type.serialize(&d, &payload),
+                "the answer to an accepted request does not serialize");
+        Demonstration back;
+        require(type.deserialize(&payload, &back) && back.expert_id() == r.expert_id() &&
+                    back.request_id() == r.request_id(),
+                "the answer to an accepted request does not reach its expert");
       }
       break;
     }

@@ -20,6 +20,8 @@ std::string idProblem(const char* what, const std::string& id) {
     return std::string(what) + " has " + std::to_string(id.size()) + " characters (at most " +
            std::to_string(kMaxIdLength) + ")";
   }
+  // DDS strings cross the wire as C strings: the answer to "alice\0x" would go to "alice".
+  if (id.find('\0') != std::string::npos) return std::string(what) + " contains a NUL character";
   return "";
 }
 

@@ -23,8 +23,8 @@ void checkRewardRequest(const arl::dds::RewardRequest& request, int outcome_dim)
 // has `outcome_dim` finite values. Empty if so (or if outcome_dim <= 0: not known).
 std::string rolloutResultProblem(const arl::dds::RolloutResult& result, int outcome_dim);
 
-// The dispatcher, a WorkerStatus: a worker id of 1..kMaxIdLength characters, a bounded task
-// list. Empty if usable.
+// The dispatcher, a WorkerStatus: a worker id of 1..kMaxIdLength characters (no NUL), a bounded
+// task list. Empty if usable.
 std::string workerStatusProblem(const arl::dds::WorkerStatus& status);
 
 // The policy service, the RewardReply to a request of `episodes` episodes: no error, one finite
@@ -35,8 +35,8 @@ std::string rewardReplyProblem(const arl::dds::RewardReply& reply, std::size_t e
 // outcome, bounded ids. Empty if it can be shown and rated.
 std::string rewardQueryProblem(const arl::dds::RewardQuery& query);
 
-// The policy service, a DemonstrationRequest: an expert id of 1..kMaxIdLength characters (the
-// answer is addressed to it). Empty if it can be answered.
+// The policy service, a DemonstrationRequest: an expert id of 1..kMaxIdLength characters and
+// no NUL (the answer is addressed to it). Empty if it can be answered.
 std::string demonstrationRequestProblem(const arl::dds::DemonstrationRequest& request);
 
 }  // namespace arl

@@ -77,6 +77,8 @@ TEST(MessageChecksTest, WorkerStatus) {
   EXPECT_EQ(workerStatusProblem(s), "worker_id is empty");
   s.worker_id(std::string(300, 'w'));
   EXPECT_EQ(workerStatusProblem(s), "worker_id has 300 characters (at most 256)");
+  s.worker_id(std::string("w1\0", 3));
+  EXPECT_EQ(workerStatusProblem(s), "worker_id contains a NUL character");
   s.worker_id("w1");
   EXPECT_EQ(workerStatusProblem(s), "");
   s.tasks().resize(1001);
@@ -90,6 +92,9 @@ TEST(MessageChecksTest, DemonstrationRequest) {
   EXPECT_EQ(demonstrationRequestProblem(r), "expert_id has 257 characters (at most 256)");
   r.expert_id("dana");
   EXPECT_EQ(demonstrationRequestProblem(r), "");
+  // The answer would be addressed to "dana" (found by fuzz/dds_messages_fuzz.cc).
+  r.expert_id(std::string("dana\0x", 6));
+  EXPECT_EQ(demonstrationRequestProblem(r), "expert_id contains a NUL character");
 }
 
 TEST(MessageChecksTest, RewardReply) {
@@ -192,6 +197,8 @@ TEST(RatingVerdictTest, AnOversizedExpertIdIsAProblemOfForm) {
   EXPECT_EQ(ratingFormProblem(rating(1, 1.0)), "");
   EXPECT_EQ(ratingFormProblem(rating(1, 1.0, std::string(200000, 'x'))),
             "expert_id has 200000 characters (at most 256)");
+  EXPECT_EQ(ratingFormProblem(rating(1, 1.0, std::string("anna\0x", 6))),
+            "expert_id contains a NUL character");
 }
 
 }  // namespace

@@ -42,8 +42,8 @@ struct RatingJudgement {
   std::string reason;  // empty for kStore
 };
 
-// A problem with the rating's form alone (an oversized expert_id), before anything else is
-// looked at; empty if none.
+// A problem with the rating's form alone (an oversized expert_id, or one with a NUL character),
+// before anything else is looked at; empty if none.
 std::string ratingFormProblem(const arl::dds::ExpertRating& rating);
 
 // The verdict on a well-formed rating that is not an amendment (amends_version == 0).
