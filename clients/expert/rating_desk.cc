@@ -267,16 +267,23 @@ void RatingDesk::claim(const std::string& experiment_id, std::uint64_t query_id,
   claims_out_.write(c);
 }
 
-void RatingDesk::release() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!own_claim_) return;
-  arl::dds::QueryClaim r;
-  r.experiment_id(own_claim_->first);
-  r.query_id(own_claim_->second);
-  r.expert_id(expert_id_);
-  r.released(true);
-  claims_out_.write(r);
-  own_claim_.reset();
+void RatingDesk::release(std::chrono::milliseconds flush) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!own_claim_) return;
+    arl::dds::QueryClaim r;
+    r.experiment_id(own_claim_->first);
+    r.query_id(own_claim_->second);
+    r.expert_id(expert_id_);
+    r.released(true);
+    claims_out_.write(r);
+    own_claim_.reset();
+  }
+  if (flush.count() > 0) {
+    claims_out_.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+        static_cast<std::int32_t>(flush.count() / 1000),
+        static_cast<std::uint32_t>((flush.count() % 1000) * 1000000)));
+  }
 }
 
 std::optional<std::string> RatingDesk::claimedByOther(const std::string& experiment_id,

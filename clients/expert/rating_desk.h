@@ -158,7 +158,9 @@ class RatingDesk {
   // A client claims one query at a time: a new claim releases the previous one.
   void claim(const std::string& experiment_id, std::uint64_t query_id,
              std::chrono::milliseconds lease = kClaimLease);
-  void release();
+  // `flush`: waits (at most that long) until the readers have the release, for a client about
+  // to exit (its claim would otherwise hold the query for the rest of its lease).
+  void release(std::chrono::milliseconds flush = std::chrono::milliseconds(0));
   // The other expert whose live claim on the query comes first (claimed before this client's
   // own claim on it, or while this client has none), if any.
   std::optional<std::string> claimedByOther(const std::string& experiment_id,

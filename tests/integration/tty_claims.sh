@@ -2,10 +2,11 @@
 # Claims in the terminal client: three experts rate in arl-expert tty (every experiment of the
 # domain), driven through tmux, while two experiments each wait for a rating. Carol's terminal
 # shows the oldest query; Dan's, started next (its client learns of Carol's claim only at start),
-# shows the other one; Erin's, started when both are claimed, is shown one all the same and told
-# who is looking at it. When Carol rates hers, Dan keeps his and Carol is moved to her
-# experiment's next query rather than to Dan's. Programmed experts then finish both experiments;
-# Carol's rating is stored once, under her name.
+# shows the other one. When Carol rates hers, Dan keeps his and Carol is moved to her
+# experiment's next query rather than to Dan's. Erin's, started when both pending queries are
+# claimed, is shown one all the same and told who is looking at it, and told at once when that
+# expert quits. Programmed experts then finish both experiments; Carol's rating is stored once,
+# under her name.
 # Usage: tty_claims.sh BIN SRC [PANES_DIR] (the captured panes are kept there).
 source "$(dirname "$0")/lib.sh" "$@"
 source "$(dirname "$0")/tty_lib.sh"
@@ -53,25 +54,39 @@ tty dan
 expect_in dan "== Query 1 - episode" 30
 settles dan "$DE 1" 15
 [ "$(shown carol)" = "$CE 1" ] || fail "Carol's query changed: $(shown carol)"
-# Erin's: both queries are claimed, so she is shown one of them, and told whose it is.
-tty erin
-expect_in erin "== Query 1 - episode" 30
-read -r EE _ <<< "$(shown erin)"
-[ "$EE" = "$CE" ] && holder=carol || holder=dan
-expect_in erin "$holder is looking at it too (claimed first)." 10
-send_to erin "q"
 # Carol rates hers: Dan keeps his, and Carol is not moved onto Dan's (claimed) query but to her
 # experiment's next one as soon as it is asked (told who has Dan's, if she saw it first).
 send_to carol "500"; expect_in carol "Accepted: 500 stored for query 1"
 settles carol "$CE 2" 20
 [ "$(shown dan)" = "$DE 1" ] || fail "Dan's query changed when Carol rated hers: $(shown dan)"
 if pane_of carol | grep -q "experiment $DE"; then
-  pane_of carol | grep -qF "dan is looking at it too (claimed first)." ||
+  pane_of carol | grep -qF "dan is looking at query 1 too (claimed first)." ||
     fail "Carol was shown Dan's query without being told he is looking at it"
 fi
-pane_of carol > "$PANES/carol-final.txt"; pane_of dan > "$PANES/dan-final.txt"
-pane_of erin > "$PANES/erin-final.txt" 2>/dev/null || true
-send_to carol "q"; send_to dan "q"
+# Erin's: both pending queries are claimed, so she is shown one of them, and told whose it is.
+# (Her client may learn of the queries and the claims in any order: the query shown settles.)
+tty erin
+expect_in erin "== Query " 30
+deadline=$(( $(date +%s) + 20 )) last="" since=0
+while :; do
+  cur=$(shown erin)
+  if [ "$cur" != "$last" ]; then last=$cur since=$(date +%s%N)
+  elif [ $(( $(date +%s%N) - since )) -ge 2000000000 ]; then break; fi
+  [ "$(date +%s)" -lt "$deadline" ] || { pane_of erin; fail "Erin's terminal does not settle on a query"; }
+  sleep 0.1
+done
+read -r EE EQ <<< "$last"
+[ "$EE" = "$CE" ] && { holder=carol; other=dan; } || { holder=dan; other=carol; }
+told=$(pane_of erin | grep "too (claimed first)." | tail -1)
+[ "$told" = "  $holder is looking at query $EQ too (claimed first)." ] ||
+  { pane_of erin; fail "Erin, shown query $EQ of $EE, was told '$told'"; }
+# The holder quits: the query is free at once (the lease would hold it 20 to 30 s more).
+send_to $holder "q"
+expect_in erin "$holder is no longer looking at query $EQ." 8
+pane_of carol > "$PANES/carol-final.txt" 2>/dev/null || true
+pane_of dan > "$PANES/dan-final.txt" 2>/dev/null || true
+pane_of erin > "$PANES/erin-final.txt"
+send_to $other "q"; send_to erin "q"
 # Programmed experts finish both experiments.
 for E in claims-e1 claims-e2; do
   start expert-$E "$BIN/arl-expert" programmed --domain $DOMAIN --experiment $E "$CFG" --set "$SET"

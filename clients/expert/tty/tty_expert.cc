@@ -81,7 +81,10 @@ void TtyExpert::show(const PendingQuery& p) {
        << drawOutcome(q);
   // Shown although another expert claimed it first: no free query is waiting.
   looking_noted_ = desk_.claimedByOther(q.experiment_id(), q.query_id());
-  if (looking_noted_) out_ << "  " << *looking_noted_ << " is looking at it too (claimed first).\n";
+  if (looking_noted_) {
+    out_ << "  " << *looking_noted_ << " is looking at query " << q.query_id()
+         << " too (claimed first).\n";
+  }
   prompt();
 }
 
@@ -89,7 +92,15 @@ void TtyExpert::followClaims() {
   if (!current_) return;
   const arl::dds::RewardQuery& q = current_->query;
   const std::optional<std::string> by = desk_.claimedByOther(q.experiment_id(), q.query_id());
-  if (!by) return;
+  if (!by) {
+    if (looking_noted_) {  // they rated another, quit or let the lease run out
+      out_ << "\n  " << *looking_noted_ << " is no longer looking at query " << q.query_id()
+           << ".\n";
+      looking_noted_.reset();
+      prompt();
+    }
+    return;
+  }
   // Another expert's claim came first (both clients showed it at once): while this expert has
   // not started on it, a free query is shown instead, as the page does.
   const std::optional<PendingQuery> free = next();
@@ -430,6 +441,8 @@ int TtyExpert::run() {
     }
     if (buffer.size() > 4096) buffer.clear();  // not a line a person types
   }
+  // The query shown is free for the others at once, not when the lease runs out.
+  desk_.release(std::chrono::milliseconds(1000));
   out_ << "\n" << std::flush;
   return 0;
 }

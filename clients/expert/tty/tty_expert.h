@@ -31,7 +31,8 @@ class TtyExpert {
   std::optional<PendingQuery> next() const;
   void show(const PendingQuery& p);
   // Claims of other experts on the query shown: moves to a free query if another expert's claim
-  // came first and this one has not typed anything yet; otherwise says who is looking at it.
+  // came first and this one has not typed anything yet; otherwise says who is looking at it, and
+  // when they no longer are.
   void followClaims();
   void prompt();
   void handle(const std::string& line);
