@@ -14,39 +14,22 @@ import os
 import sys
 import time
 
-from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 
-from browser_lib import chrome, poll
+from browser_lib import Session, keys as send_keys, poll
 from selenium.webdriver.common.keys import Keys
 
 URL, SHOTS, SUMMARY, RESULT = sys.argv[1:5]
-os.makedirs(SHOTS, exist_ok=True)
-step = [0]
-
-
-def fail(msg):
-    shot("failure")
-    print("FAIL:", msg, file=sys.stderr)
-    try:
-        for entry in driver.get_log("browser"):
-            print("browser console:", entry, file=sys.stderr)
-    except Exception:
-        pass
-    sys.exit(1)
+S = Session(SHOTS)
+fail, wait = S.fail, S.wait
 
 
 def shot(name):
-    step[0] += 1
-    driver.save_screenshot(os.path.join(SHOTS, "%02d-%s.png" % (step[0], name)))
-
-
-def wait(pred, what, timeout=30.0):
-    return poll(pred, timeout) or fail("timed out waiting for " + what)
+    S.shot(driver, name)
 
 
 def keys(*ks):
-    ActionChains(driver).send_keys(*ks).perform()
+    send_keys(driver, *ks)
 
 
 def text(id_):
@@ -61,13 +44,21 @@ def current():
     return attr("current", "data-query-id")
 
 
-driver = chrome()
+driver = S.browser()
 try:
     driver.get(URL)
     # 1. The pending query appears, and the title counts it.
     q1 = wait(lambda: current(), "the first query to appear")
     wait(lambda: driver.title.startswith("(1)"), "the title to count 1 query, got " + driver.title)
     wait(lambda: "connected" in text("health"), "the link indicator to say connected")
+    # The progress panel is current while the first query is shown: its iteration's 20 rollouts
+    # are done and it is the first of the 4 queries of the budget (not "0 queries", as when the
+    # count came only with the iteration's RewardReply).
+    progress_1 = "iteration 0 · rollouts 20/60 · 1 query so far, 3 left of 4"
+    poll(lambda: progress_1 in text("progress"), 10) or \
+        fail("the progress panel says %r while query 1 is shown, not %r" % (text("progress"), progress_1))
+    if current() != q1:
+        fail("query 1 went away before it was rated")
     time.sleep(0.4)  # let the animation draw a few frames
     # Blind: the model's prediction is not shown before the rating.
     if "hidden" not in attr("prediction", "class"):
@@ -130,11 +121,13 @@ try:
     if "795" not in text("history"):
         fail("the history does not list the rating")
     shot("accepted")
-    # The learner's progress, from ExperimentStatus (the run is 60 rollouts long).
-    wait(lambda: "/60 · " in text("progress") and "queries so far" in text("progress"),
-         "the progress panel (ExperimentStatus)")
     # 5. The next query: "can't judge" (c), told in words that it is not asked again.
     q2 = wait(lambda: current() != q1 and current(), "the second query")
+    # The learner's progress, from ExperimentStatus (the run is 60 rollouts long), counts the
+    # second query (a warm-start one, in the same iteration) as soon as it is shown.
+    progress_2 = "iteration 0 · rollouts 20/60 · 2 queries so far, 2 left of 4"
+    poll(lambda: progress_2 in text("progress"), 10) or \
+        fail("the progress panel says %r while query 2 is shown, not %r" % (text("progress"), progress_2))
     episode2 = int(driver.find_element(By.ID, "current").text.split("episode ")[1].split(",")[0])
     if "hidden" not in attr("prediction", "class"):
         fail("the prediction of a new query is visible before rating")
@@ -192,4 +185,4 @@ try:
     shot("finished")
     print("web_expert_test: rated %d queries" % len(rated))
 finally:
-    driver.quit()
+    S.quit()
