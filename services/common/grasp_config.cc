@@ -47,6 +47,14 @@ GraspOptions graspOptions(const pb::GraspConfig& g) {
   return o;
 }
 
+void refuseJointFailureOverDds(const pb::TaskConfig& task) {
+  if (task.has_grasp() && task.grasp().has_joint_failure()) {
+    throw ConfigError(
+        "config field 'task.grasp.joint_failure' runs in process only (`arl experiment`): over "
+        "DDS the workers and the programmed expert would run the intact hand");
+  }
+}
+
 bool graspJointFailed(const pb::GraspConfig& g, std::uint64_t episode_id) {
   return g.has_joint_failure() && episode_id >= g.joint_failure().after_episode();
 }

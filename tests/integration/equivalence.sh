@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `arl run` with 1 and 3 workers gives the summary.json and CSV of the in-process runner,
-# on the via-point task, on the ODE five-link task and in vanilla mode (more than 10 episodes and queries, so
-# the keyed topics run past Fast DDS's default of 10 instances).
+# on the via-point task, on the ODE five-link task, on the ODE grasping task (and its label report)
+# and in vanilla mode (more than 10 episodes and queries, so the keyed topics run past Fast DDS's
+# default of 10 instances).
 source "$(dirname "$0")/lib.sh" "$@"
 check() {
   local name=$1; shift
@@ -19,8 +20,21 @@ check via2 "$SRC/configs/via2_budget20.txtpb"
 check five "$SRC/configs/five_link_pi.txtpb" --set 'total_rollouts: 400'
 # Vanilla RL over DDS: the expert rates every rollout (100 queries, each its own instance).
 check vanilla "$SRC/configs/five_link_vanilla.txtpb" --set 'total_rollouts: 100'
+# The grasping task (ODE hand, 3 iterations of 15): the programmed expert re-runs a queried grasp
+# to grade it, and the policy service grades every rollout for the label report.
+check grasp "$SRC/configs/grasp_box.txtpb" --set 'total_rollouts: 45'
+for n in 1 3; do
+  cmp "$WORK/grasp-inproc/labels-1.csv" "$WORK/grasp-run$n/labels-1.csv" || fail "grasp labels, $n workers"
+  cmp "$WORK/grasp-inproc/grasp.json" "$WORK/grasp-run$n/grasp.json" || fail "grasp.json, $n workers"
+done
+up=$(json_get "$WORK/grasp-run3/grasp.json" "['per_seed'][0]['final_upright']")
+[ "$up" -gt 0 ] || fail "grasp over DDS: no upright grasp in the last iteration ($up): a report of nothing"
+# A joint failure would run on the intact hand over DDS: refused before any service starts.
+if "$BIN/arl" run "$SRC/configs/grasp_box_joint_failure.txtpb" --domain $DOMAIN --out "$WORK/jf" \
+     --no-progress > "$WORK/jf.log" 2>&1; then fail "arl run accepted a joint failure"; fi
+grep -q "task.grasp.joint_failure' runs in process only" "$WORK/jf.log" || { cat "$WORK/jf.log"; fail "joint failure: no reason given"; }
 # The same with the shipped XML profiles in force.
 FASTRTPS_DEFAULT_PROFILES_FILE="$SRC/deploy/fastdds-profiles.xml" check xml "$SRC/configs/via1_budget10.txtpb"
 q=$(json_get "$WORK/five-run3/summary.json" "['queries']['max']")
 python3 -c "import sys; sys.exit(0 if float('$q') > 10 else 1)" || fail "only $q queries: need > 10"
-echo "equivalence: 8 passed, 0 failed"
+echo "equivalence: 12 passed, 0 failed"
