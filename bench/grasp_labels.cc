@@ -2,7 +2,7 @@
 // policy's distribution) and whether the outcome (fingertip force magnitudes) separates the
 // classes: leave-one-out k-nearest-neighbour accuracy against the majority class's share.
 //   grasp_labels [samples=200] [box|pestle] [gain_scale] [shake_amplitude] [shake_frequency]
-//                [local_std]
+//                [local_std] [failure=FINGER:JOINT:stuck|limp|weak]
 // With local_std > 0, omega is drawn around a good grasp (25, 30, 30 degrees per finger) with
 // that std instead: the region a learner ends in, where "rotated" and "upright" meet.
 #include <algorithm>
@@ -25,6 +25,23 @@ int main(int argc, char** argv) {
   if (argc > 4) o.shake_amplitude = std::atof(argv[4]);
   if (argc > 5) o.shake_frequency = std::atof(argv[5]);
   const double local_std = argc > 6 ? std::atof(argv[6]) : 0.0;
+  if (argc > 7) {  // a failed joint (Fig. 10, third trial): which grasps the broken hand admits
+    int finger = 0, joint = 0;
+    char mode[16] = {};
+    if (std::sscanf(argv[7], "%d:%d:%15s", &finger, &joint, mode) != 3) {
+      std::fprintf(stderr, "failure: FINGER:JOINT:stuck|limp|weak, got %s\n", argv[7]);
+      return 2;
+    }
+    const std::string m = mode;
+    if (m != "stuck" && m != "limp" && m != "weak") {
+      std::fprintf(stderr, "failure mode: stuck, limp or weak, got %s\n", mode);
+      return 2;
+    }
+    o.failure = arl::JointFailure{finger, joint,
+                                  m == "stuck"  ? arl::JointFailureMode::kStuck
+                                  : m == "weak" ? arl::JointFailureMode::kWeak
+                                                : arl::JointFailureMode::kLimp};
+  }
   const arl::GraspTask task(o);
   Eigen::VectorXd centre = Eigen::VectorXd::Zero(9);
   if (local_std > 0.0) {
