@@ -133,9 +133,38 @@ TEST(GraspTaskTest, WeakThumbJointBreaksTheBoxGraspAndIsConfigurable) {
   ASSERT_TRUE(o.failure.has_value());
   EXPECT_EQ(o.failure->mode, JointFailureMode::kWeak);
   const GraspTask broken{o};
-  EXPECT_EQ(graspLabel(broken.execute(perFinger(broken, 25, 30, 30), Eigen::VectorXd(0), 0)
-                           .ground_truth),
-            -1);
+  EXPECT_EQ(
+      graspLabel(broken.execute(perFinger(broken, 25, 30, 30), Eigen::VectorXd(0), 0).ground_truth),
+      -1);
+}
+
+// The failure of configs/grasp_box_joint_failure.txtpb (read from it): finger 0's middle joint
+// stuck at the open pose. The good grasp no longer holds the box upright, but it is still lifted by
+// the other finger and the thumb (its outcome moves to a new region, not to the one "failed"
+// point), and the hand can compensate with another grasp (found by sampling around the good one,
+// grasp_labels 40 box 0.5 0.02 5 1.0 0:1:stuck).
+TEST(GraspTaskTest, StuckMiddleJointRotatesTheGraspButAdmitsAnother) {
+  const pb::ExperimentConfig c =
+      loadConfig(std::string(ARL_SOURCE_DIR) + "/configs/grasp_box_joint_failure.txtpb", {});
+  const pb::GraspConfig& g = c.task().grasp();
+  const GraspOptions o = graspOptionsFor(g, g.joint_failure().after_episode());
+  ASSERT_TRUE(o.failure.has_value());
+  EXPECT_EQ(o.failure->finger, 0);
+  EXPECT_EQ(o.failure->joint, 1);
+  EXPECT_EQ(o.failure->mode, JointFailureMode::kStuck);
+  const GraspTask broken{o};
+  const GraspTask intact{GraspOptions{}};
+  const Eigen::VectorXd good = perFinger(intact, 25, 30, 30);
+  EXPECT_EQ(graspLabel(intact.execute(good, Eigen::VectorXd(0), 0).ground_truth), 1);
+  const Rollout rotated = broken.execute(good, Eigen::VectorXd(0), 0);
+  EXPECT_EQ(graspLabel(rotated.ground_truth), 0);
+  EXPECT_GT(rotated.outcome[1], 1.0);  // the other finger and the thumb still hold it
+  EXPECT_GT(rotated.outcome[2], 1.0);
+  EXPECT_GT(rotated.outcome[3], 1.0);  // the rotation feature: > 10 degrees
+  Eigen::VectorXd q(9);
+  q << 20.8, 26.2, 40.8, 29.1, 35.8, 21.1, 27.7, 33.0, 36.8;
+  EXPECT_EQ(
+      graspLabel(broken.execute(broken.omegaFor(q * kDeg), Eigen::VectorXd(0), 0).ground_truth), 1);
 }
 
 TEST(GraspConfigTest, ParsesIntoTheTask) {
