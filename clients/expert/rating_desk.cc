@@ -245,18 +245,20 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
   for (const auto& r : resend_demos) demo_requests_.write(r);
 }
 
+void RatingDesk::writeClaimRelease(const Key& key) {
+  arl::dds::QueryClaim r;
+  r.experiment_id(key.first);
+  r.query_id(key.second);
+  r.expert_id(expert_id_);
+  r.released(true);
+  claims_out_.write(r);
+}
+
 void RatingDesk::claim(const std::string& experiment_id, std::uint64_t query_id,
                        std::chrono::milliseconds lease) {
   const Key key{experiment_id, query_id};
   std::lock_guard<std::mutex> lock(mutex_);
-  if (own_claim_ && *own_claim_ != key) {
-    arl::dds::QueryClaim r;
-    r.experiment_id(own_claim_->first);
-    r.query_id(own_claim_->second);
-    r.expert_id(expert_id_);
-    r.released(true);
-    claims_out_.write(r);
-  }
+  if (own_claim_ && *own_claim_ != key) writeClaimRelease(*own_claim_);
   if (!own_claim_ || *own_claim_ != key) own_claim_since_ = std::chrono::steady_clock::now();
   own_claim_ = key;
   arl::dds::QueryClaim c;
@@ -271,12 +273,7 @@ void RatingDesk::release(std::chrono::milliseconds flush) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!own_claim_) return;
-    arl::dds::QueryClaim r;
-    r.experiment_id(own_claim_->first);
-    r.query_id(own_claim_->second);
-    r.expert_id(expert_id_);
-    r.released(true);
-    claims_out_.write(r);
+    writeClaimRelease(*own_claim_);
     own_claim_.reset();
   }
   if (flush.count() > 0) {

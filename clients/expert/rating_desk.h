@@ -186,7 +186,8 @@ class RatingDesk {
   // A correction unanswered for this long may be sent again (no re-announcement brings it back:
   // the query is not pending; a copy that arrives after all is stored once).
   static constexpr std::chrono::seconds kCorrectionRetry{5};
-  void changed();  // with mutex_ held
+  void changed();                          // with mutex_ held
+  void writeClaimRelease(const Key& key);  // with mutex_ held
 
   std::string expert_id_;
   std::string experiment_id_;

@@ -47,6 +47,19 @@ start() {
   eval "PID_${name//-/_}=$!"
 }
 
+# policies_done_once E...: waits for the arl-policy of each experiment E (started as policy-E, with
+# --out $WORK/E) and fails if it failed or if its queries-1.csv holds an episode twice.
+policies_done_once() {
+  local E pid q dup
+  for E in "$@"; do
+    pid=$(eval echo "\$PID_policy_${E//-/_}")
+    wait "$pid" || fail "arl-policy of $E failed"
+    q="$WORK/$E/queries-1.csv"
+    dup=$(awk -F, 'NR > 1 {print $2}' "$q" | sort | uniq -d)
+    [ -z "$dup" ] || { cat "$q"; fail "$E: episode(s) $dup stored twice"; }
+  done
+}
+
 # same_summary A B: the two summary.json files agree in everything but wall_seconds.
 same_summary() {
   diff <(grep -v wall_seconds "$1") <(grep -v wall_seconds "$2") > "$WORK/diff.txt" ||

@@ -91,13 +91,7 @@ send_to $other "q"; send_to erin "q"
 for E in claims-e1 claims-e2; do
   start expert-$E "$BIN/arl-expert" programmed --domain $DOMAIN --experiment $E "$CFG" --set "$SET"
 done
-for E in claims-e1 claims-e2; do
-  pid=$(eval echo "\$PID_policy_${E//-/_}")
-  wait "$pid" || fail "arl-policy of $E failed"
-  Q="$WORK/$E/queries-1.csv"
-  dup=$(awk -F, 'NR > 1 {print $2}' "$Q" | sort | uniq -d)
-  [ -z "$dup" ] || { cat "$Q"; fail "$E: episode(s) $dup stored twice"; }
-done
+policies_done_once claims-e1 claims-e2
 awk -F, 'NR == 2 && $3 == 500 && $5 == "carol" && $6 == "tty" { ok = 1 } END { exit !ok }' \
   "$WORK/$CE/queries-1.csv" || { cat "$WORK/$CE/queries-1.csv"; fail "Carol's 500 is not the first rating of $CE"; }
 echo "tty_claims: passed (carol on $CE, dan on $DE, erin shown $holder's; panes in $PANES)"

@@ -26,13 +26,7 @@ done
 /usr/bin/python3 "$SRC/tests/integration/web_claims_test.py" "$C" "$D" "$SHOTS" > "$WORK/browser.log" 2>&1 ||
   { cat "$WORK/browser.log"; fail "the browser side failed (screenshots in $SHOTS)"; }
 cat "$WORK/browser.log"
-for E in claims-e1 claims-e2; do
-  pid=$(eval echo "\$PID_policy_${E//-/_}")
-  wait "$pid" || fail "arl-policy of $E failed"
-  Q="$WORK/$E/queries-1.csv"
-  dup=$(awk -F, 'NR > 1 {print $2}' "$Q" | sort | uniq -d)
-  [ -z "$dup" ] || { cat "$Q"; fail "$E: episode(s) $dup stored twice"; }
-done
+policies_done_once claims-e1 claims-e2
 grep -q ',carol,' "$WORK/claims-e1/queries-1.csv" "$WORK/claims-e2/queries-1.csv" || fail "no rating by carol"
 grep -q ',dan,' "$WORK/claims-e1/queries-1.csv" "$WORK/claims-e2/queries-1.csv" || fail "no rating by dan"
 echo "web_claims: passed"
