@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "services/reward_model/gp_hedge.h"
 #include "services/reward_model/make_acquisition_function.h"
 #include "services/reward_model/probability_of_improvement.h"
 
@@ -309,6 +310,29 @@ TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceUCB) {
 TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceHedge) {
   checkNeverAsksTwice(AcquisitionKind::kHedge, true);
 }
+// GP-Hedge in the loop is credited with the posterior that includes the rating just made (Hoffman
+// et al., Algorithm 2), not the one it nominated from. Two-candidate scene, budget 1: with D empty
+// every member nominates o = 0 (mu = 0, sigma = 1 everywhere), whose rating 10 makes mu(0) =
+// 10 / 1.01; before the rating mu(0) was 0, so crediting the old posterior leaves every gain at 0.
+TEST(AcquisitionAlgorithmTest, HedgeGainsComeFromThePosteriorAfterTheRating) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.initial_ratings = 0;
+  o.budget = 1;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kHedge, o, theta(1.0, 1.0, 0.1));
+  const std::vector<Query> asked =
+      algo.update(0, {100, 101}, {scalar(0.0), scalar(5.0)}, twoCandidateExpert);
+  ASSERT_EQ(asked.size(), 1u);
+  ASSERT_EQ(asked[0].episode_id, 100u);
+  const auto* hedge = dynamic_cast<const GpHedge*>(&algo.function());
+  ASSERT_NE(hedge, nullptr);
+  ASSERT_EQ(hedge->gains().size(), 3);
+  const double updated = algo.predict(Eigen::MatrixXd::Zero(1, 1)).mean[0];
+  EXPECT_NEAR(updated, 10.0 / 1.01, 1e-9);
+  for (Eigen::Index j = 0; j < hedge->gains().size(); ++j) {
+    EXPECT_NEAR(hedge->gains()[j], updated, 1e-9) << "member " << j;
+  }
+}
+
 TEST(AcquisitionAlgorithmTest, NeverQueriesAnEpisodeTwiceNonSparse) {
   checkNeverAsksTwice(AcquisitionKind::kPI, false);
 }
