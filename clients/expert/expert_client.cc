@@ -14,21 +14,44 @@ namespace arl {
 
 using namespace std::chrono_literals;
 
-ExpertClient::ExpertClient(dds::Participant& participant, std::string expert_id,
-                           std::string experiment_id)
-    : expert_id_(std::move(expert_id)),
+ExpertClient::Link::Link(std::unique_ptr<dds::Participant> p)
+    : participant(std::move(p)),
+      queries(*participant, topics::kRewardQuery, dds::TopicClass::kQuery),
+      ratings(*participant, topics::kExpertRating, dds::TopicClass::kWork),
+      acks(*participant, topics::kRatingAck, dds::TopicClass::kWork) {}
+
+ExpertClient::ExpertClient(Connect connect, std::string expert_id, std::string experiment_id,
+                           std::chrono::milliseconds lease)
+    : connect_(std::move(connect)),
+      expert_id_(std::move(expert_id)),
       experiment_id_(std::move(experiment_id)),
-      queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
-      ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
-      acks_(participant, topics::kRatingAck, dds::TopicClass::kWork) {}
+      lease_(lease),
+      link_(std::make_unique<Link>(connect_())) {}
 
 void ExpertClient::run(const RatingPolicy& rate) {
-  dds::DataWaiter waiter;
-  waiter.attach(queries_.raw());
-  waiter.attach(acks_.raw());
+  auto waiter = std::make_unique<dds::DataWaiter>();
+  waiter->attach(link_->queries.raw());
+  waiter->attach(link_->acks.raw());
+  auto last = std::chrono::steady_clock::now();
   while (!shutdownRequested()) {
-    waiter.wait(20ms);
-    for (const auto& q : queries_.take()) {
+    waiter->wait(20ms);
+    const auto now = std::chrono::steady_clock::now();
+    // The loop turns every 20 ms: a gap of most of a lease means this process was stopped, and
+    // the others may have dropped its participant while it kept theirs.
+    if (now - last > lease_ * 2 / 3) {
+      std::cerr << "[" << expert_id_ << "] suspended for "
+                << std::chrono::duration_cast<std::chrono::milliseconds>(now - last).count()
+                << " ms: rejoining with a new participant\n";
+      waiter.reset();
+      link_.reset();  // the endpoints, then the participant
+      link_ = std::make_unique<Link>(connect_());
+      waiter = std::make_unique<dds::DataWaiter>();
+      waiter->attach(link_->queries.raw());
+      waiter->attach(link_->acks.raw());
+      ++rejoins_;
+    }
+    last = std::chrono::steady_clock::now();
+    for (const auto& q : link_->queries.take()) {
       if (!q.valid() || q.data.closed()) continue;  // answered already
       const arl::dds::RewardQuery& query = q.data;
       if (!experiment_id_.empty() && query.experiment_id() != experiment_id_) continue;
@@ -53,7 +76,7 @@ void ExpertClient::run(const RatingPolicy& rate) {
       // acknowledged (lost before the reader matched): send it (again).
       send(it->second);
     }
-    for (const auto& a : acks_.take()) {
+    for (const auto& a : link_->acks.take()) {
       if (!a.valid() || a.data.expert_id() != expert_id_) continue;
       auto it = answers_.find(std::make_pair(a.data.experiment_id(), a.data.query_id()));
       if (it != answers_.end()) {
@@ -77,7 +100,7 @@ void ExpertClient::reportAcknowledged() const {
 
 void ExpertClient::send(Answer& a) {
   if (a.acknowledged) return;
-  if (!ratings_.write(a.rating)) {
+  if (!link_->ratings.write(a.rating)) {
     std::cerr << "[" << expert_id_ << "] could not send the rating of query " << a.rating.query_id()
               << "; it goes again on the query's next announcement\n";
   }

@@ -5,8 +5,14 @@
 // brings the same rating again (the service keeps only the first). The
 // programmed mode is the paper's noisy expert: it re-executes the queried episode (omega and
 // seed travel with the query) to get the true reward and adds N(0, sigma^2) seeded by episode.
+// A client that was suspended (SIGSTOP, a laptop asleep) for longer than its participant's lease
+// has been dropped by the others while it may still believe in them; Fast DDS 2.9 then does not
+// exchange the endpoints again (the one-sided lease expiry of eProsima/Fast-DDS#155), so the
+// client rejoins with a new participant, and the re-announced pending query brings its
+// unacknowledged rating again.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -25,18 +31,30 @@ using RatingPolicy = std::function<std::optional<double>(const arl::dds::RewardQ
 
 class ExpertClient {
  public:
-  ExpertClient(dds::Participant& participant, std::string expert_id, std::string experiment_id);
-  void run(const RatingPolicy& rate);  // until shutdownRequested()
+  using Connect = std::function<std::unique_ptr<dds::Participant>()>;
+  // `connect` makes the participant, again after a suspension; `lease` is its lease duration.
+  ExpertClient(Connect connect, std::string expert_id, std::string experiment_id,
+               std::chrono::milliseconds lease = std::chrono::milliseconds(3000));
+  void run(const RatingPolicy& rate);       // until shutdownRequested()
+  int rejoins() const { return rejoins_; }  // new participants after a suspension
   int rated() const { return static_cast<int>(answers_.size()); }
   int acknowledged() const { return accepted_; }  // ACCEPTED acks received
   void reportAcknowledged() const;                // one line on stderr
 
  private:
+  struct Link {
+    explicit Link(std::unique_ptr<dds::Participant> p);
+    std::unique_ptr<dds::Participant> participant;
+    dds::Reader<arl::dds::RewardQuery> queries;
+    dds::Writer<arl::dds::ExpertRating> ratings;
+    dds::Reader<arl::dds::RatingAck> acks;
+  };
+  Connect connect_;
   std::string expert_id_;
   std::string experiment_id_;
-  dds::Reader<arl::dds::RewardQuery> queries_;
-  dds::Writer<arl::dds::ExpertRating> ratings_;
-  dds::Reader<arl::dds::RatingAck> acks_;
+  std::chrono::milliseconds lease_;
+  std::unique_ptr<Link> link_;
+  int rejoins_ = 0;
   struct Answer {
     arl::dds::ExpertRating rating;
     bool acknowledged = false;

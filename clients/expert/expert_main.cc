@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -115,8 +116,12 @@ int main(int argc, char** argv) {
     // One name for the paper's programmed expert wherever it runs, so that the record of a run
     // over DDS equals the in-process one (queries-K.csv names the expert).
     if (expert_id.empty()) expert_id = arl::kProgrammedExpertId;
-    arl::dds::Participant participant(options.domain, "arl-expert/" + expert_id, options.security);
-    arl::ExpertClient client(participant, expert_id, any_experiment ? "" : options.experiment);
+    arl::ExpertClient client(
+        [&] {
+          return std::make_unique<arl::dds::Participant>(options.domain, "arl-expert/" + expert_id,
+                                                         options.security);
+        },
+        expert_id, any_experiment ? "" : options.experiment);
     client.run(arl::programmedRatings(config.expert().noise_std(), config.seed()));
     client.reportAcknowledged();
   } catch (const std::exception& e) {

@@ -19,5 +19,6 @@ void installShutdownHandlers() {
 
 bool shutdownRequested() { return g_stop.load(); }
 void requestShutdown() { g_stop.store(true); }
+void clearShutdownRequest() { g_stop.store(false); }
 
 }  // namespace arl

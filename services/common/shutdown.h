@@ -7,5 +7,7 @@ namespace arl {
 void installShutdownHandlers();
 bool shutdownRequested();
 void requestShutdown();
+// Withdraws a request (tests that run and stop several loops in one process).
+void clearShutdownRequest();
 
 }  // namespace arl

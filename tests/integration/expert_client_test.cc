@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -12,6 +14,7 @@
 
 #include "clients/expert/expert_client.h"
 #include "services/common/dds/participant.h"
+#include "services/common/dds/sender.h"
 #include "services/common/dds/topics.h"
 #include "services/common/shutdown.h"
 
@@ -40,8 +43,9 @@ TEST(ExpertClientTest, ResendsAnUnacknowledgedRatingOnReannouncementAndStopsOnce
   dds::Writer<arl::dds::RewardQuery> queries(service, topics::kRewardQuery,
                                              dds::TopicClass::kQuery);
 
-  dds::Participant expert_participant(domain, "expert-under-test");
-  ExpertClient expert(expert_participant, "expert-1", "ec-test");
+  ExpertClient expert(
+      [domain] { return std::make_unique<dds::Participant>(domain, "expert-under-test"); },
+      "expert-1", "ec-test");
   std::atomic<int> asked{0};
   std::thread runner([&] {
     expert.run([&](const arl::dds::RewardQuery&) -> std::optional<double> {
@@ -95,6 +99,71 @@ TEST(ExpertClientTest, ResendsAnUnacknowledgedRatingOnReannouncementAndStopsOnce
   ASSERT_TRUE(queries.write(q));  // a late re-announcement of an answered query
   EXPECT_TRUE(ratingsWithin(ratings, 700ms).empty()) << "an acknowledged rating was sent again";
   EXPECT_EQ(asked.load(), 1);
+}
+
+// A client stopped for longer than its lease (here its loop held up in the rating for 1 s with a
+// 0.6 s lease) rejoins with a new participant; the service's re-announcement of the pending,
+// unacknowledged query then brings the rating again from that participant, without asking twice.
+TEST(ExpertClientTest, AfterASuspensionRejoinsWithANewParticipantAndSendsTheRatingAgain) {
+  clearShutdownRequest();
+  const int domain = 205 + static_cast<int>((getpid() + 11) % 25);
+  dds::Participant service(domain, "fake-reward-service");
+  dds::Writer<arl::dds::RewardQuery> queries(service, topics::kRewardQuery,
+                                             dds::TopicClass::kQuery);
+  dds::Reader<arl::dds::ExpertRating> ratings(service, topics::kExpertRating,
+                                              dds::TopicClass::kWork);
+  ExpertClient expert(
+      [domain] { return std::make_unique<dds::Participant>(domain, "expert-suspended", 0.6); },
+      "expert-2", "ec-suspend", 600ms);
+  std::atomic<int> asked{0};
+  std::thread runner([&] {
+    expert.run([&](const arl::dds::RewardQuery&) -> std::optional<double> {
+      ++asked;
+      std::this_thread::sleep_for(1s);  // the loop stands still, as in a suspended process
+      return 42.0;
+    });
+  });
+  struct Stop {
+    std::thread& t;
+    ~Stop() {
+      requestShutdown();
+      t.join();
+    }
+  } stop{runner};
+
+  arl::dds::RewardQuery q;
+  q.experiment_id("ec-suspend");
+  q.query_id(9);
+  q.episode_id(4);
+  q.scale_min(0.0);
+  q.scale_max(1000.0);
+  q.outcome({0.5});
+  ASSERT_TRUE(queries.waitForReaders(1, 10s));
+  ASSERT_TRUE(queries.write(q));
+  const auto deadline = Clock::now() + 10s;
+  while (expert.rejoins() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  ASSERT_EQ(expert.rejoins(), 1) << "the client did not notice it stood still";
+  std::vector<dds::ParticipantId> senders;
+  auto collect = [&](std::chrono::milliseconds within) {
+    const auto until = Clock::now() + within;
+    while (Clock::now() < until) {
+      ratings.wait(20ms);
+      for (const auto& r : ratings.take()) {
+        if (r.valid() && r.data.query_id() == 9) senders.push_back(dds::participantOf(r.info));
+      }
+    }
+  };
+  collect(300ms);  // the copy sent before the rejoin, on the old participant
+  ASSERT_TRUE(queries.waitForReaders(1, 10s));
+  std::this_thread::sleep_for(300ms);  // both sides of the new match
+  ASSERT_TRUE(queries.write(q));       // the service re-announces the pending query
+  const std::size_t before = senders.size();
+  collect(2s);
+  ASSERT_GT(senders.size(), before) << "the rating was not sent again after the rejoin";
+  if (before > 0) {
+    EXPECT_NE(senders.front(), senders.back()) << "sent again from the old participant";
+  }
+  EXPECT_EQ(asked.load(), 1) << "the expert was asked twice";
 }
 
 }  // namespace

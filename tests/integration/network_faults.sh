@@ -48,5 +48,9 @@ acked=$(sed -n 's/.* \([0-9]*\) ratings acknowledged as stored/\1/p' "$WORK/cut.
 line=$(python3 "$CHECK" "$WORK/cut/store/experiment.sqlite" "$WORK/cut/queries-1.csv" "$acked") ||
   fail "cut: $line"
 [ "$before" = "$during" ] || fail "ratings were stored while the expert was cut off ($before -> $during)"
+# The others dropped the frozen expert's participant while it kept theirs: Fast DDS 2.9 would not
+# exchange the endpoints again (one CI run hung here), so the expert rejoins with a new one.
+grep -q 'rejoining with a new participant' "$WORK/cut.log" ||
+  fail "the expert did not rejoin after its suspension"
 echo "expert cut off ${CUT} s after $before ratings: the run waited, then finished identical; $line"
 echo "network_faults: 2 passed, 0 failed"
