@@ -7,6 +7,7 @@
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -37,6 +38,37 @@ std::vector<arl::dds::ExpertRating> ratingsWithin(dds::Reader<arl::dds::ExpertRa
   return out;
 }
 
+// The client's loop on a thread of its own, stopped however the test ends (a failed ASSERT
+// returns early); `asked` counts the expert's ratings, each taking `think`.
+struct RunningExpert {
+  RunningExpert(ExpertClient& client, std::chrono::milliseconds think = 0ms)
+      : thread([this, &client, think] {
+          client.run([this, think](const arl::dds::RewardQuery&) -> std::optional<double> {
+            ++asked;
+            std::this_thread::sleep_for(think);
+            return 42.0;
+          });
+        }) {}
+  ~RunningExpert() {
+    requestShutdown();
+    thread.join();
+  }
+  std::atomic<int> asked{0};
+  std::thread thread;
+};
+
+// A query as the reward service sends it (clients refuse an empty scale).
+arl::dds::RewardQuery pendingQuery(const std::string& experiment, std::uint64_t query_id) {
+  arl::dds::RewardQuery q;
+  q.experiment_id(experiment);
+  q.query_id(query_id);
+  q.episode_id(query_id + 100);
+  q.scale_min(0.0);
+  q.scale_max(1000.0);
+  q.outcome({0.5});
+  return q;
+}
+
 TEST(ExpertClientTest, ResendsAnUnacknowledgedRatingOnReannouncementAndStopsOnceAcknowledged) {
   const int domain = 205 + static_cast<int>(getpid() % 25);
   dds::Participant service(domain, "fake-reward-service");
@@ -46,29 +78,9 @@ TEST(ExpertClientTest, ResendsAnUnacknowledgedRatingOnReannouncementAndStopsOnce
   ExpertClient expert(
       [domain] { return std::make_unique<dds::Participant>(domain, "expert-under-test"); },
       "expert-1", "ec-test");
-  std::atomic<int> asked{0};
-  std::thread runner([&] {
-    expert.run([&](const arl::dds::RewardQuery&) -> std::optional<double> {
-      ++asked;
-      return 42.0;
-    });
-  });
-  // Stops the client however the test ends (a failed ASSERT returns early).
-  struct Stop {
-    std::thread& t;
-    ~Stop() {
-      requestShutdown();
-      t.join();
-    }
-  } stop{runner};
-
-  arl::dds::RewardQuery q;
-  q.experiment_id("ec-test");
-  q.query_id(7);
-  q.episode_id(3);
-  q.scale_min(0.0);  // a query as the reward service sends it (clients refuse an empty scale)
-  q.scale_max(1000.0);
-  q.outcome({0.5});
+  RunningExpert running(expert);
+  const std::atomic<int>& asked = running.asked;
+  const arl::dds::RewardQuery q = pendingQuery("ec-test", 7);
   ASSERT_TRUE(queries.waitForReaders(1, 10s));
   ASSERT_TRUE(queries.write(q));
   // The expert answers into the void: nobody reads ratings yet.
@@ -115,29 +127,9 @@ TEST(ExpertClientTest, AfterASuspensionRejoinsWithANewParticipantAndSendsTheRati
   ExpertClient expert(
       [domain] { return std::make_unique<dds::Participant>(domain, "expert-suspended", 0.6); },
       "expert-2", "ec-suspend", 600ms);
-  std::atomic<int> asked{0};
-  std::thread runner([&] {
-    expert.run([&](const arl::dds::RewardQuery&) -> std::optional<double> {
-      ++asked;
-      std::this_thread::sleep_for(1s);  // the loop stands still, as in a suspended process
-      return 42.0;
-    });
-  });
-  struct Stop {
-    std::thread& t;
-    ~Stop() {
-      requestShutdown();
-      t.join();
-    }
-  } stop{runner};
-
-  arl::dds::RewardQuery q;
-  q.experiment_id("ec-suspend");
-  q.query_id(9);
-  q.episode_id(4);
-  q.scale_min(0.0);
-  q.scale_max(1000.0);
-  q.outcome({0.5});
+  RunningExpert running(expert, 1000ms);  // the loop stands still, as in a suspended process
+  const std::atomic<int>& asked = running.asked;
+  const arl::dds::RewardQuery q = pendingQuery("ec-suspend", 9);
   ASSERT_TRUE(queries.waitForReaders(1, 10s));
   ASSERT_TRUE(queries.write(q));
   const auto deadline = Clock::now() + 10s;
