@@ -16,6 +16,12 @@ bool allFinite(const std::vector<double>& v) {
 
 std::string idProblem(const char* what, const std::string& id) {
   if (id.empty()) return std::string(what) + " is empty";
+  return idFormProblem(what, id);
+}
+
+}  // namespace
+
+std::string idFormProblem(const char* what, const std::string& id) {
   if (id.size() > kMaxIdLength) {
     return std::string(what) + " has " + std::to_string(id.size()) + " characters (at most " +
            std::to_string(kMaxIdLength) + ")";
@@ -24,8 +30,6 @@ std::string idProblem(const char* what, const std::string& id) {
   if (id.find('\0') != std::string::npos) return std::string(what) + " contains a NUL character";
   return "";
 }
-
-}  // namespace
 
 void checkRewardRequest(const arl::dds::RewardRequest& request, int outcome_dim) {
   const std::size_t n = request.episode_ids().size();

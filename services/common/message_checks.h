@@ -14,6 +14,10 @@ namespace arl {
 inline constexpr std::size_t kMaxIdLength = 256;               // worker, expert, experiment ids
 inline constexpr std::size_t kMaxEpisodesPerRequest = 100000;  // one RewardRequest
 
+// An id (`what` names it in the message) of at most kMaxIdLength characters and no NUL; empty
+// if so. Emptiness is the caller's rule.
+std::string idFormProblem(const char* what, const std::string& id);
+
 // arl-reward, a RewardRequest for a task whose outcomes have `outcome_dim` values: the
 // sequences agree in length, the count is bounded, every outcome is finite. Throws
 // std::invalid_argument naming what is wrong (the service sends it back as the reply's error).

@@ -8,15 +8,9 @@
 namespace arl {
 
 std::string ratingFormProblem(const arl::dds::ExpertRating& rating) {
-  if (rating.expert_id().size() > kMaxIdLength) {
-    return "expert_id has " + std::to_string(rating.expert_id().size()) + " characters (at most " +
-           std::to_string(kMaxIdLength) + ")";
-  }
-  // The ack names the expert id, and DDS strings cross the wire as C strings: the ack of
-  // "alice\0x" would reach "alice", and the record would hold an id that prints as hers.
-  if (rating.expert_id().find('\0') != std::string::npos)
-    return "expert_id contains a NUL character";
-  return "";
+  // The ack names the expert id (an empty one is allowed): the ack of "alice\0x" would reach
+  // "alice", and the record would hold an id that prints as hers.
+  return idFormProblem("expert_id", rating.expert_id());
 }
 
 RatingJudgement judgeRating(const arl::dds::ExpertRating& rating, const RatingContext& c) {
