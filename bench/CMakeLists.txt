@@ -37,3 +37,56 @@ arl_warnings(grasp_labels)
 add_executable(hw_bridge_latency hw_bridge_latency.cc)
 target_link_libraries(hw_bridge_latency PRIVATE arl_bridge)
 arl_warnings(hw_bridge_latency)
+
+# bench_smoke: every bench once on a tiny setting (bench/smoke.sh), and once with its commands
+# broken, which must fail it loudly; so a bench that breaks is caught the day it breaks.
+if(ARL_BUILD_TESTS)
+  set(ARL_SMOKE bash ${CMAKE_CURRENT_SOURCE_DIR}/smoke.sh ${CMAKE_BINARY_DIR})
+  set(ARL_BENCH ${CMAKE_CURRENT_SOURCE_DIR})
+  set(ARL_TINY "ARL_BENCH_SET=total_rollouts: 20")
+  function(arl_bench_smoke name pattern)
+    add_test(NAME bench_smoke.${name} COMMAND ${ARL_SMOKE} ${pattern} ${ARGN})
+    set_tests_properties(bench_smoke.${name} PROPERTIES LABELS bench_smoke TIMEOUT 300
+                         ENVIRONMENT "${ARL_TINY}")
+  endfunction()
+  arl_bench_smoke(dds_overhead "speed-up over 1 worker [0-9.]+$"
+                  -- bash ${ARL_BENCH}/dds_overhead.sh @BIN@ ${PROJECT_SOURCE_DIR}/configs/five_link_pi.txtpb 1)
+  arl_bench_smoke(store_cost "ratio of medians: [0-9.]+"
+                  -- bash ${ARL_BENCH}/store_cost.sh @BIN@ 1 2)
+  arl_bench_smoke(security_overhead "dispatch, secure: \\{"
+                  -- bash ${ARL_BENCH}/security_overhead.sh @BIN@ ${PROJECT_SOURCE_DIR}/configs/five_link_pi.txtpb 1 20)
+  arl_bench_smoke(audit_cost "^all: [0-9.]+ median [0-9.]+ s"
+                  -- bash ${ARL_BENCH}/audit_cost.sh @BIN@ 1)
+  arl_bench_smoke(heldout "Median of the per-variant query medians"
+                  -- bash ${ARL_BENCH}/heldout.sh @BIN@ @OUT@ 1 1)
+  arl_bench_smoke(paper_experiments "^\\| five_link_pi \\|"
+                  -- bash ${ARL_BENCH}/paper_experiments.sh @BIN@ @OUT@ 1)
+  arl_bench_smoke(web_latency "\"visible_median_ms\""
+                  -- bash ${ARL_BENCH}/web_latency.sh @BIN@ 5)
+  arl_bench_smoke(hw_bridge_latency "added [0-9.]+ ms per rollout"
+                  -- bash ${ARL_BENCH}/hw_bridge_latency.sh @BIN@ 5)
+  arl_bench_smoke(run_gp_compare "1 start from theta"
+                  -- bash ${ARL_BENCH}/run_gp_compare.sh @BIN@ --sizes 30 --seeds 1 --repeats 1)
+  set_property(TEST bench_smoke.run_gp_compare APPEND PROPERTY
+               ENVIRONMENT "ARL_BENCH_VENV=${CMAKE_BINARY_DIR}/bench-venv")
+  arl_bench_smoke(gp_bench "BM_GpLmlGradient/n:50"
+                  -- @BIN@/gp_bench --benchmark_filter=BM_GpLmlGradient/n:50$ --benchmark_min_time=0.01)
+  arl_bench_smoke(reps_bench "BM_RepsUpdateDiag/N:30"
+                  -- @BIN@/reps_bench --benchmark_filter=BM_RepsUpdateDiag/N:30$ --benchmark_min_time=0.01)
+  arl_bench_smoke(five_link_bench "BM_FiveLinkRollout"
+                  -- @BIN@/five_link_bench --benchmark_min_time=0.01)
+  arl_bench_smoke(dds_dispatch_bench "dispatch_minus_simulation"
+                  -- @BIN@/dds_dispatch_bench 20)
+  arl_bench_smoke(ack_latency "median"
+                  -- @BIN@/ack_latency 20)
+  arl_bench_smoke(grasp_labels "upright"
+                  -- @BIN@/grasp_labels 10)
+  # Its executables run in containers: broken through the config instead (a field that does not
+  # exist, which the policy container refuses).
+  add_test(NAME bench_smoke.compose_scale
+           COMMAND ${ARL_SMOKE} "median wall: 1 worker" --break-env "ARL_BENCH_SET=bench_smoke_broken: 1"
+                   -- bash ${ARL_BENCH}/compose_scale.sh ${CMAKE_BINARY_DIR} 1 2)
+  set_tests_properties(bench_smoke.compose_scale PROPERTIES LABELS "bench_smoke;compose" TIMEOUT 600
+                       FIXTURES_REQUIRED arl_image ENVIRONMENT "ARL_BENCH_SET=total_rollouts: 40")
+endif()
+

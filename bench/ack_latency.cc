@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_args.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--no-store") {
       store = false;
     } else {
-      n = std::stoi(argv[i]);
+      n = static_cast<int>(arl::bench::wholeNumber("ack_latency", "RATINGS", argv[i], 1));
     }
   }
   const int domain = 30 + static_cast<int>(getpid() % 150);

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/bench_args.h"
 #include "services/common/convert.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
@@ -116,9 +117,15 @@ std::string json(const char* name, const Stats& s) {
 int main(int argc, char** argv) {
   const int domain = 180 + static_cast<int>(getpid() % 40);
   if (argc > 1 && std::strcmp(argv[1], "--echo") == 0) {
-    return echo(std::stoi(argv[2]), argc > 3 ? argv[3] : "");
+    if (argc < 3) return 2;
+    return echo(static_cast<int>(
+                    arl::bench::wholeNumber("dds_dispatch_bench", "--echo DOMAIN", argv[2], 0)),
+                argc > 3 ? argv[3] : "");
   }
-  const int rounds = argc > 1 ? std::stoi(argv[1]) : 1000;
+  const int rounds =
+      argc > 1
+          ? static_cast<int>(arl::bench::wholeNumber("dds_dispatch_bench", "ROUNDS", argv[1], 1))
+          : 1000;
   const std::string pki = argc > 2 ? std::filesystem::absolute(argv[2]).string() : "";
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   const std::string bin = std::filesystem::path(self).parent_path().string();

@@ -15,16 +15,24 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_args.h"
 #include "sim/grasp_task.h"
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 200;
+  const char* me = "grasp_labels";
+  const int n =
+      argc > 1 ? static_cast<int>(arl::bench::wholeNumber(me, "samples", argv[1], 1)) : 200;
   arl::GraspOptions o;
-  if (argc > 2 && std::strcmp(argv[2], "pestle") == 0) o.object = arl::GraspObject::kPestle;
-  if (argc > 3) o.gain_scale = std::atof(argv[3]);
-  if (argc > 4) o.shake_amplitude = std::atof(argv[4]);
-  if (argc > 5) o.shake_frequency = std::atof(argv[5]);
-  const double local_std = argc > 6 ? std::atof(argv[6]) : 0.0;
+  if (argc > 2 && std::strcmp(argv[2], "pestle") == 0) {
+    o.object = arl::GraspObject::kPestle;
+  } else if (argc > 2 && std::strcmp(argv[2], "box") != 0) {
+    std::fprintf(stderr, "%s: the object must be box or pestle, got '%s'\n", me, argv[2]);
+    return 2;
+  }
+  if (argc > 3) o.gain_scale = arl::bench::realNumber(me, "gain_scale", argv[3]);
+  if (argc > 4) o.shake_amplitude = arl::bench::realNumber(me, "shake_amplitude", argv[4]);
+  if (argc > 5) o.shake_frequency = arl::bench::realNumber(me, "shake_frequency", argv[5]);
+  const double local_std = argc > 6 ? arl::bench::realNumber(me, "local_std", argv[6]) : 0.0;
   if (argc > 7) {  // a failed joint (Fig. 10, third trial): which grasps the broken hand admits
     int finger = 0, joint = 0;
     char mode[16] = {};

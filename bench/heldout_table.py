@@ -19,6 +19,16 @@ def load(name):
             "min": min(finals), "q_median": s["queries"]["median"], "seeds": s["seeds"]}
 
 
+missing = []
+
+
+def pair(*names):
+    """The summaries of NAMES, all of them, or None (the missing ones are reported at the end)."""
+    loaded = [load(n) for n in names]
+    missing.extend(n for n, r in zip(names, loaded) if r is None)
+    return loaded if all(loaded) else None
+
+
 names = sorted({p.parent.name.split(".")[0] for p in root.glob("*/summary.json")})
 five = [n for n in names if n.startswith("five_link")]
 via = [n for n in names if n.startswith("via")]
@@ -27,9 +37,10 @@ if five:
     print("| five-link variant | seeds | ARL-PI (mean ± std, worst seed) | queries median | vanilla | ARL − vanilla | floor: ≥ 970, within 15 of vanilla |")
     print("|---|---|---|---|---|---|---|")
     for n in five:
-        a, v = load(n), load(n + ".vanilla")
-        if not a or not v:
+        runs = pair(n, n + ".vanilla")
+        if not runs:
             continue
+        a, v = runs
         ok = a["mean"] >= 970 and a["mean"] >= v["mean"] - 15
         print(f"| {n} | {a['seeds']} | {a['mean']:.1f} ± {a['std']:.1f} (worst {a['min']:.1f}) | {a['q_median']:g} "
               f"| {v['mean']:.1f} ± {v['std']:.1f} | {a['mean'] - v['mean']:+.1f} | {'met' if ok else 'NOT met'} |")
@@ -40,9 +51,10 @@ if via:
     print("| via-point variant | seeds | budget 5 (mean ± std, worst) | budget 10 (mean ± std, worst) | vanilla (mean ± std, worst) | floor: ≥ vanilla, no seed < 950 |")
     print("|---|---|---|---|---|---|")
     for n in via:
-        b5, b10, v = load(n + ".b5"), load(n + ".b10"), load(n + ".vanilla")
-        if not b5 or not b10 or not v:
+        runs = pair(n + ".b5", n + ".b10", n + ".vanilla")
+        if not runs:
             continue
+        b5, b10, v = runs
         verdict = []
         for label, r in (("b5", b5), ("b10", b10)):
             ok = r["mean"] >= v["mean"] and r["min"] >= 950
@@ -50,3 +62,8 @@ if via:
         print(f"| {n} | {b5['seeds']} | {b5['mean']:.1f} ± {b5['std']:.1f} ({b5['min']:.1f}) "
               f"| {b10['mean']:.1f} ± {b10['std']:.1f} ({b10['min']:.1f}) "
               f"| {v['mean']:.1f} ± {v['std']:.1f} ({v['min']:.1f}) | {', '.join(verdict)} |")
+
+if missing:
+    sys.exit(f"{root}: no summary.json for {', '.join(missing)}: the table is incomplete")
+if not five and not via:
+    sys.exit(f"{root}: no results at all")

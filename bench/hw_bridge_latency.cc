@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <random>
 
+#include "bench/bench_args.h"
 #include "hardware/bridge/robot_client.h"
 #include "services/common/config.h"
 
@@ -15,9 +16,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: hw_bridge_latency PORT [rollouts]\n");
     return 2;
   }
-  const int n = argc > 2 ? std::atoi(argv[2]) : 100;
+  const int n =
+      argc > 2
+          ? static_cast<int>(arl::bench::wholeNumber("hw_bridge_latency", "rollouts", argv[2], 1))
+          : 100;
   arl::hw::RobotClientOptions o;
-  o.port = std::atoi(argv[1]);
+  o.port = static_cast<int>(arl::bench::wholeNumber("hw_bridge_latency", "PORT", argv[1], 1));
   arl::hw::RobotClient client(o);
   client.connect();
   arl::pb::TaskConfig config;
@@ -42,8 +46,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  std::printf("five_link, %d rollouts: in process %.2f ms, through the bridge %.2f ms, "
-              "added %.2f ms per rollout (outcomes identical)\n",
-              n, 1e3 * direct / n, 1e3 * bridged / n, 1e3 * (bridged - direct) / n);
+  std::printf(
+      "five_link, %d rollouts: in process %.2f ms, through the bridge %.2f ms, "
+      "added %.2f ms per rollout (outcomes identical)\n",
+      n, 1e3 * direct / n, 1e3 * bridged / n, 1e3 * (bridged - direct) / n);
   return 0;
 }

@@ -119,18 +119,23 @@ def run_sklearn(x, y, x_test, seed, restarts):
         convergence_warnings=sum("Convergence" in type(w.message).__name__ for w in caught))
 
 
+def run(cmd):
+    """Runs one gp_compare command; a failure stops the comparison with its stderr."""
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    if done.returncode != 0:
+        sys.exit(f"gp_compare failed (exit {done.returncode}): {' '.join(cmd)}\n{done.stderr[-2000:]}")
+    return done.stdout
+
+
 def run_arl(binary, train_csv, test_csv, pred_csv, seed, restarts, repeats=1):
     cmd = [binary, f"--train={train_csv}", f"--test={test_csv}", f"--predictions={pred_csv}",
            f"--restarts={restarts}", f"--repeats={repeats}", f"--seed={seed}"]
     cmd += [f"--{k.replace('_', '-')}={v}" for k, v in BOUNDS.items()]
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    return json.loads(out)
+    return json.loads(run(cmd))
 
 
 def arl_lml_at(binary, train_csv, s, l, z):
-    out = subprocess.run([binary, f"--train={train_csv}", f"--eval-theta={s!r},{l!r},{z!r}"],
-                         check=True, capture_output=True, text=True).stdout
-    return json.loads(out)["lml"]
+    return json.loads(run([binary, f"--train={train_csv}", f"--eval-theta={s!r},{l!r},{z!r}"]))["lml"]
 
 
 def summarise(records):

@@ -1,28 +1,32 @@
 #!/usr/bin/env bash
 # The cost of durability: `arl run` of the five-link PI experiment with the experiment store
-# against without (--no-store), interleaved, N runs each; prints each wall time, the medians and
-# their ratio. Usage: bench/store_cost.sh BUILD_BIN_DIR [N=5] [WORKERS=2]
-set -euo pipefail
-BIN=$1; N=${2:-5}; W=${3:-2}
-SRC=$(cd "$(dirname "$0")/.." && pwd)
-WORK=$(mktemp -d); trap 'rm -rf "$WORK"' EXIT
-with=() without=()
-wall() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['wall_seconds'])" "$1"; }
-for i in $(seq 1 "$N"); do
-  "$BIN/arl" run "$SRC/configs/five_link_pi.txtpb" --workers "$W" --domain 91 --no-progress \
-    --out "$WORK/with-$i" > /dev/null 2>&1
-  with+=("$(wall "$WORK/with-$i/summary.json")")
-  "$BIN/arl" run "$SRC/configs/five_link_pi.txtpb" --workers "$W" --domain 91 --no-progress \
-    --no-store --out "$WORK/without-$i" > /dev/null 2>&1
-  without+=("$(wall "$WORK/without-$i/summary.json")")
-  cmp <(grep -v wall_seconds "$WORK/with-$i/summary.json") \
-      <(grep -v wall_seconds "$WORK/without-$i/summary.json") > /dev/null
+# against without (--no-store), interleaved, N runs each, each in a fresh directory; the two must
+# give the same results. Prints each run's wall_seconds, the medians and their ratio.
+# Usage: bench/store_cost.sh BUILD_DIR [N=5] [WORKERS=2]
+source "$(dirname "$0")/lib.sh" "${1:-build}"
+n=${2:-5}
+w=${3:-2}
+cfg=$SRC/configs/five_link_pi.txtpb
+domain=$(( (RANDOM % 100) + 120 ))
+with=() without=() ignored=()
+for i in $(seq "$n"); do
+  a=$(fresh with)
+  timed ignored with-store "$BIN/arl" run "$cfg" "${SETS[@]}" --workers "$w" --domain "$domain" \
+    --no-progress --out "$a"
+  expect_file "$a/store/experiment.sqlite"
+  x=$(wall_seconds "$a")
+  with+=("$x")
+  b=$(fresh without)
+  timed ignored no-store "$BIN/arl" run "$cfg" "${SETS[@]}" --workers "$w" --domain "$domain" \
+    --no-progress --no-store --out "$b"
+  [ ! -e "$b/store/experiment.sqlite" ] || bench_fail "--no-store wrote a store in $b"
+  x=$(wall_seconds "$b")
+  without+=("$x")
+  same_results "$a" "$b"
 done
-python3 - "${with[*]}" "${without[*]}" <<'PY'
-import statistics, sys
-w = [float(x) for x in sys.argv[1].split()]
-o = [float(x) for x in sys.argv[2].split()]
-print("with store   :", " ".join(f"{x:.2f}" for x in w), f"median {statistics.median(w):.2f} s")
-print("without store:", " ".join(f"{x:.2f}" for x in o), f"median {statistics.median(o):.2f} s")
-print(f"ratio of medians: {statistics.median(w) / statistics.median(o):.3f}")
-PY
+mw=$(median "${with[@]}")
+mo=$(median "${without[@]}")
+r=$(ratio "$mw" "$mo")
+echo "with store   : ${with[*]}  median $mw s"
+echo "without store: ${without[*]}  median $mo s"
+echo "ratio of medians: $r (results identical in every pair)"

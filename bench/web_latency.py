@@ -2,7 +2,8 @@
 """Rates every query of a running experiment through the page as fast as a browser can, then
 prints the page's latency figures: query published (DDS source timestamp) -> in the page, and
 submit -> RatingAck shown; and the page's weight and time to interactive.
-Usage: web_latency.py URL SUMMARY_JSON N"""
+Usage: web_latency.py URL SUMMARY_JSON N [POLICY_PID]: with POLICY_PID, stops at once (exit 1)
+if that process ends without writing SUMMARY_JSON."""
 import json
 import os
 import statistics
@@ -17,6 +18,18 @@ from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 
 URL, SUMMARY, N = sys.argv[1], sys.argv[2], int(sys.argv[3])
+POLICY = int(sys.argv[4]) if len(sys.argv) > 4 else None
+
+
+def policy_gone():
+    if POLICY is None:
+        return False
+    try:
+        os.kill(POLICY, 0)
+        return False
+    except ProcessLookupError:
+        return not os.path.exists(SUMMARY)
+
 opts = Options()
 for a in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
           "--window-size=1300,900", "--no-first-run", "--disable-extensions"]:
@@ -31,7 +44,11 @@ try:
                 interactive_ms: n.domInteractive, loaded_ms: n.loadEventEnd};""")
     rated = set()
     deadline = time.time() + 600
-    while not os.path.exists(SUMMARY) and time.time() < deadline:
+    while not os.path.exists(SUMMARY):
+        if time.time() > deadline:
+            sys.exit("no %s after 600 s" % SUMMARY)
+        if policy_gone():
+            sys.exit("arl-policy (pid %d) ended without writing %s" % (POLICY, SUMMARY))
         q = d.find_element(By.ID, "current").get_attribute("data-query-id")
         if q and q not in rated and d.find_element(By.ID, "ack").get_attribute("data-verdict") != "sending":
             ActionChains(d).send_keys("5", "0", "0", Keys.ENTER).perform()

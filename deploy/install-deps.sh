@@ -17,7 +17,7 @@ packages=(
   clang libclang-rt-14-dev                   # libFuzzer targets (fuzz/run.sh)
   nlohmann-json3-dev                         # summary.json
   clang-format
-  bc python3                                 # benchmark scripts
+  bc python3 python3-venv                    # benchmark scripts (run_gp_compare.sh makes a venv)
   docker.io docker-compose debootstrap       # images and the compose tests (deploy/docker/)
   iproute2 tcpdump nftables                  # network-namespace tests (tests/netns/)
   libcpp-httplib-dev                         # arl-expert web: HTTP server, Server-Sent Events
