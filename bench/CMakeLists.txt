@@ -90,3 +90,13 @@ if(ARL_BUILD_TESTS)
                        FIXTURES_REQUIRED arl_image ENVIRONMENT "ARL_BENCH_SET=total_rollouts: 40")
 endif()
 
+# Nothing moves unless on purpose: every shipped config, short (20 rollouts), against the list of
+# bench/expected/shipped_tiny.txt (the full-length list, bench/expected/shipped_1seed.txt, is
+# checked by running bench/results_digest.sh by hand: about 15 minutes here).
+if(ARL_BUILD_TESTS)
+  add_test(NAME results.shipped_unchanged
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/results_digest.sh ${CMAKE_BINARY_DIR} check
+                   ${CMAKE_CURRENT_SOURCE_DIR}/expected/shipped_tiny.txt)
+  set_tests_properties(results.shipped_unchanged PROPERTIES LABELS results TIMEOUT 600
+                       ENVIRONMENT "ARL_BENCH_SET=total_rollouts: 20")
+endif()
