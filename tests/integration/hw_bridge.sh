@@ -57,8 +57,10 @@ grep -q "refused before moving, episode 0: velocity limit: joint" "$WORK/policy-
 kill -TERM "$PID_robot_limits"; sleep 0.5
 grep -q "executed 0 rollouts" "$WORK/robot-limits.log" || fail "the robot moved despite the refusal"
 
-# The failed run pressed the emergency stop on its way out (the policy service's button).
-grep -q "EMERGENCY STOP: arl-policy: episode 0 failed 3 times" "$WORK/bridge-limits.log" ||
+# The failed run pressed the emergency stop on its way out (the policy service's button). Which
+# of the iteration's refused episodes reaches its third failure first depends on the dispatch
+# order (episode 1 did, once, on a loaded machine).
+grep -Eq "EMERGENCY STOP: arl-policy: episode [0-9]+ failed 3 times: .*velocity limit" "$WORK/bridge-limits.log" ||
   fail "the failed run did not stop the robot"
 
 # bridge_for NAME: a robot and a bridge of experiment hw-NAME.
