@@ -132,13 +132,17 @@ int main(int argc, char** argv) {
 
   // Raw round trip.
   std::vector<double> raw;
+  int resent = 0;
   {
     const pid_t child = spawn({self, "--echo", std::to_string(domain), pki});
     arl::dds::Participant p(domain, "bench-ping", identity(pki, "policy"));
     arl::dds::Writer<arl::dds::RolloutRequest> out(p, pingTopic(pki), arl::dds::TopicClass::kWork);
     arl::dds::Reader<arl::dds::RolloutResult> in(p, pongTopic(pki), arl::dds::TopicClass::kWork);
-    out.waitForReaders(1, 20s);
-    in.waitForWriters(1, 20s);
+    if (!out.waitForReaders(1, 20s) || !in.waitForWriters(1, 20s)) {
+      stop(child);
+      std::cerr << "dds_dispatch_bench: the echo process did not match within 20 s\n";
+      return 1;
+    }
     arl::dds::DataWaiter waiter;
     waiter.attach(in.raw());
     arl::dds::RolloutRequest q;
@@ -150,12 +154,26 @@ int main(int argc, char** argv) {
       const auto t0 = Clock::now();
       out.write(q);
       bool got = false;
+      int sends = 1;
+      auto sent = t0;
       while (!got) {
-        waiter.wait(1s);
+        waiter.wait(100ms);
         for (const auto& s : in.take())
           got = got || (s.valid() && s.data.episode_id() == q.episode_id());
+        if (got || Clock::now() - sent < 1s) continue;
+        // The echo's writer may match our reader after its reader matched our writer: a reply
+        // sent before that is lost (volatile), so a round without a reply is sent again (and
+        // not timed), and one that never gets a reply ends the bench instead of hanging it.
+        if (++sends > 20) {
+          stop(child);
+          std::cerr << "dds_dispatch_bench: no reply to round " << i << " in 20 s\n";
+          return 1;
+        }
+        out.write(q);
+        sent = Clock::now();
+        ++resent;
       }
-      if (i >= 50)
+      if (i >= 50 && sends == 1)
         raw.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     }
     stop(child);
@@ -197,6 +215,7 @@ int main(int argc, char** argv) {
   std::cout << "{" << json("raw_round_trip", r) << ", " << json("dispatch_minus_simulation", s)
             << ", \"ratio_median\": " << s.median_us / r.median_us
             << ", \"mean_simulation_us\": " << simulation_us / rounds << ", \"rounds\": " << rounds
-            << ", \"secure\": " << (pki.empty() ? "false" : "true") << "}\n";
+            << ", \"secure\": " << (pki.empty() ? "false" : "true")
+            << ", \"raw_rounds_resent\": " << resent << "}\n";
   return 0;
 }

@@ -69,10 +69,10 @@ echo "bench $BENCH: $(date -u '+%Y-%m-%d %H:%M UTC'), commit" \
   "$(git -C "$SRC" rev-parse --short HEAD 2> /dev/null || echo unknown)," \
   "$(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 
-_bench_log() {  # _bench_log LABEL: a new log file's path (call in the main shell)
+_bench_log() {  # _bench_log LABEL: sets LOG, a new log file's path (numbered in the main shell)
   _bench_count=$((_bench_count + 1))
   mkdir -p "$WORK/logs"
-  echo "$WORK/logs/$_bench_count-${1//\//_}.log"
+  LOG="$WORK/logs/$_bench_count-${1//\//_}.log"
 }
 
 _bench_command_failed() {  # RC LOG CMD...
@@ -94,7 +94,8 @@ timed() {
   local -n _bench_into=$1
   local label=$2 log t0 t1 rc=0
   shift 2
-  log=$(_bench_log "$label")
+  _bench_log "$label"
+  log=$LOG
   t0=$(date +%s.%N)
   timeout --kill-after=10 "$BENCH_TIMEOUT" "$@" > "$log" 2>&1 || rc=$?
   t1=$(date +%s.%N)
@@ -107,7 +108,8 @@ timed() {
 checked() {
   local label=$1 log rc=0
   shift
-  log=$(_bench_log "$label")
+  _bench_log "$label"
+  log=$LOG
   timeout --kill-after=10 "$BENCH_TIMEOUT" "$@" > "$log" 2>&1 || rc=$?
   [ "$rc" = 0 ] || _bench_command_failed "$rc" "$log" "$@"
   LAST_LOG=$log
@@ -118,7 +120,8 @@ checked() {
 background() {
   local label=$1 log
   shift
-  log=$(_bench_log "$label")
+  _bench_log "$label"
+  log=$LOG
   # exec in a subshell without the EXIT trap: the PID is the command's own, so signals reach it.
   (trap - EXIT; exec "$@") > "$log" 2>&1 &
   LAST_PID=$!
