@@ -54,7 +54,10 @@ start imp "$BIN/arl-intruder" --domain $DOMAIN --experiment $E --answer-queries 
 : > "$WORK/impostor-status.last"
 while kill -0 $run_pid 2>/dev/null; do
   "$BIN/arl" status --domain $DOMAIN --wait 0.5 > "$WORK/status.tmp" 2>&1 || true
-  grep -q "experiment $E " "$WORK/status.tmp" && cp "$WORK/status.tmp" "$WORK/impostor-status.last"
+  # Only a whole snapshot: within --wait, a slow machine may hear the experiment's status but
+  # not yet the reward model's (with its rejection counts), and the last one would say none.
+  grep -q "experiment $E " "$WORK/status.tmp" && grep -q "reward model: " "$WORK/status.tmp" &&
+    cp "$WORK/status.tmp" "$WORK/impostor-status.last"
 done
 wait $run_pid || fail "arl run failed with an impostor"
 stop_intruder imp
