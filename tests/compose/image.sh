@@ -42,7 +42,8 @@ docker stop -t 2 "$w" > /dev/null
 ms=$(( ($(date +%s%N) - t0) / 1000000 ))
 code=$(docker inspect -f '{{.State.ExitCode}}' "$w")
 [ "$code" = 0 ] || fail "the worker exited with $code on SIGTERM (137: killed after the 2 s grace)"
-docker logs "$w" 2>&1 | grep -q "image-test: executed 0 rollouts" || fail "no clean shutdown line"
+docker logs "$w" > "$WORK/worker-container.txt" 2>&1 || fail "no logs of the worker container"
+grep -q "image-test: executed 0 rollouts" "$WORK/worker-container.txt" || fail "no clean shutdown line"
 [ "$ms" -lt 2000 ] || fail "docker stop took $ms ms"
 # The Discovery Server leaves on SIGINT (compose's stop_signal for it); with SIGTERM it is killed.
 d=$(docker run -d --stop-signal SIGINT "$IMAGE" fast-discovery-server -i 0 -l 0.0.0.0 -p 11811)

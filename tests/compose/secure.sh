@@ -46,7 +46,10 @@ same_summary "$WORK/inproc/summary.json" "$WORK/compose/summary.json"
 cmp "$WORK/inproc/seed-1.csv" "$WORK/compose/seed-1.csv" || fail "seed-1.csv differs"
 cmp "$WORK/inproc/queries-1.csv" "$WORK/compose/queries-1.csv" || fail "queries-1.csv differs"
 for c in $("${COMPOSE[@]}" ps -q); do
-  docker logs "$c" 2>&1 | grep -q "DDS Security on: identity CN=" || cfail "container $c did not run secured"
+  # Not `docker logs | grep -q`: grep leaves at the first line, docker logs then dies of SIGPIPE
+  # writing the rest, and pipefail took that for a container that did not run secured.
+  docker logs "$c" > "$WORK/container.txt" 2>&1 || cfail "no logs of container $c"
+  grep -q "DDS Security on: identity CN=" "$WORK/container.txt" || cfail "container $c did not run secured"
 done
 echo "compose secure: $CONFIG ($SET) over 5 secured containers, initial peers = in-process" \
   "($(json_get "$WORK/compose/summary.json" "['wall_seconds']") s); unsecured look: nothing"
