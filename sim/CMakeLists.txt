@@ -1,6 +1,7 @@
 # arl_sim: DMPs and the tasks (ODE five-link arm, via points, grasping); arl-sim-worker.
 add_library(arl_sim STATIC
   dmp.cc
+  task.cc
   five_link_task.cc
   ode_world.cc
   grasp_task.cc

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "services/reward_model/outcome.h"
+#include "sim/scene.h"
 
 namespace arl {
 
@@ -48,6 +49,10 @@ class Task {
     (void)outcome;
     return std::nullopt;
   }
+  // What a person sees of a rollout with this display trajectory (sim/scene.h). The default
+  // shows the end effector's path and numbers the outcome's dimensions; a task overrides it
+  // to draw its robot, its targets and the units of its outcome.
+  virtual Scene scene(const Trajectory& trajectory) const;
 };
 
 // Frames of a display trajectory: how many rows to keep from a densely sampled one.
