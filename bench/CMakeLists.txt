@@ -8,7 +8,7 @@ target_link_libraries(reps_bench PRIVATE arl_policy_search benchmark::benchmark_
 arl_warnings(reps_bench)
 
 add_executable(five_link_bench five_link_bench.cc)
-target_link_libraries(five_link_bench PRIVATE arl_sim benchmark::benchmark_main)
+target_link_libraries(five_link_bench PRIVATE arl_tasks benchmark::benchmark_main)
 arl_warnings(five_link_bench)
 
 # Reads the CSVs written by sklearn_gp_compare.py; run both with run_gp_compare.sh.
@@ -30,7 +30,7 @@ arl_warnings(ack_latency)
 add_dependencies(ack_latency arl-reward)
 # The grasping task's label mix under random parameters and the 5-NN separability of the forces.
 add_executable(grasp_labels grasp_labels.cc)
-target_link_libraries(grasp_labels PRIVATE arl_sim)
+target_link_libraries(grasp_labels PRIVATE arl_tasks)
 arl_warnings(grasp_labels)
 
 # The hardware bridge's added latency per rollout (run bench/hw_bridge_latency.sh).

@@ -1,4 +1,4 @@
-// Micro-benchmark of one rollout of the five-link via-point task (sim/five_link_task.h): the DMP
+// Micro-benchmark of one rollout of the five-link via-point task (sim/five_link/five_link_task.h): the DMP
 // integration and 1000 ODE steps (1 s at 1 kHz) with default FiveLinkOptions, omega ~ N(0, I)
 // (100 DMP weights). The benchmark cycles through 16 pre-drawn parameter vectors.
 #include <cstdint>
@@ -7,7 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "sim/five_link_task.h"
+#include "sim/five_link/five_link_task.h"
 
 namespace arl::bench {
 namespace {

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "bench/bench_args.h"
-#include "sim/grasp_task.h"
+#include "sim/grasp/grasp_task.h"
 
 int main(int argc, char** argv) {
   const char* me = "grasp_labels";

@@ -9,7 +9,7 @@
 
 #include "bench/bench_args.h"
 #include "hardware/bridge/robot_client.h"
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 
 int main(int argc, char** argv) {
   if (argc < 2) {

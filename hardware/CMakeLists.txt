@@ -2,7 +2,7 @@
 # on TCP), the limits check, the robot client; arl-hw-bridge (a rollout worker) and the
 # reference robot-side adapter arl-sim-robot (drives the ODE model).
 add_library(arl_bridge STATIC bridge/frame_socket.cc bridge/joint_limits.cc
-            bridge/desired_trajectory.cc bridge/robot_client.cc)
+            bridge/robot_client.cc)
 target_include_directories(arl_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_bridge PUBLIC arl_config)
 arl_warnings(arl_bridge)

@@ -3,10 +3,11 @@ add_subdirectory(reward_model)
 add_subdirectory(policy_search)
 add_subdirectory(experiment)
 
+# The wiring (services/wiring): above the tasks and the algorithms, below the service shells.
 # arl_config: protobuf text-format configs -> the libraries' option structs and tasks.
-add_library(arl_config STATIC common/config.cc common/grasp_config.cc common/prior_ratings.cc)
+add_library(arl_config STATIC wiring/config.cc wiring/prior_ratings.cc)
 target_include_directories(arl_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(arl_config PUBLIC arl_proto arl_experiment arl_sim
+target_link_libraries(arl_config PUBLIC arl_proto arl_experiment arl_tasks
                       PRIVATE nlohmann_json::nlohmann_json)
 arl_warnings(arl_config)
 
@@ -30,7 +31,7 @@ arl_warnings(arl_checks)
 target_link_libraries(arl_dds PUBLIC arl_checks)
 
 # arl_report: experiment directories (CSV, summary.json, SVG curves).
-add_library(arl_report STATIC common/report.cc common/grasp_report.cc)
+add_library(arl_report STATIC wiring/report.cc)
 target_include_directories(arl_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_report PUBLIC arl_config nlohmann_json::nlohmann_json)
 arl_warnings(arl_report)

@@ -50,7 +50,7 @@ struct SceneObject {
   enum class Shape { kBox, kCircle };
   Shape shape = Shape::kBox;
   std::string label;
-  Eigen::MatrixXd centres;  // 1 x 2 or frames x 2
+  Eigen::MatrixXd centres;                              // 1 x 2 or frames x 2
   Eigen::Vector2d half_size = Eigen::Vector2d::Zero();  // box: half width, half height
   double radius = 0.0;                                  // circle
   bool filled = false;

@@ -13,7 +13,8 @@ Scene Task::scene(const Trajectory& trajectory) const {
   if (trajectory.end_effector.cols() == 2) {
     s.tracks.push_back({"end effector", trajectory.end_effector, true});
   }
-  for (int i = 0; i < outcomeDim(); ++i) s.outcome_names.push_back("outcome " + std::to_string(i + 1));
+  for (int i = 0; i < outcomeDim(); ++i)
+    s.outcome_names.push_back("outcome " + std::to_string(i + 1));
   return s;
 }
 

@@ -15,8 +15,8 @@
 #include <google/protobuf/text_format.h>
 
 #include "clients/expert/programmed_expert.h"
-#include "services/common/config.h"
-#include "services/common/grasp_config.h"
+#include "services/wiring/config.h"
+#include "sim/task_registry.h"
 
 namespace arl {
 namespace {
@@ -31,27 +31,26 @@ SeedRun runSeed(const pb::ExperimentConfig& config, const std::function<void(int
   const std::unique_ptr<Task> task = makeTask(config.task());
   const ExperimentOptions options = toExperimentOptions(config);
   const ProgrammedExpert expert(config.expert().noise_std(), config.seed());
-  // A grasp hand whose joint fails mid-run (Fig. 10): episodes from after_episode on run on it.
-  std::unique_ptr<Task> broken;
-  if (config.task().has_grasp() && config.task().grasp().has_joint_failure()) {
-    broken = std::make_unique<GraspTask>(graspOptionsFor(
-        config.task().grasp(), config.task().grasp().joint_failure().after_episode()));
-  }
+  // A task that changes mid-run (a grasp hand whose joint fails, Fig. 10): episodes from the
+  // kind's changesAtEpisode on run on the changed task.
+  const TaskKind& kind = taskKind(config.task());
+  const std::optional<std::uint64_t> change = kind.changesAtEpisode(config.task());
+  const std::unique_ptr<Task> changed =
+      change ? kind.makeForEpisode(config.task(), *change) : nullptr;
+  const std::function<double(const Outcome&)> hand_coded = kind.handCodedReward(config);
   SeedRun run;
   run.seed = config.seed();
   const auto t0 = Clock::now();
   const RolloutExecutor execute = [&](const Episode& e) {
     const auto s0 = Clock::now();
-    const Task& t = broken && graspJointFailed(config.task().grasp(), e.id) ? *broken : *task;
+    const Task& t = change && e.id >= *change ? *changed : *task;
     Rollout r = t.execute(e.omega, e.context, e.seed);
     run.simulation_seconds += secondsSince(s0);
     run.rollout_ground_truth.push_back(r.ground_truth);
     return r;
   };
   const RatingSource rate = [&](const Episode& e, const Rollout& r) {
-    if (config.expert().has_hand_coded_total_force()) {
-      return handCodedGraspReward(r.outcome, config.expert().hand_coded_total_force());
-    }
+    if (hand_coded) return hand_coded(r.outcome);
     return expert.rateOnScale(e.id, r.ground_truth, config.query().scale_min(),
                               config.query().scale_max());
   };

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "services/common/report.h"
+#include "services/wiring/report.h"
 
 namespace arl {
 

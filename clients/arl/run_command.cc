@@ -21,15 +21,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/security.h"
 #include "services/common/dds/topics.h"
-#include "services/common/grasp_config.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
 #include "services/experiment/experiment.h"
 #include "services/store/experiment_store.h"
+#include "sim/task_registry.h"
 
 extern char** environ;
 
@@ -176,7 +176,7 @@ int runRunCommand(const RunCommand& given) {
                       "`, or choose another --out");
   }
   const pb::ExperimentConfig config = loadConfig(command.config, command.sets);
-  refuseJointFailureOverDds(config.task());
+  taskKind(config.task()).checkOverDds(config.task());
   if (command.workers < 1) throw ConfigError("--workers must be >= 1");
   if (command.expert != "programmed" && command.expert != "web" && command.expert != "tty" &&
       command.expert != "none") {

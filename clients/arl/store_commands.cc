@@ -9,8 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "services/common/config.h"
-#include "services/common/report.h"
+#include "services/wiring/config.h"
+#include "services/wiring/report.h"
 #include "services/store/experiment_store.h"
 
 namespace arl {

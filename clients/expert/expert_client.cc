@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "clients/expert/programmed_expert.h"
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 #include "services/common/convert.h"
 #include "services/common/message_checks.h"
 #include "services/common/shutdown.h"

@@ -3,8 +3,8 @@
 #include <iostream>
 #include <thread>
 
-#include "hardware/bridge/desired_trajectory.h"
-#include "services/common/config.h"
+#include "services/wiring/config.h"
+#include "sim/task_registry.h"
 
 namespace arl::hw {
 
@@ -161,7 +161,8 @@ Rollout RobotClient::execute(const std::string& task_config, const Eigen::Vector
   pb::BridgeFrame request;
   pb::JointTrajectory* t = request.mutable_trajectory();
   try {
-    *t = desiredTrajectory(parseTaskConfig(task_config), omega);
+    const pb::TaskConfig task = parseTaskConfig(task_config);
+    *t = taskKind(task).desiredTrajectory(task, omega);
   } catch (const std::exception& e) {
     throw RolloutRefused(std::string("no trajectory for the robot: ") + e.what());
   }

@@ -18,7 +18,7 @@
 #include <CLI/CLI.hpp>
 
 #include "hardware/bridge/frame_socket.h"
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 
 namespace {
 

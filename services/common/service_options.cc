@@ -3,7 +3,7 @@
 #include <cctype>
 #include <stdexcept>
 
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 #include "services/common/dds/security.h"
 
 namespace arl {

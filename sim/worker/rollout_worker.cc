@@ -3,7 +3,7 @@
 #include <chrono>
 #include <iostream>
 
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 #include "services/common/convert.h"
 #include "services/common/dds/worker_filter.h"
 #include "services/common/shutdown.h"

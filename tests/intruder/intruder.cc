@@ -44,7 +44,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 #include "services/common/shutdown.h"

@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
-#include "hardware/bridge/desired_trajectory.h"
 #include "hardware/bridge/frame_socket.h"
 #include "hardware/bridge/joint_limits.h"
+#include "sim/task_registry.h"
 
 namespace arl::hw {
 namespace {
@@ -154,18 +154,20 @@ TEST(JointLimitsTest, RobotInfoListsMustMatchTheJoints) {
 TEST(DesiredTrajectoryTest, FiveLinkAndGraspHaveJointsViaPointDoesNot) {
   pb::TaskConfig five;
   five.mutable_five_link();
-  const pb::JointTrajectory t = desiredTrajectory(five, Eigen::VectorXd::Zero(100));
+  const pb::JointTrajectory t = taskKind(five).desiredTrajectory(five, Eigen::VectorXd::Zero(100));
   EXPECT_EQ(t.joints(), 5u);
   EXPECT_EQ(t.positions_size(), 5 * 1001);  // 1 s at 1 ms, both ends
   EXPECT_EQ(t.velocities_size(), t.positions_size());
   pb::TaskConfig grasp;
   grasp.mutable_grasp();
-  const pb::JointTrajectory g = desiredTrajectory(grasp, Eigen::VectorXd::Constant(9, 1.0));
+  const pb::JointTrajectory g =
+      taskKind(grasp).desiredTrajectory(grasp, Eigen::VectorXd::Constant(9, 1.0));
   EXPECT_EQ(g.joints(), 9u);
   EXPECT_EQ(g.positions(0), 0.0);  // starts open
   pb::TaskConfig via;
   via.mutable_via_point();
-  EXPECT_THROW(desiredTrajectory(via, Eigen::VectorXd::Zero(20)), std::invalid_argument);
+  EXPECT_THROW(taskKind(via).desiredTrajectory(via, Eigen::VectorXd::Zero(20)),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // Tests the configuration layer: text-format parsing errors, validation, --set merging, conversion.
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 
 #include <unistd.h>
 #include <cstdio>
@@ -11,8 +11,8 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/five_link_task.h"
-#include "sim/via_point_task.h"
+#include "sim/five_link/five_link_task.h"
+#include "sim/via_point/via_point_task.h"
 
 namespace arl {
 namespace {

@@ -14,8 +14,8 @@
 #include <gtest/gtest.h>
 
 #include "clients/expert/programmed_expert.h"
-#include "services/common/config.h"
-#include "services/common/report.h"
+#include "services/wiring/config.h"
+#include "services/wiring/report.h"
 
 namespace arl {
 namespace {

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "services/common/config.h"
-#include "services/common/grasp_config.h"
-#include "sim/grasp_task.h"
+#include "services/wiring/config.h"
+#include "sim/grasp/grasp_config.h"
+#include "sim/grasp/grasp_task.h"
 
 namespace arl {
 namespace {

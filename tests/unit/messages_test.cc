@@ -523,8 +523,15 @@ TEST(ProtoMessagesTest, EveryMessageRoundTripsWithEveryFieldSet) {
   const google::protobuf::FileDescriptor* file = pb::ExperimentConfig::descriptor()->file();
   ASSERT_EQ(file->name(), "arl.proto");
   std::set<std::string> tested;
-  for (int i = 0; i < file->message_type_count(); ++i) {
-    const Descriptor* d = file->message_type(i);
+  // arl.proto and the tasks' messages it imports (sim/<task>/<task>.proto).
+  std::vector<const Descriptor*> messages;
+  std::vector<const google::protobuf::FileDescriptor*> files = {file};
+  for (int k = 0; k < file->dependency_count(); ++k) files.push_back(file->dependency(k));
+  for (const google::protobuf::FileDescriptor* f : files) {
+    for (int m = 0; m < f->message_type_count(); ++m) messages.push_back(f->message_type(m));
+  }
+  for (int i = 0; i < static_cast<int>(messages.size()); ++i) {
+    const Descriptor* d = messages[static_cast<std::size_t>(i)];
     const Message* prototype =
         google::protobuf::MessageFactory::generated_factory()->GetPrototype(d);
     ASSERT_NE(prototype, nullptr) << d->full_name();

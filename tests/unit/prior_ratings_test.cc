@@ -1,7 +1,7 @@
 // Tests reward transfer's data path (Fig. 11): ratings written as JSON lines by one experiment
 // read back bit for bit as another's prior D, bad lines named, and an experiment started from
 // them with no queries allowed learns from them alone.
-#include "services/common/prior_ratings.h"
+#include "services/wiring/prior_ratings.h"
 
 #include <unistd.h>
 
@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "clients/expert/programmed_expert.h"
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 
 namespace arl {
 namespace {

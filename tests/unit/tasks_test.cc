@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "sim/dmp.h"
-#include "sim/five_link_task.h"
-#include "sim/via_point_task.h"
+#include "sim/five_link/five_link_task.h"
+#include "sim/via_point/via_point_task.h"
 
 namespace arl {
 namespace {

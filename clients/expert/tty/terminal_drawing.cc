@@ -7,9 +7,9 @@
 #include <sstream>
 #include <vector>
 
-#include "services/common/config.h"
-#include "sim/five_link_task.h"
-#include "sim/via_point_task.h"
+#include "services/wiring/config.h"
+#include "sim/five_link/five_link_task.h"
+#include "sim/via_point/via_point_task.h"
 
 namespace arl {
 namespace {

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <exception>
 
-#include "services/common/config.h"
-#include "sim/five_link_task.h"
-#include "sim/grasp_task.h"
-#include "sim/via_point_task.h"
+#include "services/wiring/config.h"
+#include "sim/five_link/five_link_task.h"
+#include "sim/grasp/grasp_task.h"
+#include "sim/via_point/via_point_task.h"
 
 namespace arl {
 namespace {

@@ -7,12 +7,12 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "services/common/config.h"
 #include "services/common/convert.h"
 #include "services/common/dds/topics.h"
-#include "services/common/grasp_config.h"
 #include "services/common/message_checks.h"
 #include "services/common/shutdown.h"
+#include "services/wiring/config.h"
+#include "sim/task_registry.h"
 
 namespace arl {
 
@@ -68,7 +68,7 @@ PolicyService::PolicyService(dds::Participant& participant, std::string experime
       demo_requests_(participant, topics::kDemonstrationRequest, dds::TopicClass::kWork),
       demos_out_(participant, topics::kDemonstration, dds::TopicClass::kWork),
       demo_gate_(options_.demonstrations) {
-  refuseJointFailureOverDds(config_.task());
+  taskKind(config_.task()).checkOverDds(config_.task());
   model_writers_.bind(models_.raw());
   dispatcher_.setIdle([this] { serveDemonstrations(); });
 }
@@ -325,10 +325,10 @@ SeedRun PolicyService::run() {
       search.setOutcome(e.id, fromWire(r.outcome()));
     }
     for (const auto& [id, r] : results) run.simulation_seconds += r.simulation_seconds();
-    // The grasp report (labels-K.csv, grasp.json) grades every rollout; a worker does not report
-    // a grade (its answer could be fabricated, as for the true reward above), so each episode is
-    // run again here, on the same hand, with its omega and seed: the in-process runner's grades.
-    if (config_.task().has_grasp()) {
+    // A task's own report (grasp labels) may grade every rollout; a worker does not report a
+    // grade (its answer could be fabricated, as for the true reward above), so each episode is
+    // run again here, on the same task, with its omega and seed: the in-process runner's grades.
+    if (taskKind(config_.task()).gradesEveryRollout()) {
       for (const Episode& e : episodes) {
         run.rollout_ground_truth.push_back(task->execute(e.omega, e.context, e.seed).ground_truth);
       }

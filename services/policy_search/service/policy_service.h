@@ -15,7 +15,7 @@
 #include "arl.pb.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/sender.h"
-#include "services/common/report.h"
+#include "services/wiring/report.h"
 #include "services/policy_search/service/demonstration_gate.h"
 #include "services/policy_search/service/dispatcher.h"
 #include "services/policy_search/service/policy_journal.h"

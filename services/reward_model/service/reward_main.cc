@@ -3,7 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 #include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 #include "services/common/convert.h"
 #include "services/common/message_checks.h"
 #include "services/common/record_convert.h"

@@ -1,4 +1,4 @@
-#include "services/common/report.h"
+#include "services/wiring/report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +12,9 @@
 
 #include <google/protobuf/text_format.h>
 
-#include "services/common/config.h"
-#include "services/common/grasp_report.h"
-#include "services/common/prior_ratings.h"
+#include "services/wiring/config.h"
+#include "services/wiring/prior_ratings.h"
+#include "sim/task_registry.h"
 
 namespace arl {
 namespace {
@@ -281,19 +281,17 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
       writeQueriesCsv(stage("queries-" + std::to_string(r.seed) + ".csv"), r);
       writeRatingsJsonl(stage("ratings-" + std::to_string(r.seed) + ".jsonl"), r.result.queries,
                         "programmed");
-      if (config.task().has_grasp()) {
-        writeLabelsCsv(stage("labels-" + std::to_string(r.seed) + ".csv"), r,
-                       static_cast<int>(config.policy_search().rollouts_per_iteration()));
-      }
       simulation += r.simulation_seconds;
     }
     const std::string task = taskName(config);
     const std::string acquisition = acquisitionName(config);
     summary = summarize(task, acquisition, runs, wall_seconds);
-    if (config.task().has_grasp()) {
-      writeJson(
-          stage("grasp.json"),
-          graspSummary(runs, static_cast<int>(config.policy_search().rollouts_per_iteration())));
+    std::vector<SeedRollouts> rollouts;
+    for (const SeedRun& r : runs) rollouts.push_back({r.seed, &r.result, &r.rollout_ground_truth});
+    for (const ReportFile& f : taskKind(config.task()).reportFiles(config, rollouts)) {
+      std::ofstream out = openForWrite(stage(f.name));
+      if (!(out << f.text) || !out.flush())
+        throw std::runtime_error(dir + "/" + f.name + ": write failed");
     }
     writeJson(stage("timing.json"), {{"wall_seconds", wall_seconds},
                                      {"simulation_seconds", simulation},
@@ -322,10 +320,12 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     const std::string ext = e.path().extension().string();
-    const bool per_seed = ((name.rfind("seed-", 0) == 0 || name.rfind("queries-", 0) == 0 ||
-                            name.rfind("labels-", 0) == 0) &&
-                           ext == ".csv") ||
-                          (name.rfind("ratings-", 0) == 0 && ext == ".jsonl");
+    // NAME-K.csv and NAME-K.jsonl are per seed (the task's own files are named so: task_kind.h).
+    const std::string stem = e.path().stem().string();
+    const std::size_t dash = stem.rfind('-');
+    const bool per_seed = (ext == ".csv" || ext == ".jsonl") && dash != std::string::npos &&
+                          dash + 1 < stem.size() &&
+                          stem.find_first_not_of("0123456789", dash + 1) == std::string::npos;
     if (per_seed && !current.count(e.path().string())) fs::remove(e.path());
   }
   return summary;

@@ -10,14 +10,9 @@
 
 #include "arl.pb.h"
 #include "services/experiment/experiment.h"
-#include "sim/task.h"
+#include "sim/task_kind.h"  // ConfigError
 
 namespace arl {
-
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Parses text format; `source` names the text in error messages.
 pb::ExperimentConfig parseConfig(const std::string& text, const std::string& source);

@@ -1,11 +1,11 @@
-#include "services/common/prior_ratings.h"
+#include "services/wiring/prior_ratings.h"
 
 #include <cmath>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 
 namespace arl {
 

@@ -1,4 +1,4 @@
-#include "sim/grasp_task.h"
+#include "sim/grasp/grasp_task.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,9 +1,9 @@
-#include "services/common/grasp_config.h"
+#include "sim/grasp/grasp_config.h"
 
 #include <cmath>
 #include <string>
 
-#include "services/common/config.h"
+#include "sim/task_kind.h"
 
 namespace arl {
 namespace {

@@ -1,4 +1,4 @@
-#include "services/common/config.h"
+#include "services/wiring/config.h"
 
 #include <cmath>
 #include <fstream>
@@ -8,10 +8,8 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
-#include "services/common/grasp_config.h"
-#include "services/common/prior_ratings.h"
-#include "sim/five_link_task.h"
-#include "sim/via_point_task.h"
+#include "services/wiring/prior_ratings.h"
+#include "sim/task_registry.h"
 
 namespace arl {
 namespace {
@@ -71,13 +69,7 @@ void merge(const std::string& text, const std::string& source, pb::ExperimentCon
 }
 
 void require(bool ok, const std::string& field, const std::string& why) {
-  if (!ok) throw ConfigError("config field '" + field + "' " + why);
-}
-
-Eigen::VectorXd toVector(const google::protobuf::RepeatedField<double>& r) {
-  Eigen::VectorXd v(r.size());
-  for (int i = 0; i < r.size(); ++i) v[i] = r.Get(i);
-  return v;
+  requireField(ok, field, why);
 }
 
 }  // namespace
@@ -173,89 +165,16 @@ void validateConfig(const pb::ExperimentConfig& c) {
   require(q.hedge_eta() > 0.0, "query.hedge_eta", "must be > 0");
   require(q.scale_min() < q.scale_max(), "query.scale_min", "must be below query.scale_max");
   require(c.expert().noise_std() >= 0.0, "expert.noise_std", "must be >= 0");
-  const auto& t = c.task();
-  if (t.has_five_link()) {
-    const auto& f = t.five_link();
-    require(f.links() >= 1, "task.five_link.links", "must be >= 1");
-    require(f.link_length() > 0.0, "task.five_link.link_length", "must be > 0");
-    require(f.link_mass() > 0.0, "task.five_link.link_mass", "must be > 0");
-    require(f.kp() > 0.0, "task.five_link.kp", "must be > 0");
-    require(f.max_torque() > 0.0, "task.five_link.max_torque", "must be > 0");
-    require(f.target_size() == 0 || f.target_size() == 2, "task.five_link.target",
-            "needs exactly 2 values (x, y)");
-    require(f.start_size() == 0 || f.start_size() == static_cast<int>(f.links()),
-            "task.five_link.start", "needs one angle per link");
-    require(f.goal_size() == 0 || f.goal_size() == static_cast<int>(f.links()),
-            "task.five_link.goal", "needs one angle per link");
-    require(f.time_step() > 0.0 && f.time_step() < f.duration(), "task.five_link.time_step",
-            "must be > 0 and below duration");
-    require(f.via_time() >= 0.0 && f.via_time() <= f.duration(), "task.five_link.via_time",
-            "must lie within [0, duration]");
-    require(f.basis_functions() >= 2, "task.five_link.basis_functions", "must be >= 2");
-  } else if (t.has_via_point()) {
-    const auto& v = t.via_point();
-    require(v.via_points() == 1 || v.via_points() == 2 || v.points_size() > 0,
-            "task.via_point.via_points", "must be 1 or 2 unless points are given");
-    require(v.points_size() % 2 == 0, "task.via_point.points", "needs x y pairs");
-    require(v.points_size() / 2 == v.times_size(), "task.via_point.times",
-            "needs one time per via point");
-    require(v.basis_functions() >= 2, "task.via_point.basis_functions", "must be >= 2");
-    require(v.time_step() > 0.0 && v.time_step() < v.duration(), "task.via_point.time_step",
-            "must be > 0 and below duration");
-  } else if (t.has_grasp()) {
-    validateGraspConfig(t.grasp());
-  }
-  require(!c.expert().has_hand_coded_total_force() || t.has_grasp(),
-          "expert.hand_coded_total_force", "applies to the grasping task only");
+  const TaskKind& kind = taskKind(c.task());
+  kind.validate(c);
+  require(!c.expert().has_hand_coded_total_force() || kind.handCodedReward(c),
+          "expert.hand_coded_total_force",
+          "applies to a task with a hand-coded reward, not to " + kind.name(c.task()));
 }
 
-std::unique_ptr<Task> makeTask(const pb::TaskConfig& t) {
-  if (t.has_grasp()) return std::make_unique<GraspTask>(graspOptions(t.grasp()));
-  if (t.has_via_point()) {
-    const auto& v = t.via_point();
-    ViaPointOptions o;
-    o.count = static_cast<int>(v.via_points());
-    for (int i = 0; i + 1 < v.points_size(); i += 2) {
-      o.points.emplace_back(v.points(i), v.points(i + 1));
-    }
-    o.times.assign(v.times().begin(), v.times().end());
-    o.duration = v.duration();
-    o.time_step = v.time_step();
-    o.basis_functions = static_cast<int>(v.basis_functions());
-    o.outcome =
-        v.outcome() == pb::VIA_POSITION ? ViaPointOutcome::kPosition : ViaPointOutcome::kDistance;
-    return std::make_unique<ViaPointTask>(o);
-  }
-  // Five-link is the default task.
-  const auto& f = t.five_link();
-  FiveLinkOptions o;
-  o.links = static_cast<int>(f.links());
-  o.link_length = f.link_length();
-  o.link_mass = f.link_mass();
-  if (f.target_size() == 2) o.target = Eigen::Vector2d(f.target(0), f.target(1));
-  o.via_time = f.via_time();
-  o.duration = f.duration();
-  o.time_step = f.time_step();
-  o.basis_functions = static_cast<int>(f.basis_functions());
-  o.kp = f.kp();
-  o.max_torque = f.max_torque();
-  o.start = toVector(f.start());
-  o.goal = toVector(f.goal());
-  return std::make_unique<FiveLinkTask>(o);
-}
+std::unique_ptr<Task> makeTask(const pb::TaskConfig& t) { return taskKind(t).make(t); }
 
-std::string taskName(const pb::ExperimentConfig& c) {
-  if (c.task().has_grasp()) {
-    return c.task().grasp().object() == pb::GRASP_PESTLE ? "grasp_pestle" : "grasp_box";
-  }
-  if (c.task().has_via_point()) {
-    const auto& v = c.task().via_point();
-    const int k = v.points_size() > 0 ? v.points_size() / 2 : static_cast<int>(v.via_points());
-    return "via_point_" + std::to_string(k) +
-           (v.outcome() == pb::VIA_POSITION ? "_position" : "_distance");
-  }
-  return "five_link";
-}
+std::string taskName(const pb::ExperimentConfig& c) { return taskKind(c.task()).name(c.task()); }
 
 std::string taskConfigText(const pb::TaskConfig& task) {
   std::string text;

@@ -1,4 +1,4 @@
-#include "sim/five_link_task.h"
+#include "sim/five_link/five_link_task.h"
 
 #include <cmath>
 #include <stdexcept>

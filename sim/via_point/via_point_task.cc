@@ -1,4 +1,4 @@
-#include "sim/via_point_task.h"
+#include "sim/via_point/via_point_task.h"
 
 #include <cmath>
 #include <stdexcept>

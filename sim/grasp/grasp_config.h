@@ -1,11 +1,11 @@
-// The grasping task's configuration (idl/arl.proto GraspConfig) -> sim/grasp_task.h options,
-// kept apart from config.cc so that the task's knobs and checks live in one place.
+// The grasping task's configuration (sim/grasp/grasp.proto GraspConfig) -> GraspTask options, and
+// the hand an episode runs on when a joint fails mid-run (Fig. 10).
 #pragma once
 
 #include <cstdint>
 
 #include "arl.pb.h"
-#include "sim/grasp_task.h"
+#include "sim/grasp/grasp_task.h"
 
 namespace arl {
 

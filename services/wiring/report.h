@@ -47,9 +47,9 @@ void writeJson(const std::string& path, const nlohmann::json& value);
 void prepareOutputDirectory(const std::string& dir);
 
 // Everything an experiment directory holds: seed-K.csv and queries-K.csv per seed,
-// ratings-K.jsonl (the expert's answers, the transfer format of services/common/prior_ratings.h),
-// summary.json, timing.json, curves.svg and config.txt (the effective configuration); for the
-// grasping task also labels-K.csv and grasp.json (services/common/grasp_report.h).
+// ratings-K.jsonl (the expert's answers, the transfer format of services/wiring/prior_ratings.h),
+// summary.json, timing.json, curves.svg and config.txt (the effective configuration), and the
+// task's own files (TaskKind::reportFiles: grasp labels, say).
 // Written atomically as a set (temporary names, renamed once all are complete; summary.json
 // last), and per-seed files of an earlier run that are not part of this one are removed.
 // Returns the summary.
