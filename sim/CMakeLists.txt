@@ -1,11 +1,12 @@
-# arl_sim: DMPs and the tasks (ODE five-link arm, via points, grasping); arl-sim-worker.
+# arl_sim: DMPs and the tasks (ODE five-link arm, via points, grasping, throwing); arl-sim-worker.
 add_library(arl_sim STATIC
   dmp.cc
   task.cc
   five_link_task.cc
   ode_world.cc
   grasp_task.cc
-  via_point_task.cc)
+  via_point_task.cc
+  throw/throw_task.cc)
 target_include_directories(arl_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_sim PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE)
 arl_warnings(arl_sim)
