@@ -266,7 +266,8 @@ Rollout ThrowTask::simulate(const Eigen::VectorXd& omega, const Eigen::VectorXd&
     dWorldStep(sim.world(), dt);
   }
 
-  const double total = std::max(release_time + landing.time, last_step * dt);
+  // The whole rollout: the DMP's movement, or longer, up to the landing.
+  const double total = std::max(release_time + landing.time, dmp_steps * dt);
   Rollout out;
   out.outcome.resize(outcomeDim());
   out.outcome[0] = landing.x;

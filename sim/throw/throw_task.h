@@ -28,16 +28,19 @@ struct ThrowOptions {
   Eigen::VectorXd goal;  // DMP goal; empty = start (omega = 0 holds the arm still, drops the ball)
   // s of the DMP movement. The weights shift the DMP's attractor by about w x radians, so a
   // shorter movement turns the same exploration into faster swings: at 0.6 s an exploration of
-  // std 1 around omega = 0 throws as far as 2.3 m (95th percentile), at 0.8 s only 1.2 m.
+  // std 1 around omega = 0 throws as far as 2 m (95th percentile), at 0.8 s only 1.2 m.
   double duration = 0.6;
-  double time_step = 0.002;   // s: 2 ms keeps a rollout near a millisecond
-  int basis_functions = 5;    // per joint: parameterDim = links * 5 + 1
-  double kp = 50.0;           // 1/s, the servo's position gain (as five-link)
-  double max_torque = 100.0;  // N m per joint (see the .cc on what it bounds)
+  double time_step = 0.002;  // s: 2 ms keeps a rollout near a millisecond
+  int basis_functions = 5;   // per joint: parameterDim = links * 5 + 1
+  double kp = 50.0;          // 1/s, the servo's position gain (as five-link)
+  // N m per joint. The servo reaches its velocity command exactly below it (ODE's hinge motor
+  // is a constraint), so the ball's mass matters only where it binds: holding the wind-up takes
+  // about 3.4 N m, a hard throw of a 0.5 kg ball saturates it.
+  double max_torque = 100.0;
   double ball_mass = 0.1;     // kg
   double ball_radius = 0.03;  // m
   // m: the basket's x without a context. omega = 0 drops the ball at 0.43 m (R = 843); about
-  // 7 % of the throws of an exploration of std 1 around it land within 0.5 m of 2 m.
+  // 5-7 % of the throws of an exploration of std 1 around it land within 0.5 m of 2 m.
   double basket_distance = 2.0;
   // s: the release time's range, within [0, duration]; w_r = 0 releases at its middle (0.3 s).
   double release_min = 0.1;

@@ -285,6 +285,20 @@ TEST(ThrowTaskTest, AHeavyBallLoadsATorqueLimitedServo) {
   EXPECT_NEAR(landing(2.0, 1e6), landing(0.1, 1e6), 1e-4);
 }
 
+// Gravity acts on the arm too: holding the wind-up takes about 3.4 N m at the shoulder and
+// 2 N m at the elbow, so a servo limited to 1 N m lets the arm sag and drops the ball lower.
+TEST(ThrowTaskTest, AWeakServoLetsTheArmSag) {
+  ThrowOptions o;
+  o.max_torque = 1.0;
+  const ThrowTask weak{o};
+  const ThrowTask strong{ThrowOptions{}};
+  ThrowState sagged, held;
+  weak.simulate(Eigen::VectorXd::Zero(11), kNoContext, &sagged);
+  strong.simulate(Eigen::VectorXd::Zero(11), kNoContext, &held);
+  EXPECT_LT(sagged.release_position.y(), held.release_position.y() - 0.1);
+  EXPECT_LT(sagged.release_velocity.y(), -0.1);
+}
+
 TEST(ThrowTaskTest, ContextIsTheBasket) {
   ThrowOptions o;
   o.contextual = true;
