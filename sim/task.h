@@ -35,6 +35,12 @@ class Task {
   virtual int parameterDim() const = 0;  // dim(omega)
   virtual int outcomeDim() const = 0;    // dim(o)
   virtual int contextDim() const { return 0; }
+  // The context distribution mu(s) of a contextual task (§III-A: pi(omega | s), s ~ mu(s)):
+  // uniform over [low, high], contextDim() values each; empty for a task without context.
+  struct ContextRange {
+    Eigen::VectorXd low, high;
+  };
+  virtual ContextRange contextRange() const { return {}; }
   virtual bool hasGroundTruth() const { return true; }
   // The span of the ratings an expert gives on this task (the hand-coded rewards of five-link
   // and via points run up to 1000): the unit of every reward-valued constant of the recipe.

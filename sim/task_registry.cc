@@ -4,6 +4,7 @@
 
 #include "sim/five_link/five_link_kind.h"
 #include "sim/grasp/grasp_kind.h"
+#include "sim/throw/throw_kind.h"
 #include "sim/via_point/via_point_kind.h"
 
 namespace arl {
@@ -15,6 +16,7 @@ std::vector<std::unique_ptr<TaskKind>> makeKinds() {
   kinds.push_back(makeFiveLinkKind());
   kinds.push_back(makeViaPointKind());
   kinds.push_back(makeGraspKind());
+  kinds.push_back(makeThrowKind());
   return kinds;
 }
 

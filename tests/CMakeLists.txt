@@ -22,3 +22,8 @@ arl_cli_case(out_not_creatable "cannot create the output folder"
 arl_cli_case(xi_nan "config field 'query.xi' must be a finite number" --set "query { xi: nan }" ${cli_out})
 arl_cli_case(link_length_inf "config field 'task.five_link.link_length' must be a finite number"
              --set "task { five_link { link_length: inf } }" ${cli_out})
+
+# One room per task (issue 16): outside sim/<task>/ nothing in services/, clients/ or hardware/
+# names a task (its headers, its config field, its name in the page).
+add_test(NAME lint.task_rooms COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/task_rooms.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(lint.task_rooms PROPERTIES LABELS unit)

@@ -21,6 +21,7 @@ enum class SeedStream : std::uint64_t {
   kExpert = 3,        // the programmed expert's rating noise
   kModel = 4,         // hyperparameter restarts, GP-Hedge
   kInitialPolicy = 5,
+  kContext = 6,  // s ~ mu(s), the episode's context (a contextual task's basket, say)
 };
 
 constexpr std::uint64_t episodeSeed(std::uint64_t experiment_seed, SeedStream stream,

@@ -9,7 +9,7 @@
 
 namespace arl {
 
-GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options) {
+GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options, int context_dim) {
   // Table I: "Initialize pi using a single Gaussian with random mean".
   std::mt19937_64 rng(episodeSeed(options.seed, SeedStream::kInitialPolicy, 0));
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -17,13 +17,20 @@ GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options) {
   for (int i = 0; i < dim; ++i) mean[i] = options.initial_mean_std * normal(rng);
   const Eigen::MatrixXd cov =
       Eigen::MatrixXd::Identity(dim, dim) * (options.initial_std * options.initial_std);
+  // A contextual policy starts with no gain: every context sees the same search distribution.
+  if (context_dim > 0) return GaussianPolicy(mean, Eigen::MatrixXd::Zero(dim, context_dim), cov);
   return GaussianPolicy(mean, cov);
 }
 
 PolicySearch makePolicySearch(const Task& task, const ExperimentOptions& options) {
+  PolicySearchOptions search = options.policy_search;
+  const Task::ContextRange range = task.contextRange();
+  search.context_low = range.low;
+  search.context_high = range.high;
   return PolicySearch(
-      std::make_unique<Reps>(initialPolicy(task.parameterDim(), options), options.reps),
-      options.policy_search, options.seed);
+      std::make_unique<Reps>(initialPolicy(task.parameterDim(), options, task.contextDim()),
+                             options.reps),
+      search, options.seed);
 }
 
 AcquisitionAlgorithm makeAcquisitionAlgorithm(const Task& task, const ExperimentOptions& options) {
@@ -54,17 +61,26 @@ double iterationMean(const std::vector<double>& window_rewards, std::size_t coun
 }
 
 double evaluatePolicyMean(const Task& task, const GaussianPolicy& policy) {
-  const Eigen::VectorXd no_context(0);
-  return task.execute(policy.meanFor(no_context), no_context, 0).ground_truth;
+  if (task.contextDim() == 0) {
+    const Eigen::VectorXd no_context(0);
+    return task.execute(policy.meanFor(no_context), no_context, 0).ground_truth;
+  }
+  // The expected reward over mu(s), by the mean of evenly spaced contexts from low to high
+  // (the diagonal of the range: exact in spirit for one context dimension, the throw's basket).
+  const Task::ContextRange range = task.contextRange();
+  double sum = 0.0;
+  for (int k = 0; k < kEvaluationContexts; ++k) {
+    const double t = static_cast<double>(k) / (kEvaluationContexts - 1);
+    const Eigen::VectorXd s = range.low + t * (range.high - range.low);
+    sum += task.execute(policy.meanFor(s), s, 0).ground_truth;
+  }
+  return sum / kEvaluationContexts;
 }
 
 ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,
                                const RolloutExecutor& execute, const RatingSource& rate,
                                const ProgressCallback& progress,
                                const AmendmentSource& amendments) {
-  if (task.contextDim() != 0) {
-    throw std::invalid_argument("runExperiment: contextual tasks are not supported yet");
-  }
   const int per_iteration = options.policy_search.rollouts_per_iteration;
   if (options.total_rollouts < per_iteration) {
     throw std::invalid_argument(

@@ -80,7 +80,8 @@ using ProgressCallback = std::function<void(const IterationRecord&)>;
 // the reward service applies a live amendment at the same point, so a replay is exact).
 using AmendmentSource = std::function<std::vector<Amendment>(int iteration)>;
 
-GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options);
+// The initial search distribution; a contextual one (context_dim > 0) starts with zero gain.
+GaussianPolicy initialPolicy(int dim, const ExperimentOptions& options, int context_dim = 0);
 
 // The two halves of Table I, built exactly as runExperiment builds them, so the services
 // (policy search and reward model in separate processes) reproduce it number for number.
@@ -89,7 +90,9 @@ AcquisitionAlgorithm makeAcquisitionAlgorithm(const Task& task, const Experiment
 // The mean of the last `count` window rewards (the iteration's own samples), summed in order so
 // that every process computing it gets the same bits.
 double iterationMean(const std::vector<double>& window_rewards, std::size_t count);
-// The noise-free ground truth of the policy's mean: how the curves score a policy.
+// The noise-free ground truth of the policy's mean: how the curves score a policy. For a
+// contextual task, the mean over kEvaluationContexts contexts evenly spaced across mu(s).
+constexpr int kEvaluationContexts = 5;
 double evaluatePolicyMean(const Task& task, const GaussianPolicy& policy);
 
 ExperimentResult runExperiment(const Task& task, const ExperimentOptions& options,

@@ -18,6 +18,27 @@ PolicySearch::PolicySearch(std::unique_ptr<PolicyLearner> learner, PolicySearchO
   if (options_.reuse_iterations < 1) {
     throw std::invalid_argument("PolicySearch: reuse_iterations must be >= 1");
   }
+  const int c = learner_->policy().contextDim();
+  if (options_.context_low.size() != c || options_.context_high.size() != c ||
+      (c > 0 && (options_.context_high.array() < options_.context_low.array()).any())) {
+    throw std::invalid_argument("PolicySearch: the context range needs " + std::to_string(c) +
+                                " bounds, low <= high, for a policy of context dimension " +
+                                std::to_string(c));
+  }
+}
+
+Eigen::VectorXd PolicySearch::contextFor(std::uint64_t episode_id) const {
+  const int c = learner_->policy().contextDim();
+  if (c == 0) return Eigen::VectorXd(0);
+  // A function of the episode alone, so a resumed run or any worker sees the same context.
+  std::mt19937_64 rng(episodeSeed(seed_, SeedStream::kContext, episode_id));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::VectorXd s(c);
+  for (int k = 0; k < c; ++k) {
+    s[k] =
+        options_.context_low[k] + unit(rng) * (options_.context_high[k] - options_.context_low[k]);
+  }
+  return s;
 }
 
 std::vector<Episode> PolicySearch::sampleIteration() {
@@ -27,13 +48,12 @@ std::vector<Episode> PolicySearch::sampleIteration() {
   std::vector<Record> records;
   std::vector<Episode> episodes;
   const GaussianPolicy& pi = learner_->policy();
-  const Eigen::VectorXd context = Eigen::VectorXd::Zero(pi.contextDim());
   for (int i = 0; i < options_.rollouts_per_iteration; ++i) {
     Episode e;
     e.id = next_episode_++;
     e.iteration = iteration_;
     e.seed = episodeSeed(seed_, SeedStream::kExecution, e.id);
-    e.context = context;
+    e.context = contextFor(e.id);
     std::mt19937_64 rng(episodeSeed(seed_, SeedStream::kPolicySample, e.id));
     e.omega = pi.sample(e.context, rng);
     episodes.push_back(e);

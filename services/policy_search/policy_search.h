@@ -25,6 +25,10 @@ struct Episode {
 struct PolicySearchOptions {
   int rollouts_per_iteration = 20;
   int reuse_iterations = 1;  // iterations of samples each update sees (1 = this one only)
+  // The context distribution mu(s) of a contextual task: uniform on [context_low,
+  // context_high], drawn per episode from (experiment seed, episode id). Empty: no context.
+  Eigen::VectorXd context_low;
+  Eigen::VectorXd context_high;
 };
 
 class PolicySearch {
@@ -32,6 +36,8 @@ class PolicySearch {
   PolicySearch(std::unique_ptr<PolicyLearner> learner, PolicySearchOptions options,
                std::uint64_t experiment_seed);
 
+  // The context s of an episode, drawn from mu(s) (PolicySearchOptions) by its id.
+  Eigen::VectorXd contextFor(std::uint64_t episode_id) const;
   // Draws the next iteration's episodes (ids continue from the last one).
   std::vector<Episode> sampleIteration();
   // Records the outcome of one of the current iteration's episodes (any order).

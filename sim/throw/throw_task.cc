@@ -129,7 +129,9 @@ DmpTrajectory ThrowTask::desiredJoints(const Eigen::VectorXd& omega) const {
 }
 
 double ThrowTask::reward(double landing_x, double basket) {
-  return 1000.0 - 100.0 * std::abs(landing_x - basket);
+  // On the 0..1000 scale of the other tasks: a throw 10 m or more off scores 0, not -1500, so a
+  // wild throw does not set the reward model's scale (signal std) for the throws near the basket.
+  return std::max(0.0, 1000.0 - 100.0 * std::abs(landing_x - basket));
 }
 
 std::optional<double> ThrowTask::groundTruth(const Outcome& outcome) const {
@@ -370,6 +372,12 @@ Scene ThrowTask::scene(const Trajectory& trajectory) const {
   s.outcome_names.push_back("landing x (m)");
   if (options_.contextual) s.outcome_names.push_back("basket (m)");
   return s;
+}
+
+Task::ContextRange ThrowTask::contextRange() const {
+  if (!options_.contextual) return {};
+  return {Eigen::VectorXd::Constant(1, options_.context_min),
+          Eigen::VectorXd::Constant(1, options_.context_max)};
 }
 
 }  // namespace arl

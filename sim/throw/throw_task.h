@@ -71,6 +71,8 @@ class ThrowTask final : public Task {
   int parameterDim() const override { return dmp_.parameterCount() + 1; }
   int outcomeDim() const override { return options_.contextual ? 2 : 1; }
   int contextDim() const override { return options_.contextual ? 1 : 0; }
+  // The basket's distance, uniform on [context_min, context_max], for a contextual task.
+  ContextRange contextRange() const override;
   Rollout execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
                   std::uint64_t seed) const override;
   // R = 1000 - 100 |o_0 - basket|, the basket o_1 with a context, else basket_distance.

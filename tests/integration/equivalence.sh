@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `arl run` with 1 and 3 workers gives the summary.json and CSV of the in-process runner,
-# on the via-point task, on the ODE five-link task, on the ODE grasping task (and its label report)
+# on the via-point task, on the ODE five-link task, on the ODE grasping task (and its label report),
+# on the throwing task and its contextual form
 # and in vanilla mode (more than 10 episodes and queries, so the keyed topics run past Fast DDS's
 # default of 10 instances).
 source "$(dirname "$0")/lib.sh" "$@"
@@ -29,6 +30,10 @@ for n in 1 3; do
 done
 up=$(json_get "$WORK/grasp-run3/grasp.json" "['per_seed'][0]['final_upright']")
 [ "$up" -gt 0 ] || fail "grasp over DDS: no upright grasp in the last iteration ($up): a report of nothing"
+# The throwing task, and its contextual form: each episode's basket is drawn from its id, sent
+# to the worker as its context, and carried in the outcome the reward model rates.
+check throw "$SRC/configs/throw_pi.txtpb" --set 'total_rollouts: 200'
+check throwctx "$SRC/configs/throw_contextual.txtpb" --set 'total_rollouts: 200'
 # A joint failure would run on the intact hand over DDS: refused before any service starts.
 if "$BIN/arl" run "$SRC/configs/grasp_box_joint_failure.txtpb" --domain $DOMAIN --out "$WORK/jf" \
      --no-progress > "$WORK/jf.log" 2>&1; then fail "arl run accepted a joint failure"; fi
@@ -37,4 +42,4 @@ grep -q "task.grasp.joint_failure' runs in process only" "$WORK/jf.log" || { cat
 FASTRTPS_DEFAULT_PROFILES_FILE="$SRC/deploy/fastdds-profiles.xml" check xml "$SRC/configs/via1_budget10.txtpb"
 q=$(json_get "$WORK/five-run3/summary.json" "['queries']['max']")
 python3 -c "import sys; sys.exit(0 if float('$q') > 10 else 1)" || fail "only $q queries: need > 10"
-echo "equivalence: 12 passed, 0 failed"
+echo "equivalence: 16 passed, 0 failed"
