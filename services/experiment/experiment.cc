@@ -5,7 +5,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "services/common/seed.h"
+#include "services/policy_search/seed.h"
 
 namespace arl {
 

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "services/common/seed.h"
+#include "services/policy_search/seed.h"
 
 namespace arl {
 
