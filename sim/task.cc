@@ -11,7 +11,7 @@ Scene Task::scene(const Trajectory& trajectory) const {
   s.duration = trajectory.duration;
   s.frames = static_cast<int>(trajectory.end_effector.rows());
   if (trajectory.end_effector.cols() == 2) {
-    s.tracks.push_back({"end effector", trajectory.end_effector, true});
+    s.tracks.push_back({"end effector", trajectory.end_effector, true, ""});
   }
   for (int i = 0; i < outcomeDim(); ++i)
     s.outcome_names.push_back("outcome " + std::to_string(i + 1));

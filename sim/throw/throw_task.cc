@@ -322,7 +322,7 @@ Scene ThrowTask::scene(const Trajectory& trajectory) const {
   s.y_axis = "y (m)";
   s.duration = trajectory.duration;
   s.frames = static_cast<int>(frames);
-  SceneChain arm{"arm", Eigen::MatrixXd(frames, 2 * (n + 1)), 0.05};
+  SceneChain arm{"arm", Eigen::MatrixXd(frames, 2 * (n + 1)), 0.05, ""};
   // The flight starts at the first frame whose ball is off the hand of the frame's joint
   // angles (held frames put it there exactly; see simulate()): the display trajectory does not
   // carry the release time.
@@ -337,7 +337,7 @@ Scene ThrowTask::scene(const Trajectory& trajectory) const {
     }
   }
   s.chains.push_back(std::move(arm));
-  s.tracks.push_back({"ball", trajectory.end_effector, true});
+  s.tracks.push_back({"ball", trajectory.end_effector, true, ""});
   double far = 0.0;
   if (options_.contextual) {
     // The episode's basket is its context, which the display trajectory does not carry:
@@ -362,7 +362,7 @@ Scene ThrowTask::scene(const Trajectory& trajectory) const {
     s.markers.push_back(landing);
     far = std::max(far, landing.at.x());
   }
-  ScenePath ground{"ground", Eigen::MatrixXd(2, 2), false};
+  ScenePath ground{"ground", Eigen::MatrixXd(2, 2), false, "", ""};
   ground.points << -0.5, 0.0, far + 0.5, 0.0;
   s.paths.push_back(std::move(ground));
   s.phases.push_back({"swing", 0.0});
