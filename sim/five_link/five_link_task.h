@@ -42,6 +42,8 @@ class FiveLinkTask final : public Task {
                   std::uint64_t seed) const override;
   // R = 1000 - 100 |FK(q(t_v)) - p_g| of the measured joint angles at t_v (the outcome).
   std::optional<double> groundTruth(const Outcome& outcome) const override;
+  // Drawn in five_link_scene.cc (sim/scene.h).
+  Scene scene(const Trajectory& trajectory) const override;
 
   const FiveLinkOptions& options() const { return options_; }
   // Planar forward kinematics of the end effector for relative joint angles q.

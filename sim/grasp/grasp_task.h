@@ -86,6 +86,8 @@ class GraspTask final : public Task {
   Rollout execute(const Eigen::VectorXd& omega, const Eigen::VectorXd& context,
                   std::uint64_t seed) const override;
 
+  // The hand seen from the side, drawn in grasp_scene.cc (sim/scene.h).
+  Scene scene(const Trajectory& trajectory) const override;
   const GraspOptions& options() const { return options_; }
   // omega -> the nine joint targets (finger-major: finger 0 joints 0..2, finger 1, thumb).
   Eigen::VectorXd jointTargets(const Eigen::VectorXd& omega) const;

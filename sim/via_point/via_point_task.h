@@ -36,6 +36,8 @@ class ViaPointTask final : public Task {
                   std::uint64_t seed) const override;
   // 1000 - 100 sum of the distances (given, or from the positions at the via times).
   std::optional<double> groundTruth(const Outcome& outcome) const override;
+  // Drawn in via_point_scene.cc (sim/scene.h).
+  Scene scene(const Trajectory& trajectory) const override;
   const ViaPointOptions& options() const { return options_; }
 
  private:
