@@ -5,7 +5,7 @@ target_include_directories(arl_expert PUBLIC ${PROJECT_SOURCE_DIR})
 arl_warnings(arl_expert)
 
 add_library(arl_frontend STATIC arl/experiment_command.cc arl/run_command.cc
-            arl/store_commands.cc)
+            arl/store_commands.cc arl/scene_command.cc arl/scene_svg.cc)
 target_include_directories(arl_frontend PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_frontend PUBLIC arl_config arl_expert arl_report arl_service
                       arl_store PRIVATE Threads::Threads)
@@ -31,6 +31,12 @@ target_include_directories(arl_rating_desk PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_rating_desk PUBLIC arl_dds)
 arl_warnings(arl_rating_desk)
 
+# The scene of a query, from its task config through the registry: what the rating clients draw.
+add_library(arl_query_scene STATIC expert/query_scene.cc)
+target_include_directories(arl_query_scene PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_query_scene PUBLIC arl_dds arl_config)
+arl_warnings(arl_query_scene)
+
 # The rating page: its files are embedded in the binary by a header generated at build time.
 set(ARL_WEB_ASSETS index.html app.js style.css)
 set(ARL_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/expert/web/assets)
@@ -48,13 +54,13 @@ add_library(arl_web_expert STATIC expert/web/web_server.cc expert/web/query_view
                                   ${ARL_WEB_HEADER})
 target_include_directories(arl_web_expert PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(arl_web_expert PUBLIC arl_rating_desk arl_config nlohmann_json::nlohmann_json
+target_link_libraries(arl_web_expert PUBLIC arl_rating_desk arl_query_scene nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 arl_warnings(arl_web_expert)
 
 add_library(arl_tty_expert STATIC expert/tty/tty_expert.cc expert/tty/terminal_drawing.cc)
 target_include_directories(arl_tty_expert PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(arl_tty_expert PUBLIC arl_rating_desk arl_config)
+target_link_libraries(arl_tty_expert PUBLIC arl_rating_desk arl_query_scene)
 arl_warnings(arl_tty_expert)
 
 add_executable(arl-expert expert/expert_main.cc)

@@ -31,20 +31,29 @@ def js(code):
     return driver.execute_script(code)
 
 
+FINGERS = ("finger 1", "finger 2", "thumb")
+
+
+def palm(q):
+    """The palm's centre (y, z) per frame: the scene's moving object named so."""
+    return next(o["centres"] for o in q["scene"]["objects"] if o["label"] == "palm")
+
+
 def kinematics(q, frame, f):
     """Finger f's four joint points (y, z) at `frame`: from the palm's underside, each link turned
-    by the sum of the angles so far, curling toward y = 0."""
-    s = q["scene"]
-    finger = s["fingers"][f]
-    y, z = s["palm"][frame]
-    y += finger["y"]
-    z -= s["palm_size"][1] / 2
-    toward = -1.0 if finger["y"] > 0 else 1.0
+    by the sum of the angles so far, curling toward y = 0 (the hand's constants from the scene's
+    parameters, the points computed here, independently of the task's scene code)."""
+    g = q["scene"]["parameters"]
+    finger_y = g["finger_y"][f]
+    y, z = palm(q)[frame]
+    y += finger_y
+    z -= g["palm_size"][1] / 2
+    toward = -1.0 if finger_y > 0 else 1.0
     pts, a = [(y, z)], 0.0
     for link in range(3):
         a += q["trajectory"]["joint_angles"][9 * frame + 3 * f + link]
-        y += toward * s["link_length"][link] * math.sin(a)
-        z -= s["link_length"][link] * math.cos(a)
+        y += toward * g["link_length"][link] * math.sin(a)
+        z -= g["link_length"][link] * math.cos(a)
         pts.append((y, z))
     return pts
 
@@ -66,9 +75,9 @@ try:
     if q["scene"]["kind"] != "grasp":
         fail("the scene is %r, not the grasping task" % q["scene"])
     n = q["trajectory"]["frame_count"]
-    if q["trajectory"]["joint_count"] != 9 or n < 3 or len(q["scene"]["palm"]) != n:
+    if q["trajectory"]["joint_count"] != 9 or n < 3 or len(palm(q)) != n:
         fail("a grasp query with %d joints, %d frames, %d palm positions"
-             % (q["trajectory"]["joint_count"], n, len(q["scene"]["palm"])))
+             % (q["trajectory"]["joint_count"], n, len(palm(q))))
     legend = driver.find_element(By.ID, "legend").text
     for word in ("thumb", "finger 2 (behind finger 1)", "box", "fingertip force"):
         if word not in legend:
@@ -78,9 +87,10 @@ try:
         if name not in outcome:
             fail("the outcome bars %r are not named %r" % (outcome, name))
     # The palm starts at rest and is lifted by the end (the wrist's script: 10 cm).
-    z_start, z_end = q["scene"]["palm"][0][1], q["scene"]["palm"][-1][1]
-    if abs((z_end - z_start) - q["scene"]["lift_height"]) > 1e-6:
-        fail("the palm rises %.4f m, the script %.4f m" % (z_end - z_start, q["scene"]["lift_height"]))
+    z_start, z_end = palm(q)[0][1], palm(q)[-1][1]
+    lift_height = q["scene"]["parameters"]["lift_height"][0]
+    if abs((z_end - z_start) - lift_height) > 1e-6:
+        fail("the palm rises %.4f m, the script %.4f m" % (z_end - z_start, lift_height))
 
     red = {}
     for frame, name in ((0, "first-frame"), (n // 3, "lifting"), (n - 1, "last-frame")):
@@ -89,15 +99,17 @@ try:
                  js("return arlViewer.drawn()"), "the hand drawn at frame %d" % frame)
         for f in range(3):
             want = kinematics(q, frame, f)
-            got = d["fingers"][f]
+            got = d["chains"][FINGERS[f]]
             err = max(math.hypot(a[0] - b[0], a[1] - b[1]) for a, b in zip(want, got))
             if err > 1e-9:
                 fail("frame %d, finger %d drawn at %r, its joint angles put it at %r" % (frame, f, got, want))
             if not all(p[1] < want[0][1] for p in want[1:]):
                 fail("frame %d, finger %d reaches above the palm: %r" % (frame, f, want))
         ee = q["trajectory"]["end_effector"]
-        if d["object"] != [ee[2 * frame], ee[2 * frame + 1]] or d["palm"] != q["scene"]["palm"][frame]:
-            fail("frame %d: object %r / palm %r, not the frame's" % (frame, d["object"], d["palm"]))
+        drawn_object = next(c for name, c in d["objects"].items() if name.startswith("box"))
+        drawn_palm = d["objects"]["palm"]
+        if drawn_object != [ee[2 * frame], ee[2 * frame + 1]] or drawn_palm != palm(q)[frame]:
+            fail("frame %d: object %r / palm %r, not the frame's" % (frame, drawn_object, drawn_palm))
         if colour_pixels((0x82, 0x50, 0xdf)) < 30:
             fail("frame %d: no thumb drawn (purple pixels)" % frame)
         if colour_pixels((0x9a, 0x67, 0x00), 50) < 20:

@@ -3,15 +3,11 @@
 #include <cmath>
 #include <exception>
 
-#include "services/wiring/config.h"
-#include "sim/five_link/five_link_task.h"
-#include "sim/grasp/grasp_task.h"
-#include "sim/via_point/via_point_task.h"
+#include "clients/expert/query_scene.h"
+#include "sim/scene.h"
 
 namespace arl {
 namespace {
-
-nlohmann::json point(const Eigen::Vector2d& p) { return nlohmann::json::array({p.x(), p.y()}); }
 
 template <class Seq>
 nlohmann::json array(const Seq& s) {
@@ -20,83 +16,36 @@ nlohmann::json array(const Seq& s) {
   return a;
 }
 
-// The grasping task seen from the side (looking along x): the fingers curl in the y-z plane.
-// The frames carry the nine joint angles and the object's centre (y, z); the palm's height
-// follows the wrist's script, resolved here per frame so that the page only draws.
-nlohmann::json graspScene(const GraspTask& grasp, const arl::dds::DisplayTrajectory& t) {
-  const GraspOptions& o = grasp.options();
-  const GraspHandGeometry g = graspHandGeometry();
-  nlohmann::json fingers = nlohmann::json::array();
-  const char* names[3] = {"finger 1", "finger 2", "thumb"};
-  for (int f = 0; f < 3; ++f) {
-    fingers.push_back({{"name", names[f]}, {"x", g.finger_x[f]}, {"y", g.finger_y[f]}});
+nlohmann::json point(const Eigen::Vector2d& p) { return nlohmann::json::array({p.x(), p.y()}); }
+
+// Rows of an n x 2 matrix as [[x, y], ...].
+nlohmann::json points(const Eigen::MatrixXd& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    a.push_back(row);
   }
-  // The palm's centre (y, z) at each frame's time, sampled as the worker samples its frames.
-  nlohmann::json palm = nlohmann::json::array();
-  const double duration = grasp.duration();
-  const long steps = std::lround(duration / o.time_step);
-  const long frames = t.frame_count();
-  for (long fr = 0; fr < frames; ++fr) {
-    const long s = frames > 1 ? std::lround(static_cast<double>(fr) * steps / (frames - 1)) : 0;
-    const Eigen::Vector3d p = grasp.palmPosition(static_cast<double>(s) * o.time_step);
-    palm.push_back({p.y(), p.z()});
+  return a;
+}
+
+const char* shapeName(SceneMarker::Shape s) {
+  switch (s) {
+    case SceneMarker::Shape::kCross:
+      return "cross";
+    case SceneMarker::Shape::kRing:
+      return "ring";
+    case SceneMarker::Shape::kPoint:
+      break;
   }
-  nlohmann::json outcome_names = {"finger 1 force (N)", "finger 2 force (N)", "thumb force (N)"};
-  if (o.outcome_rotation) outcome_names.push_back("rotation (10°)");
-  nlohmann::json phases = nlohmann::json::array();
-  for (const auto& [name, from] : grasp.phases()) phases.push_back({name, from});
-  nlohmann::json object;
-  if (o.object == GraspObject::kBox) {
-    object = {{"kind", "box"},
-              {"width", o.box_size.y()},
-              {"height", o.box_size.z()},
-              {"label", "box 7.5 × 5.5 × 2 cm"}};
-  } else {
-    // Seen end on: the cross-section between the fingers (x = 0, halfway along the taper).
-    object = {{"kind", "pestle"},
-              {"radius", 0.5 * (o.pestle_thin_radius + o.pestle_thick_radius)},
-              {"label", "pestle, seen end on"}};
-  }
-  return {{"kind", "grasp"},
-          {"object", object},
-          {"fingers", fingers},
-          {"link_length", array(g.link_length)},
-          {"link_radius", g.link_radius},
-          {"palm_size", {g.palm_size.y(), g.palm_size.z()}},
-          {"palm", palm},
-          {"lift_height", o.lift_height},
-          {"duration", duration},
-          {"force_window", g.force_window},
-          {"phases", phases},
-          {"outcome_names", outcome_names}};
+  return "point";
 }
 
 nlohmann::json scene(const std::string& task_config, const arl::dds::DisplayTrajectory& t) {
   try {
-    const std::unique_ptr<Task> task = makeTask(parseTaskConfig(task_config));
-    if (const auto* arm = dynamic_cast<const FiveLinkTask*>(task.get())) {
-      const FiveLinkOptions& o = arm->options();
-      Eigen::VectorXd goal = o.goal.size() ? o.goal : o.start;
-      if (goal.size() == 0) goal = Eigen::VectorXd::Zero(o.links);
-      return {{"kind", "five_link"},
-              {"links", o.links},
-              {"link_length", o.link_length},
-              {"via_point", point(o.target)},
-              {"via_time", o.via_time},
-              {"duration", o.duration},
-              {"goal", point(arm->endEffector(goal))}};
-    }
-    if (const auto* via = dynamic_cast<const ViaPointTask*>(task.get())) {
-      const ViaPointOptions& o = via->options();
-      nlohmann::json points = nlohmann::json::array();
-      for (const auto& p : o.points) points.push_back(point(p));
-      return {{"kind", "via_point"},     {"via_points", points},  {"via_times", array(o.times)},
-              {"start", point(o.start)}, {"goal", point(o.goal)}, {"duration", o.duration}};
-    }
-    if (const auto* grasp = dynamic_cast<const GraspTask*>(task.get())) {
-      return graspScene(*grasp, t);
-    }
-    return {{"kind", task->name()}};
+    nlohmann::json j = sceneView(queryScene(task_config, t));
+    j["kind"] = querySceneKind(task_config);
+    return j;
   } catch (const std::exception& e) {
     // A task this client does not know: the page falls back to the generic view.
     return {{"kind", "unknown"}, {"error", e.what()}};
@@ -104,6 +53,86 @@ nlohmann::json scene(const std::string& task_config, const arl::dds::DisplayTraj
 }
 
 }  // namespace
+
+nlohmann::json sceneView(const Scene& s) {
+  nlohmann::json markers = nlohmann::json::array(), tracks = nlohmann::json::array(),
+                 chains = nlohmann::json::array(), paths = nlohmann::json::array(),
+                 objects = nlohmann::json::array(), forces = nlohmann::json::array(),
+                 phases = nlohmann::json::array(), legend = nlohmann::json::array(),
+                 parameters = nlohmann::json::object();
+  for (const SceneMarker& m : s.markers) {
+    markers.push_back({{"shape", shapeName(m.shape)},
+                       {"at", point(m.at)},
+                       {"radius", m.radius},
+                       {"label", m.label},
+                       {"legend", m.legend.empty() ? m.label : m.legend},
+                       {"time", m.time},
+                       {"colour", m.colour}});
+  }
+  for (const SceneTrack& k : s.tracks) {
+    tracks.push_back({{"name", k.name},
+                      {"positions", points(k.positions)},
+                      {"trail", k.trail},
+                      {"colour", k.colour}});
+  }
+  for (const SceneChain& c : s.chains) {
+    // Per frame the chain's points: [[[x0, y0], [x1, y1], ...], ...].
+    nlohmann::json frames = nlohmann::json::array();
+    for (Eigen::Index f = 0; f < c.joints.rows(); ++f) {
+      nlohmann::json pts = nlohmann::json::array();
+      for (Eigen::Index k = 0; k + 1 < c.joints.cols(); k += 2)
+        pts.push_back({c.joints(f, k), c.joints(f, k + 1)});
+      frames.push_back(pts);
+    }
+    chains.push_back(
+        {{"name", c.name}, {"joints", frames}, {"width", c.width}, {"colour", c.colour}});
+  }
+  for (const ScenePath& p : s.paths) {
+    paths.push_back({{"name", p.name},
+                     {"points", points(p.points)},
+                     {"dashed", p.dashed},
+                     {"colour", p.colour},
+                     {"label", p.label}});
+  }
+  for (const SceneObject& o : s.objects) {
+    objects.push_back({{"shape", o.shape == SceneObject::Shape::kBox ? "box" : "circle"},
+                       {"label", o.label},
+                       {"centres", points(o.centres)},
+                       {"half_size", point(o.half_size)},
+                       {"radius", o.radius},
+                       {"filled", o.filled},
+                       {"fill_opacity", o.fill_opacity},
+                       {"path", o.path},
+                       {"colour", o.colour}});
+  }
+  for (const SceneForce& f : s.forces) {
+    forces.push_back({{"name", f.name},
+                      {"at", points(f.at)},
+                      {"outcome_index", f.outcome_index},
+                      {"unit", f.unit},
+                      {"from_time", f.from_time},
+                      {"colour", f.colour}});
+  }
+  for (const auto& [name, from] : s.phases) phases.push_back({name, from});
+  for (const SceneLegendEntry& e : s.legend) legend.push_back({e.colour, e.text});
+  for (const auto& [name, values] : s.parameters) parameters[name] = array(values);
+  return {{"title", s.title},
+          {"x_axis", s.x_axis},
+          {"y_axis", s.y_axis},
+          {"duration", s.duration},
+          {"frames", s.frames},
+          {"markers", markers},
+          {"tracks", tracks},
+          {"chains", chains},
+          {"paths", paths},
+          {"objects", objects},
+          {"forces", forces},
+          {"phases", phases},
+          {"outcome_names", array(s.outcome_names)},
+          {"legend", legend},
+          {"captions", array(s.captions)},
+          {"parameters", parameters}};
+}
 
 nlohmann::json trajectoryView(const arl::dds::DisplayTrajectory& t) {
   return {{"duration", t.duration()},

@@ -1,8 +1,7 @@
 // What the rating page needs to show a query, as JSON: the query itself, and the task's scene
-// resolved from its config (the five-link arm's link length, the via point it should pass and
-// the end-effector position of the DMP goal; the via-point task's via points, start and goal;
-// the grasping task's hand geometry, the palm's height per frame and the object).
-// The page only draws; every number it draws comes from here.
+// (sim/scene.h) resolved from its config through the task registry (clients/expert/
+// query_scene.h), serialized primitive by primitive: the page draws any task from it with no
+// task code. Every number it draws comes from here.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -11,11 +10,18 @@
 
 namespace arl {
 
+// sim/scene.h, not included here: web_server.cc includes this after cpp-httplib, whose macros
+// break Eigen's headers.
+struct Scene;
+
 nlohmann::json queryView(const PendingQuery& p);
 nlohmann::json ackView(const AckEvent& a);
 // A demonstration this client asked for; the fresh trajectory once it is done.
 nlohmann::json demoView(const DemoEvent& d);
 nlohmann::json trajectoryView(const arl::dds::DisplayTrajectory& t);
+// A scene as the page reads it: every primitive with its points in world units, chains as one
+// list of points per frame, and "kind", the task's registry name, added by queryView.
+nlohmann::json sceneView(const Scene& s);
 // One of the expert's own ratings with its versions (the page's history, amend and undo).
 nlohmann::json ownView(const OwnRating& r);
 // The verdict in plain words ("accepted", "already rated by alice", ...).

@@ -212,7 +212,7 @@ function showNothing() {
 }
 
 function taskName(q) {
-  return { five_link: "five-link arm", via_point: "via-point task", grasp: "grasping" }[q.scene.kind] || q.scene.kind;
+  return q.scene.title || q.scene.kind;
 }
 
 // ---------- the rating bar ----------
@@ -586,7 +586,7 @@ function skip() {
 const viewer = (() => {
   const cv = $("viewer"), ctx = cv.getContext("2d");
   let q = null, frame = 0, playing = true, last = 0, acc = 0;
-  let drawn = null;  // the world geometry last drawn (grasping), for tests
+  let drawn = null;  // the world geometry last drawn (chains, tracks, objects by name), for tests
   const frames = () => (q ? q.trajectory.frame_count : 0);
   const dt = () => (q && frames() > 1 ? q.trajectory.duration / (frames() - 1) : 0.02);
 
@@ -622,57 +622,47 @@ const viewer = (() => {
   }
   requestAnimationFrame(tick);
 
-  // World -> canvas with equal scales, fitted to every point that will be drawn.
-  function fit(points) {
+  // World -> canvas with equal scales, fitted to every point that will be drawn; `below` pixels
+  // at the bottom are kept free (the time line).
+  function fit(points, below) {
+    below = below || 0;
     let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
     for (const [x, y] of points) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
     if (!isFinite(x0)) { x0 = -1; x1 = 1; y0 = -1; y1 = 1; }
     const pad = 0.08 * Math.max(x1 - x0, y1 - y0, 1e-6);
     x0 -= pad; x1 += pad; y0 -= pad; y1 += pad;
-    const s = Math.min((cv.width - 20) / (x1 - x0), (cv.height - 20) / (y1 - y0));
-    const ox = (cv.width - s * (x1 + x0)) / 2, oy = (cv.height + s * (y1 + y0)) / 2;
-    return ([x, y]) => [ox + s * x, oy - s * y];
+    const h = cv.height - below;
+    const s = Math.min((cv.width - 20) / (x1 - x0), (h - 20) / (y1 - y0));
+    const ox = (cv.width - s * (x1 + x0)) / 2, oy = (h + s * (y1 + y0)) / 2;
+    const T = ([x, y]) => [ox + s * x, oy - s * y];
+    T.scale = s;
+    return T;
   }
   const ee = (i) => [q.trajectory.end_effector[2 * i], q.trajectory.end_effector[2 * i + 1]];
-  function armJoints(i) {
-    const n = q.trajectory.joint_count, L = q.scene.link_length;
-    const pts = [[0, 0]];
-    let a = 0, x = 0, y = 0;
-    for (let j = 0; j < n; ++j) {
-      a += q.trajectory.joint_angles[i * n + j];
-      x += L * Math.cos(a); y += L * Math.sin(a);
-      pts.push([x, y]);
-    }
-    return pts;
-  }
   function path(T, from, to, colour, width, dash) {
+    line(T, Array.from({ length: to - from + 1 }, (_, k) => ee(from + k)), colour, width, dash);
+  }
+  function line(T, pts, colour, width, dash) {
     ctx.beginPath();
-    for (let i = from; i <= to; ++i) { const [x, y] = T(ee(i)); i === from ? ctx.moveTo(x, y) : ctx.lineTo(x, y); }
+    pts.forEach((p, i) => { const [x, y] = T(p); i ? ctx.lineTo(x, y) : ctx.moveTo(x, y); });
     ctx.strokeStyle = colour; ctx.lineWidth = width; ctx.setLineDash(dash || []); ctx.stroke(); ctx.setLineDash([]);
   }
-  function marker(T, p, colour, label, shape) {
+  function marker(T, p, colour, label, shape, radius) {
     const [x, y] = T(p);
     ctx.strokeStyle = colour; ctx.fillStyle = colour; ctx.lineWidth = 2.5;
     ctx.beginPath();
     if (shape === "cross") { ctx.moveTo(x - 7, y - 7); ctx.lineTo(x + 7, y + 7); ctx.moveTo(x + 7, y - 7); ctx.lineTo(x - 7, y + 7); ctx.stroke(); }
-    else if (shape === "ring") { ctx.arc(x, y, 7, 0, 2 * Math.PI); ctx.stroke(); }
+    else if (shape === "ring") { ctx.arc(x, y, radius > 0 ? Math.max(4, radius * T.scale) : 7, 0, 2 * Math.PI); ctx.stroke(); }
     else { ctx.arc(x, y, 4, 0, 2 * Math.PI); ctx.fill(); }
     ctx.font = "12px system-ui, sans-serif";
     ctx.fillText(label, x + 10, y - 8);
-  }
-  function viaFrame() {
-    const d = q.trajectory.duration;
-    return d > 0 ? Math.min(frames() - 1, Math.round(q.scene.via_time / d * (frames() - 1))) : 0;
   }
   function draw() {
     ctx.clearRect(0, 0, cv.width, cv.height);
     drawn = null;
     if (!q) { empty("Nothing to rate: waiting for the learner's next query."); return; }
     const n = frames();
-    const kind = q.scene.kind;
-    if (kind === "five_link" && n && q.trajectory.joint_count) return drawArm();
-    if (kind === "via_point" && n) return drawVia();
-    if (kind === "grasp" && n && q.trajectory.joint_count === 9) return drawGrasp();
+    if (n && q.scene && q.scene.markers) return drawScene();
     if (n && q.trajectory.end_effector.length >= 2 * n) return drawGeneric();
     empty("This task sends no trajectory: judge it by its outcome below.");
   }
@@ -680,143 +670,132 @@ const viewer = (() => {
     ctx.fillStyle = "#69727d"; ctx.font = "14px system-ui, sans-serif"; ctx.textAlign = "center";
     ctx.fillText(text, cv.width / 2, cv.height / 2); ctx.textAlign = "left";
   }
-  function drawArm() {
-    const n = frames(), pts = [];
-    for (let i = 0; i < n; ++i) { pts.push(ee(i)); for (const p of armJoints(i)) pts.push(p); }
-    pts.push(q.scene.via_point, q.scene.goal);
-    const T = fit(pts);
-    grid(T);
-    // The base.
-    const [bx, by] = T([0, 0]);
-    ctx.fillStyle = "#3b4450"; ctx.fillRect(bx - 12, by, 24, 6);
-    path(T, 0, n - 1, "rgba(31,111,235,0.25)", 2, [4, 4]);   // the whole path, faint
-    path(T, 0, frame, "#1f6feb", 2.5);                        // travelled so far
-    const vf = viaFrame();
-    marker(T, q.scene.via_point, "#cf222e", "via point (t = " + q.scene.via_time + " s)", "cross");
-    marker(T, q.scene.goal, "#1a7f37", "goal", "ring");
-    marker(T, ee(vf), "#9a6700", "at t = " + q.scene.via_time + " s", "dot");
-    // The arm at the current frame.
-    const J = armJoints(frame).map(T);
-    ctx.strokeStyle = "#3b4450"; ctx.lineWidth = 6; ctx.lineCap = "round";
-    ctx.beginPath(); J.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y))); ctx.stroke();
-    ctx.fillStyle = "#fff"; ctx.strokeStyle = "#3b4450"; ctx.lineWidth = 2;
-    for (const [x, y] of J) { ctx.beginPath(); ctx.arc(x, y, 4, 0, 2 * Math.PI); ctx.fill(); ctx.stroke(); }
-    const [ex, ey] = J[J.length - 1];
-    ctx.fillStyle = "#1f6feb"; ctx.beginPath(); ctx.arc(ex, ey, 5, 0, 2 * Math.PI); ctx.fill();
-  }
-  function drawVia() {
-    const n = frames(), pts = [];
-    for (let i = 0; i < n; ++i) pts.push(ee(i));
-    for (const p of q.scene.via_points) pts.push(p);
-    pts.push(q.scene.start, q.scene.goal);
-    const T = fit(pts);
-    grid(T);
-    path(T, 0, n - 1, "rgba(31,111,235,0.25)", 2, [4, 4]);
-    path(T, 0, frame, "#1f6feb", 2.5);
-    q.scene.via_points.forEach((p, k) => marker(T, p, "#cf222e", "via point " + (k + 1) + " (t = " + q.scene.via_times[k] + " s)", "cross"));
-    marker(T, q.scene.start, "#69727d", "start", "ring");
-    marker(T, q.scene.goal, "#1a7f37", "goal", "ring");
-    const d = q.trajectory.duration;
-    q.scene.via_times.forEach((t, k) => {
-      const f = d > 0 ? Math.min(n - 1, Math.round(t / d * (n - 1))) : 0;
-      marker(T, ee(f), "#9a6700", "at t = " + t + " s", "dot");
-    });
-    const [x, y] = T(ee(frame));
-    ctx.fillStyle = "#1f6feb"; ctx.beginPath(); ctx.arc(x, y, 6, 0, 2 * Math.PI); ctx.fill();
-  }
-  // The grasping task from the side (world y to the right, z up): the table, the palm at its
-  // scripted height, each finger's three links from the frame's joint angles (0 = straight
-  // down, positive curls toward y = 0, each relative to its parent), the object at its centre
-  // (the frames carry no rotation) with its path, and during the last force_window seconds, over
-  // which the outcome averages them, the fingertip forces as discs with their values.
-  const FINGER_COLOURS = ["#3b4450", "#8c959f", "#8250df"];
-  function graspFinger(i, f) {
-    const s = q.scene, a0 = 9 * i + 3 * f, finger = s.fingers[f];
-    const dir = finger.y > 0 ? -1 : 1;  // toward y = 0
-    let [y, z] = s.palm[i];
-    y += finger.y; z -= s.palm_size[1] / 2;
-    const pts = [[y, z]];
-    let a = 0;
-    for (let l = 0; l < 3; ++l) {
-      a += q.trajectory.joint_angles[a0 + l];
-      y += dir * s.link_length[l] * Math.sin(a); z -= s.link_length[l] * Math.cos(a);
-      pts.push([y, z]);
+  // Any task's scene (sim/scene.h, serialized by query_view.cc), in world units: the page knows
+  // primitives, not tasks. Fixed things carry one row, moving ones one row per frame.
+  const DEFAULT_COLOUR = { marker: "#cf222e", track: "#1f6feb", chain: "#3b4450", path: "#9aa4ae", object: "#9a6700", force: "#cf222e" };
+  const rowAt = (rows, i) => rows[Math.min(i, rows.length - 1)];
+  const halfOf = (o) => (o.shape === "box" ? o.half_size : [o.radius, o.radius]);
+  function drawScene() {
+    const s = q.scene, n = frames(), t = frame * dt();
+    const pts = [];
+    for (const m of s.markers) { pts.push(m.at); if (m.radius > 0) pts.push([m.at[0] - m.radius, m.at[1] - m.radius], [m.at[0] + m.radius, m.at[1] + m.radius]); }
+    for (const k of s.tracks) for (const p of k.positions) pts.push(p);
+    for (const c of s.chains) for (const f of c.joints) for (const p of f) pts.push(p);
+    for (const p of s.paths) for (const x of p.points) pts.push(x);
+    for (const o of s.objects) {
+      const [hx, hy] = halfOf(o);
+      for (const [x, y] of o.centres) pts.push([x - hx, y - hy], [x + hx, y + hy]);
     }
-    return pts;
-  }
-  function drawGrasp() {
-    const s = q.scene, n = frames(), obj = s.object;
-    const half = obj.kind === "box" ? [obj.width / 2, obj.height / 2] : [obj.radius, obj.radius];
-    const pts = [[-0.08, 0], [0.08, 0]];
-    for (let i = 0; i < n; ++i) {
-      const [py, pz] = s.palm[i];
-      pts.push([py - s.palm_size[0] / 2, pz + s.palm_size[1] / 2], [py + s.palm_size[0] / 2, pz + s.palm_size[1] / 2]);
-      const [oy, oz] = ee(i);
-      pts.push([oy - half[0], oz - half[1]], [oy + half[0], oz + half[1]]);
+    const timed = s.markers.filter((m) => m.time >= 0);
+    const timeline = s.duration > 0 && (s.phases.length > 0 || timed.length > 0 || s.forces.length > 0);
+    const T = fit(pts, timeline ? 24 : 0), scale = T.scale;
+    if (scale < cv.width) grid(T);  // a unit grid only where a unit fits on the canvas
+    drawn = { frame, chains: {}, tracks: {}, objects: {} };
+    for (const p of s.paths) {
+      const colour = p.colour || DEFAULT_COLOUR.path;
+      line(T, p.points, colour, 1.5, p.dashed ? [3, 4] : []);
+      if (p.label && p.points.length) {
+        const [x, y] = T(p.points[p.points.length - 1]);
+        ctx.fillStyle = colour; ctx.font = "12px system-ui, sans-serif";
+        ctx.fillText(p.label, x + 6, y + 4);
+      }
     }
-    const T = fit(pts), scale = Math.abs(T([1, 0])[0] - T([0, 0])[0]);
-    // The table, and the height the wrist lifts to (measured from the object's start).
-    const [tx0, ty] = T([-0.08, 0]), [tx1] = T([0.08, 0]);
-    ctx.fillStyle = "#e6e9ed"; ctx.fillRect(tx0, ty, tx1 - tx0, 8);
-    ctx.strokeStyle = "#9aa4ae"; ctx.lineWidth = 1.5;
-    ctx.beginPath(); ctx.moveTo(tx0, ty); ctx.lineTo(tx1, ty); ctx.stroke();
-    const z0 = ee(0)[1], [, ly] = T([0, z0 + s.lift_height]);
-    ctx.setLineDash([3, 4]); ctx.strokeStyle = "#1a7f37"; ctx.lineWidth = 1;
-    ctx.beginPath(); ctx.moveTo(tx0, ly); ctx.lineTo(tx1, ly); ctx.stroke(); ctx.setLineDash([]);
-    ctx.fillStyle = "#1a7f37"; ctx.font = "12px system-ui, sans-serif";
-    ctx.fillText("lift " + (100 * s.lift_height).toFixed(0) + " cm", tx1 + 6, ly + 4);  // beside the hand
-    path(T, 0, n - 1, "rgba(31,111,235,0.25)", 2, [4, 4]);  // the object's path, faint
-    // The object.
-    const [oy, oz] = ee(frame), [cx, cy] = T([oy, oz]);
-    ctx.fillStyle = "rgba(191,135,0,0.35)"; ctx.strokeStyle = "#9a6700"; ctx.lineWidth = 2;
-    ctx.beginPath();
-    if (obj.kind === "box") ctx.rect(cx - half[0] * scale, cy - half[1] * scale, 2 * half[0] * scale, 2 * half[1] * scale);
-    else ctx.arc(cx, cy, obj.radius * scale, 0, 2 * Math.PI);
-    ctx.fill(); ctx.stroke();
-    // The palm.
-    const [py, pz] = s.palm[frame];
-    const [px0, pyTop] = T([py - s.palm_size[0] / 2, pz + s.palm_size[1] / 2]);
-    ctx.fillStyle = "#3b4450";
-    ctx.fillRect(px0, pyTop, s.palm_size[0] * scale, s.palm_size[1] * scale);
-    // The fingers: finger 2 stands behind finger 1 (same y, another x), drawn first, lighter.
-    const window0 = s.duration - s.force_window, t = frame * dt();
-    const inWindow = t >= window0 - 1e-9;
-    const fmax = Math.max(...q.outcome.slice(0, 3), 1e-9);
-    drawn = { frame, palm: s.palm[frame], object: [oy, oz], fingers: [0, 1, 2].map((f) => graspFinger(frame, f)) };
-    for (const f of [1, 0, 2]) {
-      const P = graspFinger(frame, f).map(T);
-      ctx.strokeStyle = FINGER_COLOURS[f]; ctx.globalAlpha = f === 1 ? 0.7 : 0.9;
-      ctx.lineWidth = Math.max(3, 2 * s.link_radius * scale); ctx.lineCap = "round";
-      ctx.beginPath(); P.forEach(([x, y], k) => (k ? ctx.lineTo(x, y) : ctx.moveTo(x, y))); ctx.stroke();
+    // Every track's whole path faint, and the part travelled so far.
+    for (const k of s.tracks) {
+      const colour = k.colour || DEFAULT_COLOUR.track;
+      ctx.globalAlpha = 0.25; line(T, k.positions, colour, 2, [4, 4]); ctx.globalAlpha = 1;
+      if (k.trail) line(T, k.positions.slice(0, frame + 1), colour, 2.5);
+      drawn.tracks[k.name] = rowAt(k.positions, frame);
+    }
+    for (const o of s.objects) {
+      const colour = o.colour || DEFAULT_COLOUR.object;
+      if (o.path && o.centres.length > 1) {
+        ctx.globalAlpha = 0.25; line(T, o.centres, DEFAULT_COLOUR.track, 2, [4, 4]); ctx.globalAlpha = 1;
+      }
+      const c = rowAt(o.centres, frame), [cx, cy] = T(c), [hx, hy] = halfOf(o);
+      drawn.objects[o.label] = c;
+      ctx.beginPath();
+      if (o.shape === "box") ctx.rect(cx - hx * scale, cy - hy * scale, 2 * hx * scale, 2 * hy * scale);
+      else ctx.arc(cx, cy, o.radius * scale, 0, 2 * Math.PI);
+      if (o.filled) { ctx.globalAlpha = o.fill_opacity; ctx.fillStyle = colour; ctx.fill(); ctx.globalAlpha = 1; }
+      if (!o.filled || o.fill_opacity < 1) { ctx.strokeStyle = colour; ctx.lineWidth = 2; ctx.stroke(); }
+    }
+    for (const m of s.markers) marker(T, m.at, m.colour || DEFAULT_COLOUR.marker, m.label, m.shape, m.radius);
+    // The chains at the current frame, in the scene's order (what stands behind comes first).
+    for (const c of s.chains) {
+      if (!c.joints.length) continue;
+      const colour = c.colour || DEFAULT_COLOUR.chain, P0 = rowAt(c.joints, frame), P = P0.map(T);
+      drawn.chains[c.name] = P0;
+      const width = c.width > 0 ? Math.max(3, c.width * scale) : 6;
+      ctx.strokeStyle = colour; ctx.lineWidth = width; ctx.lineCap = "round"; ctx.globalAlpha = 0.9;
+      ctx.beginPath(); P.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y))); ctx.stroke();
       ctx.globalAlpha = 1;
-      ctx.fillStyle = "#fff"; ctx.strokeStyle = FINGER_COLOURS[f]; ctx.lineWidth = 1.5;
-      for (const [x, y] of P.slice(0, 3)) { ctx.beginPath(); ctx.arc(x, y, 2.5, 0, 2 * Math.PI); ctx.fill(); ctx.stroke(); }
-      // The fingertip force (the outcome: its mean over the force window).
-      const [fx, fy] = P[3], force = q.outcome[f];
-      ctx.globalAlpha = inWindow ? 0.85 : 0.25;
-      ctx.fillStyle = "#cf222e";
-      ctx.beginPath(); ctx.arc(fx, fy, 3 + 11 * Math.sqrt(force / fmax), 0, 2 * Math.PI); ctx.fill();
-      ctx.globalAlpha = 1;
+      ctx.fillStyle = "#fff"; ctx.strokeStyle = colour; ctx.lineWidth = width > 4 ? 2 : 1.5;
+      const r = width > 4 ? 4 : 2.5;
+      for (const [x, y] of P.slice(0, -1)) { ctx.beginPath(); ctx.arc(x, y, r, 0, 2 * Math.PI); ctx.fill(); ctx.stroke(); }
     }
-    // The forces in numbers, in a corner (the fingertips of fingers 1 and 2 coincide here).
-    ctx.font = "12px system-ui, sans-serif"; ctx.textAlign = "right";
-    ctx.fillStyle = inWindow ? "#1d232b" : "#9aa4ae";
-    ctx.fillText("fingertip forces" + (inWindow ? "" : " (from t = " + window0.toFixed(1) + " s)"), cv.width - 10, 36);
-    [0, 1, 2].forEach((f) => {
-      ctx.fillStyle = FINGER_COLOURS[f];
-      ctx.fillText(s.fingers[f].name + "  " + q.outcome[f].toFixed(2) + " N", cv.width - 10, 52 + 15 * f);
+    // Outcome values where they act: strong in the window the outcome measures, faint before it.
+    const values = s.forces.map((f) => Math.max(0, q.outcome[f.outcome_index] || 0));
+    const fmax = Math.max(...values, 1e-9);
+    s.forces.forEach((f, i) => {
+      if (!f.at.length) return;
+      const [x, y] = T(rowAt(f.at, frame));
+      ctx.globalAlpha = t >= f.from_time - 1e-9 ? 0.85 : 0.25;
+      ctx.fillStyle = f.colour || DEFAULT_COLOUR.force;
+      ctx.beginPath(); ctx.arc(x, y, 3 + 11 * Math.sqrt(values[i] / fmax), 0, 2 * Math.PI); ctx.fill();
+      ctx.globalAlpha = 1;
     });
-    ctx.textAlign = "left";
-    // What is happening, and how high the object is.
-    let phase = "";
-    for (const [name, from] of s.phases) if (t >= from - 1e-9) phase = name;
-    ctx.fillStyle = "#1d232b"; ctx.font = "13px system-ui, sans-serif";
-    // The frames carry no rotation of the object: the outcome's rotation feature (if it has one)
-    // says how far it turned by the end.
-    const rot = s.outcome_names.length > 3 ? q.outcome[3] * 10 : null;
-    ctx.fillText(phase + " · object " + (100 * (oz - z0)).toFixed(1) + " cm above its start" +
-        (rot !== null && frame === n - 1 ? ", turned " + rot.toFixed(0) + "° by the end" : "") +
-        (inWindow ? " · forces: mean over the last " + s.force_window + " s" : ""), 10, 18);
+    // The moving bodies on top, at the current frame.
+    for (const k of s.tracks) {
+      const [x, y] = T(rowAt(k.positions, frame));
+      ctx.fillStyle = k.colour || DEFAULT_COLOUR.track; ctx.beginPath(); ctx.arc(x, y, 5.5, 0, 2 * Math.PI); ctx.fill();
+    }
+    // The forces in numbers, in a corner (where they act they may coincide on screen).
+    if (s.forces.length) {
+      const from = Math.min(...s.forces.map((f) => f.from_time)), inWindow = t >= from - 1e-9;
+      const colourOf = (f) => { const c = s.chains.find((x) => x.name === f.name); return c && c.colour ? c.colour : f.colour || DEFAULT_COLOUR.force; };
+      ctx.font = "12px system-ui, sans-serif"; ctx.textAlign = "right";
+      ctx.fillStyle = inWindow ? "#1d232b" : "#9aa4ae";
+      ctx.fillText("forces" + (inWindow ? "" : " (from t = " + from.toFixed(1) + " s)"), cv.width - 10, 36);
+      s.forces.slice().sort((a, b) => a.outcome_index - b.outcome_index).forEach((f, i) => {
+        ctx.fillStyle = colourOf(f);
+        ctx.fillText(f.name + "  " + (q.outcome[f.outcome_index] || 0).toFixed(2) + " " + f.unit, cv.width - 10, 52 + 15 * i);
+      });
+      ctx.textAlign = "left";
+    }
+    // What is happening: the task's caption of the frame, else the phase it is in.
+    let caption = s.captions.length === n ? s.captions[frame] : "";
+    if (!caption) for (const [name, from] of s.phases) if (t >= from - 1e-9) caption = name;
+    if (caption) { ctx.fillStyle = "#1d232b"; ctx.font = "13px system-ui, sans-serif"; ctx.fillText(caption, 10, 18); }
+    // The axes' names, in a corner.
+    if (s.x_axis || s.y_axis) {
+      ctx.fillStyle = "#9aa4ae"; ctx.font = "11px system-ui, sans-serif"; ctx.textAlign = "right";
+      ctx.fillText("→ " + s.x_axis + "   ↑ " + s.y_axis, cv.width - 10, 16); ctx.textAlign = "left";
+    }
+    if (timeline) timeLine(s, t);
+  }
+  // The time line under the scene: the phases, the times the markers are due, the windows of
+  // the forces and where the frame shown is.
+  function timeLine(s, t) {
+    const y = cv.height - 12, x0 = 10, x1 = cv.width - 10, X = (v) => x0 + Math.min(1, Math.max(0, v / s.duration)) * (x1 - x0);
+    ctx.strokeStyle = "#d5dae0"; ctx.lineWidth = 2; ctx.beginPath(); ctx.moveTo(x0, y); ctx.lineTo(x1, y); ctx.stroke();
+    for (const f of s.forces.slice(0, 1)) {
+      ctx.globalAlpha = 0.3; ctx.strokeStyle = f.colour || DEFAULT_COLOUR.force; ctx.lineWidth = 6;
+      ctx.beginPath(); ctx.moveTo(X(f.from_time), y); ctx.lineTo(x1, y); ctx.stroke(); ctx.globalAlpha = 1;
+    }
+    ctx.font = "10px system-ui, sans-serif"; ctx.fillStyle = "#69727d"; ctx.strokeStyle = "#9aa4ae"; ctx.lineWidth = 1;
+    for (const [name, from] of s.phases) {
+      const x = X(from);
+      ctx.beginPath(); ctx.moveTo(x, y - 5); ctx.lineTo(x, y + 5); ctx.stroke();
+      ctx.fillText(name, x + 3, y - 4);
+    }
+    for (const m of s.markers) {
+      if (m.time < 0) continue;
+      const x = X(m.time);
+      ctx.fillStyle = m.colour || DEFAULT_COLOUR.marker;
+      ctx.beginPath(); ctx.moveTo(x, y - 1); ctx.lineTo(x - 4, y + 7); ctx.lineTo(x + 4, y + 7); ctx.closePath(); ctx.fill();
+    }
+    ctx.fillStyle = "#1d232b"; ctx.fillRect(X(t) - 1, y - 6, 2, 12);
   }
   function drawGeneric() {
     const n = frames(), pts = [];
@@ -843,15 +822,18 @@ const viewer = (() => {
   function legend() {
     const l = $("legend");
     if (!q) { l.innerHTML = ""; return; }
-    const items = q.scene.kind === "five_link"
-        ? [["#3b4450", "arm"], ["#1f6feb", "end-effector path"], ["#cf222e", "via point"], ["#9a6700", "end effector at the via time"], ["#1a7f37", "goal (end of the motion)"]]
-        : q.scene.kind === "via_point"
-        ? [["#1f6feb", "path"], ["#cf222e", "via points"], ["#9a6700", "position at each via time"], ["#1a7f37", "goal"]]
-        : q.scene.kind === "grasp"
-        ? [["#3b4450", "finger 1, palm"], ["#8c959f", "finger 2 (behind finger 1)"], ["#8250df", "thumb"],
-           ["#9a6700", q.scene.object.label + " (its centre; no rotation in the frames)"], ["#1f6feb", "object's path"],
-           ["#cf222e", "fingertip force"], ["#1a7f37", "lift height"]]
-        : [["#1f6feb", "path"]];
+    const sc = q.scene;
+    let items = sc.legend && sc.legend.length ? sc.legend : [];
+    if (!items.length && sc.markers) {
+      // No legend in the task's words: name the primitives.
+      const seen = new Set(), add = (c, t) => { if (!seen.has(t)) { seen.add(t); items.push([c, t]); } };
+      for (const c of sc.chains) add(c.colour || DEFAULT_COLOUR.chain, c.name);
+      for (const k of sc.tracks) add(k.colour || DEFAULT_COLOUR.track, k.name);
+      for (const m of sc.markers) add(m.colour || DEFAULT_COLOUR.marker, m.legend);
+      for (const o of sc.objects) add(o.colour || DEFAULT_COLOUR.object, o.label);
+      for (const f of sc.forces.slice(0, 1)) add(f.colour || DEFAULT_COLOUR.force, "force");
+    }
+    if (!items.length) items = [["#1f6feb", "path"]];
     l.innerHTML = items.map(([c, t]) => '<span><i style="background:' + c + '"></i>' + t + "</span>").join("");
   }
   return {
@@ -973,10 +955,8 @@ function drawOutcome(q) {
   const span = hi - lo || 1;
   const x0 = Math.max(96, 8 + 6.6 * Math.max(0, ...(q.scene.outcome_names || []).map((t) => t.length))), x1 = W - 70;
   const X = (v) => x0 + (v - lo) / span * (x1 - x0);
-  const names = q.scene.kind === "five_link" ? o.map((_, i) => "joint " + (i + 1) + " (rad)")
-      : q.scene.kind === "via_point" && n === q.scene.via_points.length ? o.map((_, i) => "distance " + (i + 1))
-      : q.scene.kind === "grasp" && n === q.scene.outcome_names.length ? q.scene.outcome_names
-      : o.map((_, i) => "o" + (i + 1));
+  const given = q.scene.outcome_names || [];
+  const names = given.length === n ? given : o.map((_, i) => "o" + (i + 1));
   let s = '<line x1="' + X(0) + '" y1="4" x2="' + X(0) + '" y2="' + (n * rowH + 6) + '" stroke="#9aa4ae"/>';
   o.forEach((v, i) => {
     const y = 6 + i * rowH, a = X(Math.min(0, v)), b = X(Math.max(0, v));
