@@ -1,15 +1,15 @@
 #include "clients/expert/tty/terminal_drawing.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <exception>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 #include <vector>
 
-#include "services/wiring/config.h"
-#include "sim/five_link/five_link_task.h"
-#include "sim/via_point/via_point_task.h"
+#include "clients/expert/query_scene.h"
 
 namespace arl {
 namespace {
@@ -85,70 +85,110 @@ std::string drawOutcome(const arl::dds::RewardQuery& q) {
   return out.str();
 }
 
+namespace {
+
+Point at(const Eigen::MatrixXd& m, Eigen::Index row, Eigen::Index col = 0) {
+  return {m(row, col), m(row, col + 1)};
+}
+
+// The symbol of a marker: its shape, a ring by the initial of its legend ("G" goal, "S" start).
+char symbol(const SceneMarker& m) {
+  if (m.shape == SceneMarker::Shape::kPoint) return '*';
+  if (m.shape == SceneMarker::Shape::kCross) return 'X';
+  const std::string& name = m.legend.empty() ? m.label : m.legend;
+  return name.empty() ? 'O' : static_cast<char>(std::toupper(static_cast<unsigned char>(name[0])));
+}
+
+// Any task's scene in the grid, as the rollout ends: paths, tracks with their whole trail,
+// objects as outlines, chains as lines with their joints, and the markers on top.
+std::string drawScene(const Scene& s, int width, int height) {
+  std::vector<Point> all;
+  for (const ScenePath& p : s.paths)
+    for (Eigen::Index i = 0; i < p.points.rows(); ++i) all.push_back(at(p.points, i));
+  for (const SceneTrack& k : s.tracks)
+    for (Eigen::Index i = 0; i < k.positions.rows(); ++i) all.push_back(at(k.positions, i));
+  for (const SceneChain& c : s.chains) {
+    if (c.joints.rows() == 0) continue;
+    for (Eigen::Index j = 0; j + 1 < c.joints.cols(); j += 2)
+      all.push_back(at(c.joints, c.joints.rows() - 1, j));
+  }
+  for (const SceneObject& o : s.objects) {
+    if (o.centres.rows() == 0) continue;
+    const Point c = at(o.centres, o.centres.rows() - 1);
+    const double hx = o.shape == SceneObject::Shape::kBox ? o.half_size.x() : o.radius;
+    const double hy = o.shape == SceneObject::Shape::kBox ? o.half_size.y() : o.radius;
+    all.push_back({c.x - hx, c.y - hy});
+    all.push_back({c.x + hx, c.y + hy});
+  }
+  for (const SceneMarker& m : s.markers) all.push_back({m.at.x(), m.at.y()});
+  Grid grid(width, height, all);
+  for (const ScenePath& p : s.paths)
+    for (Eigen::Index i = 1; i < p.points.rows(); ++i)
+      grid.line(at(p.points, i - 1), at(p.points, i), p.dashed ? ':' : '-');
+  for (const SceneTrack& k : s.tracks)
+    for (Eigen::Index i = 1; i < k.positions.rows(); ++i)
+      grid.line(at(k.positions, i - 1), at(k.positions, i), '.');
+  for (const SceneObject& o : s.objects) {
+    if (o.centres.rows() == 0) continue;
+    const Point c = at(o.centres, o.centres.rows() - 1);
+    if (o.shape == SceneObject::Shape::kBox) {
+      const double hx = o.half_size.x(), hy = o.half_size.y();
+      const Point corners[4] = {
+          {c.x - hx, c.y - hy}, {c.x + hx, c.y - hy}, {c.x + hx, c.y + hy}, {c.x - hx, c.y + hy}};
+      for (int k = 0; k < 4; ++k) grid.line(corners[k], corners[(k + 1) % 4], '+');
+    } else {
+      for (int k = 0; k < 24; ++k) {
+        const double a = 2.0 * 3.141592653589793 * k / 24;
+        grid.put({c.x + o.radius * std::cos(a), c.y + o.radius * std::sin(a)}, '+');
+      }
+    }
+  }
+  for (const SceneChain& c : s.chains) {
+    if (c.joints.rows() == 0) continue;
+    const Eigen::Index last = c.joints.rows() - 1;
+    for (Eigen::Index j = 2; j + 1 < c.joints.cols(); j += 2)
+      grid.line(at(c.joints, last, j - 2), at(c.joints, last, j), '#');
+    for (Eigen::Index j = 0; j + 1 < c.joints.cols(); j += 2) grid.put(at(c.joints, last, j), 'o');
+  }
+  for (const SceneMarker& m : s.markers) grid.put({m.at.x(), m.at.y()}, symbol(m));
+
+  // The legend, one entry per kind of thing drawn.
+  std::string legend;
+  std::vector<std::string> seen;
+  const auto add = [&](const std::string& entry) {
+    if (std::find(seen.begin(), seen.end(), entry) != seen.end()) return;
+    seen.push_back(entry);
+    legend += "   " + entry;
+  };
+  for (const SceneTrack& k : s.tracks) add(". " + k.name);
+  if (!s.chains.empty()) {
+    std::string names;
+    for (const SceneChain& c : s.chains) names += (names.empty() ? "" : ", ") + c.name;
+    add("# " + names + " at the end");
+  }
+  for (const SceneObject& o : s.objects) {
+    if (!o.label.empty()) add("+ " + o.label);
+  }
+  for (const SceneMarker& m : s.markers) {
+    add(std::string(1, symbol(m)) + " " + (m.legend.empty() ? m.label : m.legend));
+  }
+  return grid.str() + " " + legend + "\n";
+}
+
+}  // namespace
+
 std::string drawRollout(const arl::dds::RewardQuery& q, int width, int height) {
   const arl::dds::DisplayTrajectory& t = q.trajectory();
   const std::vector<Point> ee = path(t);
   if (ee.empty()) return "  (this task sends no trajectory: judge it by its outcome)\n";
-  std::unique_ptr<Task> task;
   try {
-    task = makeTask(parseTaskConfig(q.task_config()));
+    return drawScene(queryScene(q.task_config(), t), width, height);
   } catch (const std::exception&) {
+    // A task this client does not know: the end effector's path alone.
   }
-  std::vector<Point> all = ee;
-  std::string legend = "  . path";
-  if (const auto* arm = dynamic_cast<const FiveLinkTask*>(task.get())) {
-    const FiveLinkOptions& o = arm->options();
-    const std::size_t n = t.joint_count(), f = t.frame_count();
-    std::vector<Point> joints{{0, 0}};
-    if (n > 0 && f > 0 && t.joint_angles().size() >= f * n) {
-      double a = 0, x = 0, y = 0;
-      for (std::size_t j = 0; j < n; ++j) {
-        a += t.joint_angles()[(f - 1) * n + j];
-        x += o.link_length * std::cos(a), y += o.link_length * std::sin(a);
-        joints.push_back({x, y});
-      }
-    }
-    Eigen::VectorXd goal = o.goal.size() ? o.goal : o.start;
-    if (goal.size() == 0) goal = Eigen::VectorXd::Zero(o.links);
-    const Eigen::Vector2d g = arm->endEffector(goal);
-    const std::size_t via =
-        t.duration() > 0 ? std::min<std::size_t>(ee.size() - 1,
-                                                 static_cast<std::size_t>(std::lround(
-                                                     o.via_time / t.duration() * (ee.size() - 1))))
-                         : 0;
-    for (const Point& p : joints) all.push_back(p);
-    all.push_back({o.target.x(), o.target.y()});
-    all.push_back({g.x(), g.y()});
-    Grid grid(width, height, all);
-    for (std::size_t i = 1; i < ee.size(); ++i) grid.line(ee[i - 1], ee[i], '.');
-    for (std::size_t j = 1; j < joints.size(); ++j) grid.line(joints[j - 1], joints[j], '#');
-    for (const Point& p : joints) grid.put(p, 'o');
-    grid.put(ee[via], '*');
-    grid.put({g.x(), g.y()}, 'G');
-    grid.put({o.target.x(), o.target.y()}, 'X');
-    return grid.str() + legend + "   # arm at the end   * end effector at t = " +
-           std::to_string(o.via_time).substr(0, 4) + " s   X via point   G goal\n";
-  }
-  if (const auto* via = dynamic_cast<const ViaPointTask*>(task.get())) {
-    const ViaPointOptions& o = via->options();
-    for (const auto& p : o.points) all.push_back({p.x(), p.y()});
-    all.push_back({o.start.x(), o.start.y()});
-    all.push_back({o.goal.x(), o.goal.y()});
-    Grid grid(width, height, all);
-    for (std::size_t i = 1; i < ee.size(); ++i) grid.line(ee[i - 1], ee[i], '.');
-    for (double tv : o.times) {
-      const auto k = static_cast<std::size_t>(
-          std::lround(tv / std::max(1e-9, t.duration()) * (ee.size() - 1)));
-      grid.put(ee[std::min(k, ee.size() - 1)], '*');
-    }
-    grid.put({o.start.x(), o.start.y()}, 'S');
-    grid.put({o.goal.x(), o.goal.y()}, 'G');
-    for (const auto& p : o.points) grid.put({p.x(), p.y()}, 'X');
-    return grid.str() + legend + "   * position at the via time   X via point   S start   G goal\n";
-  }
-  Grid grid(width, height, all);
+  Grid grid(width, height, ee);
   for (std::size_t i = 1; i < ee.size(); ++i) grid.line(ee[i - 1], ee[i], '.');
-  return grid.str() + legend + "\n";
+  return grid.str() + "  . path\n";
 }
 
 }  // namespace arl

@@ -1,6 +1,6 @@
 // Compact text drawings of a query for the terminal client: the outcome vector as bars, and the
-// rollout in a character grid (the five-link arm's final pose with its end-effector path, the via
-// point and the goal; the via-point task's path with its via points).
+// rollout's scene (sim/scene.h, from the task config through the registry) in a character grid
+// as it ends: chains as lines, tracks with their trails, objects as outlines, markers as symbols.
 #pragma once
 
 #include <string>
