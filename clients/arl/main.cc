@@ -2,11 +2,13 @@
 // draws several experiments' curves in one figure.
 #include <exception>
 #include <iostream>
+#include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
 #include "clients/arl/experiment_command.h"
 #include "clients/arl/run_command.h"
+#include "clients/arl/scene_command.h"
 #include "clients/arl/store_commands.h"
 #include "services/common/dds/emergency_stop.h"
 #include "services/common/dds/participant.h"
@@ -71,7 +73,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> dirs;
   std::string plot_out = "curves.svg", title = "ARL";
   CLI::App* plot = app.add_subcommand("plot", "Plot several experiment directories together");
-  plot->add_option("dirs", dirs, "DIR or DIR=LABEL, one per line of the plot")->required();
+  std::string scene_config;
+  std::vector<std::string> scene_sets;
+  plot->add_option("dirs", dirs, "DIR or DIR=LABEL, one per line of the plot");
+  plot->add_option("--scene", scene_config,
+                   "Instead: run the task of this config once at omega = 0 and draw its scene");
+  plot->add_option("--set", scene_sets, "With --scene: a text-format fragment merged over it");
   plot->add_option("--out", plot_out, "SVG file to write")->capture_default_str();
   plot->add_option("--title", title, "Figure title");
 
@@ -117,14 +124,19 @@ int main(int argc, char** argv) {
         arl::dds::exitProcess(1);
       }
       if (report.heard.empty()) {
-        std::cout << "no arl-hw-bridge" << of << " has announced itself on domain "
-                  << estop_domain << " (" << report.readers
+        std::cout << "no arl-hw-bridge" << of << " has announced itself on domain " << estop_domain
+                  << " (" << report.readers
                   << " stop reader(s) matched); the stop stays published only while this "
                      "command runs\n";
       }
       arl::dds::exitProcess(0);
     }
     if (*exp) return arl::runExperimentCommand(experiment);
+    if (*plot && !scene_config.empty()) {
+      return arl::runSceneCommand(scene_config, scene_sets,
+                                  plot->count("--out") ? plot_out : "scene.svg");
+    }
+    if (*plot && dirs.empty()) throw std::invalid_argument("arl plot needs DIRs or --scene CONFIG");
     if (*plot) return arl::runPlotCommand(dirs, plot_out, title);
     if (*runc) return arl::runRunCommand(run);
     if (*exportc) return arl::runExportCommand(export_dir, export_ratings);
