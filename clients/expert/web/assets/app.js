@@ -767,10 +767,11 @@ const viewer = (() => {
     let caption = s.captions.length === n ? s.captions[frame] : "";
     if (!caption) for (const [name, from] of s.phases) if (t >= from - 1e-9) caption = name;
     if (caption) { ctx.fillStyle = "#1d232b"; ctx.font = "13px system-ui, sans-serif"; ctx.fillText(caption, 10, 18); }
-    // The axes' names, in a corner.
+    // The axes' names.
     if (s.x_axis || s.y_axis) {
       ctx.fillStyle = "#9aa4ae"; ctx.font = "11px system-ui, sans-serif"; ctx.textAlign = "right";
-      ctx.fillText("→ " + s.x_axis + "   ↑ " + s.y_axis, cv.width - 10, 16); ctx.textAlign = "left";
+      // Bottom right, above the time line: the top holds the caption and the forces.
+      ctx.fillText("→ " + s.x_axis + "   ↑ " + s.y_axis, cv.width - 10, cv.height - (timeline ? 30 : 8)); ctx.textAlign = "left";
     }
     if (timeline) timeLine(s, t);
   }
