@@ -46,11 +46,16 @@ target_sources(arl_store PRIVATE common/record_convert.cc)
 target_link_libraries(arl_store PUBLIC arl_idl)
 arl_warnings(arl_store)
 
-# arl_service: what every service shell shares (command line, config loading).
-add_library(arl_service STATIC common/service_options.cc)
-target_include_directories(arl_service PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(arl_service PUBLIC arl_config arl_dds arl_report CLI11::CLI11)
-arl_warnings(arl_service)
+# arl_service_options: the command line every service shares (services/common, the ground floor).
+add_library(arl_service_options STATIC common/service_options.cc)
+target_include_directories(arl_service_options PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(arl_service_options PUBLIC arl_dds arl_proto CLI11::CLI11)
+arl_warnings(arl_service_options)
+target_link_libraries(arl_config PUBLIC arl_service_options)
+
+# arl_service: what every service shell shares (command line, config loading, reports).
+add_library(arl_service INTERFACE)
+target_link_libraries(arl_service INTERFACE arl_config arl_dds arl_report arl_service_options)
 
 # The reward service's rating bookkeeping: plain C++, unit-tested without DDS.
 add_library(arl_rating_book STATIC reward_model/service/rating_book.cc)

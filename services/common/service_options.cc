@@ -3,7 +3,6 @@
 #include <cctype>
 #include <stdexcept>
 
-#include "services/wiring/config.h"
 #include "services/common/dds/security.h"
 
 namespace arl {
@@ -36,11 +35,6 @@ void validateExperimentId(const std::string& id) {
       throw std::invalid_argument("experiment id '" + id + "' may only use [A-Za-z0-9._-]");
     }
   }
-}
-
-pb::ExperimentConfig loadServiceConfig(const ServiceOptions& options) {
-  validateExperimentId(options.experiment);
-  return loadConfig(options.config, options.sets);
 }
 
 }  // namespace arl

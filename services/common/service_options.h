@@ -22,8 +22,6 @@ struct ServiceOptions {
 void addServiceOptions(CLI::App& app, ServiceOptions& options);
 // --security DIR, for executables without the full ServiceOptions.
 void addSecurityOption(CLI::App& app, std::string& dir);
-// Loads and validates the config; also checks the experiment id (it is a DDS key).
-pb::ExperimentConfig loadServiceConfig(const ServiceOptions& options);
 // Throws std::invalid_argument unless 1-64 characters of [A-Za-z0-9._-].
 void validateExperimentId(const std::string& id);
 

@@ -194,6 +194,11 @@ pb::TaskConfig parseTaskConfig(const std::string& text) {
   return task;
 }
 
+pb::ExperimentConfig loadServiceConfig(const ServiceOptions& options) {
+  validateExperimentId(options.experiment);
+  return loadConfig(options.config, options.sets);
+}
+
 std::string acquisitionName(const pb::ExperimentConfig& c) {
   return pb::AcquisitionKind_Name(c.acquisition());
 }

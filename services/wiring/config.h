@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "arl.pb.h"
+#include "services/common/service_options.h"
 #include "services/experiment/experiment.h"
 #include "sim/task_kind.h"  // ConfigError
 
@@ -28,5 +29,8 @@ std::string taskName(const pb::ExperimentConfig& config);
 std::string taskConfigText(const pb::TaskConfig& task);
 pb::TaskConfig parseTaskConfig(const std::string& text);
 std::string acquisitionName(const pb::ExperimentConfig& config);
+// A service's config from its command line (services/common/service_options.h); also checks the
+// experiment id (it is a DDS key).
+pb::ExperimentConfig loadServiceConfig(const ServiceOptions& options);
 
 }  // namespace arl
