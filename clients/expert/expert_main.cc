@@ -15,10 +15,10 @@
 #include "clients/expert/tty/tty_expert.h"
 #include "clients/expert/web/access_token.h"
 #include "clients/expert/web/web_server.h"
-#include "services/wiring/config.h"
 #include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
+#include "services/wiring/config.h"
 
 namespace {
 

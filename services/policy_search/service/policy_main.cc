@@ -8,6 +8,7 @@
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
 #include "services/policy_search/service/policy_service.h"
+#include "services/wiring/config.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"arl-policy: REPS policy search of one ARL experiment, over DDS"};

@@ -3,11 +3,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include "services/wiring/config.h"
 #include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
 #include "services/reward_model/service/reward_service.h"
+#include "services/wiring/config.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"arl-reward: GP reward model and acquisition algorithm of one ARL experiment"};
