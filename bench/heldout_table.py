@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Prints the held-out table of docs/RESULTS.md from bench/heldout.sh's output folder: each
-variant with the default recipe next to its vanilla run, and the floors of issue 7."""
+variant with the default recipe next to its vanilla run, and the floors of issues 7 and 16."""
 import json
 import pathlib
 import statistics
@@ -32,18 +32,24 @@ def pair(*names):
 names = sorted({p.parent.name.split(".")[0] for p in root.glob("*/summary.json")})
 five = [n for n in names if n.startswith("five_link")]
 via = [n for n in names if n.startswith("via")]
+throw = [n for n in names if n.startswith("throw")]
 
-if five:
-    print("| five-link variant | seeds | ARL-PI (mean ± std, worst seed) | queries median | vanilla | ARL − vanilla | floor: ≥ 970, within 15 of vanilla |")
+def beside_vanilla(title, names, floor_words, ok):
+    """A table of each variant's default recipe next to its vanilla run; ok(a, v) is its floor."""
+    print(f"| {title} | seeds | ARL-PI (mean ± std, worst seed) | queries median | vanilla | ARL − vanilla | floor: {floor_words} |")
     print("|---|---|---|---|---|---|---|")
-    for n in five:
+    for n in names:
         runs = pair(n, n + ".vanilla")
         if not runs:
             continue
         a, v = runs
-        ok = a["mean"] >= 970 and a["mean"] >= v["mean"] - 15
         print(f"| {n} | {a['seeds']} | {a['mean']:.1f} ± {a['std']:.1f} (worst {a['min']:.1f}) | {a['q_median']:g} "
-              f"| {v['mean']:.1f} ± {v['std']:.1f} | {a['mean'] - v['mean']:+.1f} | {'met' if ok else 'NOT met'} |")
+              f"| {v['mean']:.1f} ± {v['std']:.1f} | {a['mean'] - v['mean']:+.1f} | {'met' if ok(a, v) else 'NOT met'} |")
+
+
+if five:
+    beside_vanilla("five-link variant", five, "≥ 970, within 15 of vanilla",
+                   lambda a, v: a["mean"] >= 970 and a["mean"] >= v["mean"] - 15)
     qs = [load(n)["q_median"] for n in five if load(n)]
     print(f"\nMedian of the per-variant query medians: {statistics.median(qs):g} (floor ≤ 60).\n")
 
@@ -63,7 +69,12 @@ if via:
               f"| {b10['mean']:.1f} ± {b10['std']:.1f} ({b10['min']:.1f}) "
               f"| {v['mean']:.1f} ± {v['std']:.1f} ({v['min']:.1f}) | {', '.join(verdict)} |")
 
+if throw:
+    beside_vanilla("throw variant", throw, "within 15 of vanilla, queries median ≤ 60",
+                   lambda a, v: a["mean"] >= v["mean"] - 15 and a["q_median"] <= 60)
+    print()
+
 if missing:
     sys.exit(f"{root}: no summary.json for {', '.join(missing)}: the table is incomplete")
-if not five and not via:
+if not five and not via and not throw:
     sys.exit(f"{root}: no results at all")

@@ -1,5 +1,5 @@
 # arl_sim: what every task stands on: DMPs, the ODE world, the Task interface and its default scene.
-add_library(arl_sim STATIC dmp.cc task.cc ode_world.cc)
+add_library(arl_sim STATIC dmp.cc task.cc ode_world.cc planar_arm.cc)
 target_include_directories(arl_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_sim PUBLIC Eigen3::Eigen PRIVATE PkgConfig::ODE)
 arl_warnings(arl_sim)

@@ -33,6 +33,12 @@ std::vector<ReportFile> TaskKind::reportFiles(const pb::ExperimentConfig&,
   return {};
 }
 
+Eigen::VectorXd toVector(const google::protobuf::RepeatedField<double>& values) {
+  Eigen::VectorXd v(values.size());
+  for (int i = 0; i < values.size(); ++i) v[i] = values.Get(i);
+  return v;
+}
+
 pb::JointTrajectory jointTrajectory(const DmpTrajectory& desired) {
   pb::JointTrajectory t;
   t.set_joints(static_cast<std::uint32_t>(desired.position.cols()));

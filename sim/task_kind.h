@@ -86,6 +86,9 @@ class TaskKind {
                                               const std::vector<SeedRollouts>& runs) const;
 };
 
+// A repeated double field of a config message (joint angles, lengths) as a vector.
+Eigen::VectorXd toVector(const google::protobuf::RepeatedField<double>& values);
+
 // A joint-space DMP's desired trajectory as the bridge sends it (positions, velocities per step).
 pb::JointTrajectory jointTrajectory(const DmpTrajectory& desired);
 

@@ -7,12 +7,6 @@
 namespace arl {
 namespace {
 
-Eigen::VectorXd toVector(const google::protobuf::RepeatedField<double>& r) {
-  Eigen::VectorXd v(r.size());
-  for (int i = 0; i < r.size(); ++i) v[i] = r.Get(i);
-  return v;
-}
-
 FiveLinkOptions fiveLinkOptions(const pb::FiveLinkConfig& f) {
   FiveLinkOptions o;
   o.links = static_cast<int>(f.links());

@@ -5,13 +5,9 @@
 #include <string>
 
 #include "sim/ode_world.h"
+#include "sim/planar_arm.h"
 
 namespace arl {
-namespace {
-
-constexpr double kPi = 3.141592653589793;
-
-}  // namespace
 
 FiveLinkTask::FiveLinkTask(FiveLinkOptions options)
     : options_(std::move(options)),
@@ -72,75 +68,34 @@ Rollout FiveLinkTask::execute(const Eigen::VectorXd& omega, const Eigen::VectorX
 
   const OdeWorld sim;
   dWorldSetGravity(sim.world(), 0, 0, 0);  // the arm moves in a horizontal plane
-  std::vector<dBodyID> bodies;
-  std::vector<dJointID> hinges;
-  const double l = options_.link_length;
-  double angle = 0.0;
-  Eigen::Vector2d base = Eigen::Vector2d::Zero();
-  for (int i = 0; i < n; ++i) {
-    angle += options_.start[i];
-    const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
-    const Eigen::Vector2d centre = base + 0.5 * l * dir;
-    dBodyID b = dBodyCreate(sim.world());
-    dMass mass;
-    dMassSetBoxTotal(&mass, options_.link_mass, l, 0.05, 0.05);
-    dBodySetMass(b, &mass);
-    dBodySetPosition(b, centre.x(), centre.y(), 0.0);
-    dMatrix3 r;
-    dRFromAxisAndAngle(r, 0, 0, 1, angle);
-    dBodySetRotation(b, r);
-    dJointID h = dJointCreateHinge(sim.world(), sim.joints());
-    dJointAttach(h, b, i == 0 ? nullptr : bodies.back());  // body1 = child: + angle is CCW
-    dJointSetHingeAnchor(h, base.x(), base.y(), 0.0);
-    dJointSetHingeAxis(h, 0, 0, 1);
-    dJointSetHingeParam(h, dParamFMax, options_.max_torque);
-    bodies.push_back(b);
-    hinges.push_back(h);
-    base += l * dir;
-  }
+  PlanarArm arm(sim, Eigen::VectorXd::Constant(n, options_.link_length), options_.link_mass,
+                options_.start, Eigen::Vector2d::Zero(), options_.max_torque);
 
-  Eigen::VectorXd q(n);
-  // ODE reports hinge angles in [-pi, pi]: unwrap them against the previous reading, so that a
-  // joint turning past pi keeps a continuous angle (the servo and the outcome would jump 2 pi).
-  Eigen::VectorXd raw_previous = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd unwrapped = Eigen::VectorXd::Zero(n);
   Eigen::MatrixXd joint_log(steps + 1, n);
   Eigen::MatrixXd ee_log(steps + 1, 2);
   Rollout out;
   auto sense = [&](int s) {
-    for (int i = 0; i < n; ++i) {
-      // Hinge angles read zero in the configuration the joints were attached in: the start.
-      const double raw = dJointGetHingeAngle(hinges[static_cast<std::size_t>(i)]);
-      unwrapped[i] += std::remainder(raw - raw_previous[i], 2.0 * kPi);
-      raw_previous[i] = raw;
-      q[i] = options_.start[i] + unwrapped[i];
-    }
-    dVector3 tip;
-    dBodyGetRelPointPos(bodies.back(), 0.5 * l, 0, 0, tip);
-    joint_log.row(s) = q.transpose();
-    ee_log(s, 0) = tip[0];
-    ee_log(s, 1) = tip[1];
+    joint_log.row(s) = arm.sense().transpose();
+    ee_log.row(s) = arm.tip().transpose();
   };
   for (int s = 0; s <= steps; ++s) {
     sense(s);
     if (s == via_step) {
+      const Eigen::VectorXd q = joint_log.row(s).transpose();
       out.outcome = q;
       // The kinematics of the measured joint angles, so that the truth is a function of the
       // outcome (it agrees with ODE's body positions to the joints' constraint error).
       out.ground_truth = reward(endEffector(q));
     }
     if (s == steps) break;
-    for (int i = 0; i < n; ++i) {
-      // PD servo on ODE's implicit hinge motor: velocity command q'_d + kp (q_d - q), reached
-      // within the torque limit. An explicit torque PD on these light links needs damping
-      // gains that are unstable at a 1 ms step; the motor's damping is implicit. The
-      // feed-forward is the velocity over the coming step, q'_d(s + 1): the DMP's semi-implicit
-      // Euler moves q_d by exactly dt q'_d(s + 1), so the arm then lands on q_d(s + 1) instead
-      // of lagging it by dt^2 q''_d per step.
-      const double command =
-          desired.velocity(s + 1, i) + options_.kp * (desired.position(s, i) - q[i]);
-      dJointSetHingeParam(hinges[static_cast<std::size_t>(i)], dParamVel, command);
-    }
+    // PD servo on ODE's implicit hinge motor: velocity command q'_d + kp (q_d - q), reached
+    // within the torque limit. An explicit torque PD on these light links needs damping gains
+    // that are unstable at a 1 ms step; the motor's damping is implicit. The feed-forward is the
+    // velocity over the coming step, q'_d(s + 1): the DMP's semi-implicit Euler moves q_d by
+    // exactly dt q'_d(s + 1), so the arm then lands on q_d(s + 1) instead of lagging it by
+    // dt^2 q''_d per step.
+    arm.drive(desired.velocity.row(s + 1).transpose(), desired.position.row(s).transpose(),
+              options_.kp);
     dWorldStep(sim.world(), dt);
   }
 

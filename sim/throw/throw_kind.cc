@@ -7,12 +7,6 @@
 namespace arl {
 namespace {
 
-Eigen::VectorXd toVector(const google::protobuf::RepeatedField<double>& r) {
-  Eigen::VectorXd v(r.size());
-  for (int i = 0; i < r.size(); ++i) v[i] = r.Get(i);
-  return v;
-}
-
 ThrowOptions throwOptions(const pb::ThrowConfig& t) {
   ThrowOptions o;
   o.links = static_cast<int>(t.links());

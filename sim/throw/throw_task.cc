@@ -7,11 +7,11 @@
 #include <vector>
 
 #include "sim/ode_world.h"
+#include "sim/planar_arm.h"
 
 namespace arl {
 namespace {
 
-constexpr double kPi = 3.141592653589793;
 constexpr double kGravity = 9.81;  // m/s^2, along -y
 
 // The default wind-up (ThrowOptions::start): the upper arm raised, the forearm (with 3 links,
@@ -172,34 +172,11 @@ Rollout ThrowTask::simulate(const Eigen::VectorXd& omega, const Eigen::VectorXd&
   // No collision space at all: the links pass through each other and the ground, the ball is
   // released in free space and its landing is computed against the plane y = 0, so no contact
   // can make a rollout depend on ODE's contact ordering.
-  std::vector<dBodyID> bodies;
-  std::vector<dJointID> hinges;
-  double angle = 0.0;
-  Eigen::Vector2d base(0.0, options_.base_height);
-  for (int i = 0; i < n; ++i) {
-    const double l = options_.link_lengths[i];
-    angle += options_.start[i];
-    const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
-    const Eigen::Vector2d centre = base + 0.5 * l * dir;
-    dBodyID b = dBodyCreate(sim.world());
-    dMass mass;
-    dMassSetBoxTotal(&mass, options_.link_mass, l, 0.05, 0.05);
-    dBodySetMass(b, &mass);
-    dBodySetPosition(b, centre.x(), centre.y(), 0.0);
-    dMatrix3 r;
-    dRFromAxisAndAngle(r, 0, 0, 1, angle);
-    dBodySetRotation(b, r);
-    dJointID h = dJointCreateHinge(sim.world(), sim.joints());
-    dJointAttach(h, b, i == 0 ? nullptr : bodies.back());  // body1 = child: + angle is CCW
-    dJointSetHingeAnchor(h, base.x(), base.y(), 0.0);
-    dJointSetHingeAxis(h, 0, 0, 1);
-    // The servo tracks the DMP exactly while the torque it needs stays below this limit; the
-    // ball's weight and inertia then change the throw only once the limit binds.
-    dJointSetHingeParam(h, dParamFMax, options_.max_torque);
-    bodies.push_back(b);
-    hinges.push_back(h);
-    base += l * dir;
-  }
+  // The servo tracks the DMP exactly while the torque it needs stays below max_torque; the
+  // ball's weight and inertia then change the throw only once the limit binds.
+  PlanarArm arm(sim, options_.link_lengths, options_.link_mass, options_.start,
+                Eigen::Vector2d(0.0, options_.base_height), options_.max_torque);
+  const Eigen::Vector2d base = arm.startTip();
   // The ball, fixed at the hand: it loads the arm until the release.
   dBodyID ball = dBodyCreate(sim.world());
   {
@@ -209,14 +186,9 @@ Rollout ThrowTask::simulate(const Eigen::VectorXd& omega, const Eigen::VectorXd&
     dBodySetPosition(ball, base.x(), base.y(), 0.0);
   }
   dJointID grip = dJointCreateFixed(sim.world(), sim.joints());
-  dJointAttach(grip, ball, bodies.back());
+  dJointAttach(grip, ball, arm.link(n - 1));
   dJointSetFixed(grip);
 
-  Eigen::VectorXd q(n);
-  // ODE reports hinge angles in [-pi, pi]: unwrap them against the previous reading (as
-  // five-link), so that a joint turning past pi keeps a continuous angle.
-  Eigen::VectorXd raw_previous = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd unwrapped = Eigen::VectorXd::Zero(n);
   std::vector<Eigen::VectorXd> joint_log;
   joint_log.reserve(static_cast<std::size_t>(dmp_steps) + 1);
   Eigen::Vector2d ball_position[2];
@@ -227,13 +199,7 @@ Rollout ThrowTask::simulate(const Eigen::VectorXd& omega, const Eigen::VectorXd&
   Eigen::Vector2d release_velocity = Eigen::Vector2d::Zero();
   int last_step = dmp_steps;  // grows to the landing once the flight is known
   for (int s = 0;; ++s) {
-    for (int i = 0; i < n; ++i) {
-      // Hinge angles read zero in the configuration the joints were attached in: the start.
-      const double raw = dJointGetHingeAngle(hinges[static_cast<std::size_t>(i)]);
-      unwrapped[i] += std::remainder(raw - raw_previous[i], 2.0 * kPi);
-      raw_previous[i] = raw;
-      q[i] = options_.start[i] + unwrapped[i];
-    }
+    const Eigen::VectorXd& q = arm.sense();
     joint_log.push_back(q);
     if (!released && s >= release_step) {
       const dReal* p = dBodyGetPosition(ball);
@@ -257,14 +223,12 @@ Rollout ThrowTask::simulate(const Eigen::VectorXd& omega, const Eigen::VectorXd&
       }
     }
     if (released && s >= last_step) break;
-    for (int i = 0; i < n; ++i) {
-      // The five-link servo on ODE's implicit hinge motor, the feed-forward the velocity over
-      // the coming step (see five_link_task.cc); after the DMP it holds the DMP's last position.
-      const bool moving = s < dmp_steps;
-      const double command = (moving ? desired.velocity(s + 1, i) : 0.0) +
-                             options_.kp * (desired.position(std::min(s, dmp_steps), i) - q[i]);
-      dJointSetHingeParam(hinges[static_cast<std::size_t>(i)], dParamVel, command);
-    }
+    // The five-link servo, the feed-forward the velocity over the coming step (see
+    // five_link_task.cc); after the DMP it holds the DMP's last position.
+    const bool moving = s < dmp_steps;
+    arm.drive(moving ? Eigen::VectorXd(desired.velocity.row(s + 1).transpose())
+                     : Eigen::VectorXd::Zero(n),
+              desired.position.row(std::min(s, dmp_steps)).transpose(), options_.kp);
     dWorldStep(sim.world(), dt);
   }
 
