@@ -81,3 +81,18 @@ class Session:
 def keys(d, *ks):
     """Types ks into whatever has the focus on d's page (as a person's keyboard does)."""
     ActionChains(d).send_keys(*ks).perform()
+
+
+def colour_pixels(d, rgb, tol=40, box=None, canvas="viewer"):
+    """The opaque-ish pixels of d's canvas (by id) within tol of rgb in every channel; with box
+    (x0, y0, x1, y1 in canvas pixels), of that part of the canvas only."""
+    return d.execute_script("""
+      const c = document.getElementById(arguments[0]), b = arguments[1] || [0, 0, c.width, c.height];
+      const x0 = Math.max(0, Math.floor(b[0])), y0 = Math.max(0, Math.floor(b[1]));
+      const w = Math.min(c.width, Math.ceil(b[2])) - x0, h = Math.min(c.height, Math.ceil(b[3])) - y0;
+      if (w <= 0 || h <= 0) return 0;
+      const d = c.getContext('2d').getImageData(x0, y0, w, h).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4)
+        if (Math.abs(d[i] - %d) < %d && Math.abs(d[i + 1] - %d) < %d && Math.abs(d[i + 2] - %d) < %d && d[i + 3] > 200) ++n;
+      return n;""" % (rgb[0], tol, rgb[1], tol, rgb[2], tol), canvas, list(box) if box else None)

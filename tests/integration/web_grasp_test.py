@@ -15,6 +15,7 @@ import sys
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 
+import browser_lib
 from browser_lib import Session, keys
 
 URL, SHOTS = sys.argv[1:3]
@@ -59,13 +60,7 @@ def kinematics(q, frame, f):
 
 
 def colour_pixels(rgb, tol=40):
-    """Opaque-ish canvas pixels within tol of rgb in every channel."""
-    return js("""
-      const c = document.getElementById('viewer'), d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4)
-        if (Math.abs(d[i] - %d) < %d && Math.abs(d[i + 1] - %d) < %d && Math.abs(d[i + 2] - %d) < %d && d[i + 3] > 200) ++n;
-      return n;""" % (rgb[0], tol, rgb[1], tol, rgb[2], tol))
+    return browser_lib.colour_pixels(driver, rgb, tol)
 
 
 try:
