@@ -586,7 +586,8 @@ function skip() {
 const viewer = (() => {
   const cv = $("viewer"), ctx = cv.getContext("2d");
   let q = null, frame = 0, playing = true, last = 0, acc = 0;
-  let drawn = null;  // the world geometry last drawn (chains, tracks, objects by name), for tests
+  let drawn = null;  // the world geometry last drawn (chains, tracks, objects by name; markers and
+                     // paths also where on the canvas, in canvas pixels), for tests
   const frames = () => (q ? q.trajectory.frame_count : 0);
   const dt = () => (q && frames() > 1 ? q.trajectory.duration / (frames() - 1) : 0.02);
 
@@ -690,9 +691,10 @@ const viewer = (() => {
     const timeline = s.duration > 0 && (s.phases.length > 0 || timed.length > 0 || s.forces.length > 0);
     const T = fit(pts, timeline ? 24 : 0), scale = T.scale;
     if (scale < cv.width) grid(T);  // a unit grid only where a unit fits on the canvas
-    drawn = { frame, chains: {}, tracks: {}, objects: {} };
+    drawn = { frame, chains: {}, tracks: {}, objects: {}, markers: {}, paths: {} };
     for (const p of s.paths) {
       const colour = p.colour || DEFAULT_COLOUR.path;
+      drawn.paths[p.name] = { points: p.points, canvas: p.points.map(T) };
       line(T, p.points, colour, 1.5, p.dashed ? [3, 4] : []);
       if (p.label && p.points.length) {
         const [x, y] = T(p.points[p.points.length - 1]);
@@ -720,7 +722,10 @@ const viewer = (() => {
       if (o.filled) { ctx.globalAlpha = o.fill_opacity; ctx.fillStyle = colour; ctx.fill(); ctx.globalAlpha = 1; }
       if (!o.filled || o.fill_opacity < 1) { ctx.strokeStyle = colour; ctx.lineWidth = 2; ctx.stroke(); }
     }
-    for (const m of s.markers) marker(T, m.at, m.colour || DEFAULT_COLOUR.marker, m.label, m.shape, m.radius);
+    for (const m of s.markers) {
+      marker(T, m.at, m.colour || DEFAULT_COLOUR.marker, m.label, m.shape, m.radius);
+      drawn.markers[m.label] = { at: m.at, canvas: T(m.at), radius: m.radius > 0 ? Math.max(4, m.radius * scale) : 7 };
+    }
     // The chains at the current frame, in the scene's order (what stands behind comes first).
     for (const c of s.chains) {
       if (!c.joints.length) continue;
