@@ -361,6 +361,8 @@ Scene ThrowTask::scene(const Trajectory& trajectory) const {
     landing.at = Eigen::Vector2d(trajectory.end_effector(frames - 1, 0), 0.0);
     landing.label = "landing";
     landing.time = trajectory.duration;
+    // Not the basket's red: the legend and the time line tell the two apart.
+    landing.colour = "#bc4c00";
     s.markers.push_back(landing);
     far = std::max(far, landing.at.x());
   }
@@ -371,6 +373,11 @@ Scene ThrowTask::scene(const Trajectory& trajectory) const {
   if (flight_start >= 0.0) s.phases.push_back({"flight", flight_start});
   s.outcome_names.push_back("landing x (m)");
   if (options_.contextual) s.outcome_names.push_back("basket (m)");
+  // The arm's constants, for a reader that checks the drawn chain against the joint angles.
+  s.parameters = {
+      {"link_length", {options_.link_lengths.data(), options_.link_lengths.data() + n}},
+      {"base_height", {options_.base_height}},
+      {"ball_radius", {options_.ball_radius}}};
   return s;
 }
 
