@@ -88,6 +88,11 @@ add_test(NAME integration.web_grasp
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_grasp.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_grasp_screens)
 set_tests_properties(integration.web_grasp PROPERTIES LABELS integration TIMEOUT 300)
+# The page draws the throwing task from its generic scene: the arm, the ball's flight, the basket.
+add_test(NAME integration.web_throw
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_throw.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/web_throw_screens)
+set_tests_properties(integration.web_throw PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME integration.web_claims
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_claims.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_claims_screens)
