@@ -58,6 +58,10 @@ class Frame {
     scale_ = std::min(w / (x1_ - x0_), h / (y1_ - y0_));
     ox_ = kLeft + (w - scale_ * (x1_ - x0_)) / 2 - scale_ * x0_;
     oy_ = kTop + (h + scale_ * (y1_ - y0_)) / 2 + scale_ * y0_;
+    // The range the box shows (wider than the data along one axis, the scales being equal):
+    // what the axes' end labels must read.
+    x0_ = (kLeft - ox_) / scale_, x1_ = (kLeft + w - ox_) / scale_;
+    y0_ = (oy_ - kTop - h) / scale_, y1_ = (oy_ - kTop) / scale_;
   }
   double x(double wx) const { return ox_ + scale_ * wx; }
   double y(double wy) const { return oy_ - scale_ * wy; }

@@ -83,6 +83,21 @@ def keys(d, *ks):
     ActionChains(d).send_keys(*ks).perform()
 
 
+def rate_by_keyboard(session, d, value):
+    """Rates the query on show by typing `value` and Enter, as a person does, confirming a
+    "surprise" (a rating far from the model's prediction) with a second Enter; waits for the
+    service's acceptance."""
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+    ack = lambda: d.find_element(By.ID, "ack").get_attribute("data-verdict")
+    d.find_element(By.TAG_NAME, "body").click()
+    keys(d, *value, Keys.ENTER)
+    v = session.wait(lambda: ack() in ("accepted", "surprise") and ack(), "the ack of " + value)
+    if v == "surprise":
+        keys(d, Keys.ENTER)
+        session.wait(lambda: ack() == "accepted", "the ack of " + value)
+
+
 def colour_pixels(d, rgb, tol=40, box=None, canvas="viewer"):
     """The opaque-ish pixels of d's canvas (by id) within tol of rgb in every channel; with box
     (x0, y0, x1, y1 in canvas pixels), of that part of the canvas only."""

@@ -76,3 +76,24 @@ wait_for() {
     sleep 0.1
   done
 }
+
+# web_first_query CFG SET E EXPERT TEST_PY SHOTS: one experiment E over DDS (arl-reward, one ODE
+# worker, arl-expert web for EXPERT, arl-policy) whose first query TEST_PY (headless Chromium:
+# TEST_PY URL SHOTS) checks as drawn and rates 500; the rating must be stored under EXPERT.
+web_first_query() {
+  local cfg=$1 set=$2 e=$3 expert=$4 test_py=$5 shots=$6 url
+  start reward "$BIN/arl-reward" --domain $DOMAIN --experiment "$e" "$cfg" --set "$set"
+  start worker "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id "$e-w1" --experiment "$e"
+  start web "$BIN/arl-expert" web --domain $DOMAIN --experiment "$e" --expert-id "$expert" \
+    --listen 127.0.0.1:0
+  wait_for "$WORK/web.log" "rating page for $expert at http://127.0.0.1:" 30
+  url=$(grep -o 'http://127.0.0.1:[0-9]*/' "$WORK/web.log")
+  start policy "$BIN/arl-policy" --domain $DOMAIN --experiment "$e" "$cfg" --set "$set" \
+    --out "$WORK/out" --no-progress
+  /usr/bin/python3 "$test_py" "$url" "$shots" > "$WORK/browser.log" 2>&1 ||
+    { cat "$WORK/browser.log"; fail "the browser side failed (screenshots in $shots)"; }
+  cat "$WORK/browser.log"
+  wait "$PID_policy" || fail "arl-policy failed"
+  awk -F, -v who="$expert" 'NR == 2 && $3 == 500 && $5 == who && $6 == "web" { ok = 1 } END { exit !ok }' \
+    "$WORK/out/queries-1.csv" || { cat "$WORK/out/queries-1.csv"; fail "the rating of 500 is not stored"; }
+}

@@ -7,20 +7,6 @@
 source "$(dirname "$0")/lib.sh" "$@"
 SHOTS=${3:-$WORK/shots}
 rm -rf "$SHOTS"
-CFG="$SRC/configs/grasp_box.txtpb"
-SET='total_rollouts: 15 query { budget: 1 initial_ratings: 1 }'
-E=web-grasp
-start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CFG" --set "$SET"
-start worker "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w1 --experiment $E
-start web "$BIN/arl-expert" web --domain $DOMAIN --experiment $E --expert-id gina --listen 127.0.0.1:0
-wait_for "$WORK/web.log" "rating page for gina at http://127.0.0.1:" 30
-URL=$(grep -o 'http://127.0.0.1:[0-9]*/' "$WORK/web.log")
-start policy "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CFG" --set "$SET" \
-  --out "$WORK/out" --no-progress
-/usr/bin/python3 "$SRC/tests/integration/web_grasp_test.py" "$URL" "$SHOTS" > "$WORK/browser.log" 2>&1 ||
-  { cat "$WORK/browser.log"; fail "the browser side failed (screenshots in $SHOTS)"; }
-cat "$WORK/browser.log"
-wait "$PID_policy" || fail "arl-policy failed"
-awk -F, 'NR == 2 && $3 == 500 && $5 == "gina" && $6 == "web" { ok = 1 } END { exit !ok }' \
-  "$WORK/out/queries-1.csv" || { cat "$WORK/out/queries-1.csv"; fail "the rating of 500 is not stored"; }
+web_first_query "$SRC/configs/grasp_box.txtpb" 'total_rollouts: 15 query { budget: 1 initial_ratings: 1 }' web-grasp gina \
+  "$SRC/tests/integration/web_grasp_test.py" "$SHOTS"
 echo "web_grasp: passed (screenshots in $SHOTS)"

@@ -13,10 +13,9 @@ import math
 import sys
 
 from selenium.webdriver.common.by import By
-from selenium.webdriver.common.keys import Keys
 
 import browser_lib
-from browser_lib import Session, keys
+from browser_lib import Session, rate_by_keyboard
 
 URL, SHOTS = sys.argv[1:3]
 S = Session(SHOTS)
@@ -116,13 +115,7 @@ try:
         fail("the fingertip forces are not shown in the force window (red pixels %r)" % red)
 
     # The query is rated like any other.
-    driver.find_element(By.TAG_NAME, "body").click()
-    keys(driver, "5", "0", "0", Keys.ENTER)
-    v = wait(lambda: driver.find_element(By.ID, "ack").get_attribute("data-verdict") in ("accepted", "surprise") and
-             driver.find_element(By.ID, "ack").get_attribute("data-verdict"), "the ack of 500")
-    if v == "surprise":
-        keys(driver, Keys.ENTER)
-        wait(lambda: driver.find_element(By.ID, "ack").get_attribute("data-verdict") == "accepted", "the ack of 500")
+    rate_by_keyboard(S, driver, "500")
     shot("accepted")
     print("web_grasp_test: query %s drawn at frames 0, %d, %d (red force pixels %r) and rated"
           % (q["query_id"], n // 3, n - 1, red))

@@ -15,9 +15,8 @@ import math
 import sys
 
 from selenium.webdriver.common.by import By
-from selenium.webdriver.common.keys import Keys
 
-from browser_lib import Session, colour_pixels, keys
+from browser_lib import Session, colour_pixels, rate_by_keyboard
 
 URL, SHOTS = sys.argv[1:3]
 S = Session(SHOTS)
@@ -141,13 +140,7 @@ try:
         fail("the ground is not drawn along canvas y %.1f (%d pixels)" % (py0, on_ground))
 
     # The query is rated like any other.
-    driver.find_element(By.TAG_NAME, "body").click()
-    keys(driver, "5", "0", "0", Keys.ENTER)
-    v = wait(lambda: driver.find_element(By.ID, "ack").get_attribute("data-verdict") in ("accepted", "surprise") and
-             driver.find_element(By.ID, "ack").get_attribute("data-verdict"), "the ack of 500")
-    if v == "surprise":
-        keys(driver, Keys.ENTER)
-        wait(lambda: driver.find_element(By.ID, "ack").get_attribute("data-verdict") == "accepted", "the ack of 500")
+    rate_by_keyboard(S, driver, "500")
     S.shot(driver, "accepted")
     print("web_throw_test: query %s drawn at frames 0, %d, %d (ball pixels %r; landing x %.3f m; basket at "
           "canvas (%.1f, %.1f), ring %.1f px, %d/24) and rated" % (q["query_id"], n // 2, n - 1, blue, x_end, bx, by,
