@@ -100,6 +100,7 @@ struct Scene {
   std::vector<std::pair<std::string, double>> phases;  // named stages and their start times (s)
   std::vector<std::string> outcome_names;              // one per outcome dimension, with units
   std::vector<SceneForce> forces;
+  std::string forces_heading;  // over the forces in numbers ("fingertip forces"); empty: "forces"
   // The legend, in the task's words; empty: a viewer names the primitives itself.
   std::vector<SceneLegendEntry> legend;
   // Per frame, a line of text saying what happens ("lifting · object 3.2 cm above its start");

@@ -123,6 +123,7 @@ Scene GraspTask::scene(const Trajectory& trajectory) const {
   }
   s.objects.push_back(std::move(palm));
   const double window_start = total - g.force_window;
+  s.forces_heading = "fingertip forces";
   for (int f : {1, 0, 2}) {
     // The fingertip force: the outcome is its mean over the last force_window seconds.
     SceneForce force;

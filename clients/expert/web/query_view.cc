@@ -127,6 +127,7 @@ nlohmann::json sceneView(const Scene& s) {
           {"paths", paths},
           {"objects", objects},
           {"forces", forces},
+          {"forces_heading", s.forces_heading.empty() ? "forces" : s.forces_heading},
           {"phases", phases},
           {"outcome_names", array(s.outcome_names)},
           {"legend", legend},

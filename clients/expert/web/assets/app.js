@@ -761,7 +761,7 @@ const viewer = (() => {
       const colourOf = (f) => { const c = s.chains.find((x) => x.name === f.name); return c && c.colour ? c.colour : f.colour || DEFAULT_COLOUR.force; };
       ctx.font = "12px system-ui, sans-serif"; ctx.textAlign = "right";
       ctx.fillStyle = inWindow ? "#1d232b" : "#9aa4ae";
-      ctx.fillText("forces" + (inWindow ? "" : " (from t = " + from.toFixed(1) + " s)"), cv.width - 10, 36);
+      ctx.fillText(s.forces_heading + (inWindow ? "" : " (from t = " + from.toFixed(1) + " s)"), cv.width - 10, 36);
       s.forces.slice().sort((a, b) => a.outcome_index - b.outcome_index).forEach((f, i) => {
         ctx.fillStyle = colourOf(f);
         ctx.fillText(f.name + "  " + (q.outcome[f.outcome_index] || 0).toFixed(2) + " " + f.unit, cv.width - 10, 52 + 15 * i);
