@@ -27,3 +27,7 @@ arl_cli_case(link_length_inf "config field 'task.five_link.link_length' must be 
 # names a task (its headers, its config field, its name in the page).
 add_test(NAME lint.task_rooms COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/task_rooms.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(lint.task_rooms PROPERTIES LABELS unit)
+
+# The floors of docs/DESIGN.md "Layout": no include runs from a lower room to a higher one.
+add_test(NAME lint.floors COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/floors.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(lint.floors PROPERTIES LABELS unit)
