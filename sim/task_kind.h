@@ -80,8 +80,10 @@ class TaskKind {
   // Whether the report needs the grade of every rollout (SeedRollouts::rollout_ground_truth):
   // the DDS runner then grades each episode itself, as `arl experiment` does.
   virtual bool gradesEveryRollout() const { return false; }
-  // The task's own files of an experiment directory, from every seed's run; names of per-seed
-  // files end in "-<seed>.csv".
+  // The task's own files of an experiment directory, from every seed's run; a per-seed file is
+  // named "<prefix>-<seed>.csv" with a prefix of perSeedPrefixes() (so that the report writer
+  // removes those of an earlier run with other seeds, and no file of anyone else's).
+  virtual std::vector<std::string> perSeedPrefixes() const { return {}; }
   virtual std::vector<ReportFile> reportFiles(const pb::ExperimentConfig& config,
                                               const std::vector<SeedRollouts>& runs) const;
 };

@@ -6,12 +6,11 @@
 
 namespace arl {
 
-Scene queryScene(const std::string& task_config, const arl::dds::DisplayTrajectory& trajectory) {
-  return makeTask(parseTaskConfig(task_config))->scene(fromWire(trajectory));
-}
-
-std::string querySceneKind(const std::string& task_config) {
-  return taskKind(parseTaskConfig(task_config)).fieldName();
+QueryScene queryScene(const std::string& task_config,
+                      const arl::dds::DisplayTrajectory& trajectory) {
+  const pb::TaskConfig config = parseTaskConfig(task_config);
+  const TaskKind& kind = taskKind(config);
+  return {kind.fieldName(), kind.make(config)->scene(fromWire(trajectory))};
 }
 
 }  // namespace arl

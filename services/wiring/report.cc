@@ -317,15 +317,22 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
   // Per-seed files of an earlier run with more (or other) seeds would read as part of this one.
   std::set<std::string> current;
   for (const auto& [temporary, final_name] : staged) current.insert(final_name);
+  // Of any task, not only this one: the earlier run in this folder may have been another task's.
+  auto ofAnyTask = [](const std::string& name) {
+    for (const TaskKind* k : taskKinds()) {
+      for (const std::string& prefix : k->perSeedPrefixes()) {
+        if (name.rfind(prefix + "-", 0) == 0) return true;
+      }
+    }
+    return false;
+  };
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     const std::string ext = e.path().extension().string();
-    // NAME-K.csv and NAME-K.jsonl are per seed (the task's own files are named so: task_kind.h).
-    const std::string stem = e.path().stem().string();
-    const std::size_t dash = stem.rfind('-');
-    const bool per_seed = (ext == ".csv" || ext == ".jsonl") && dash != std::string::npos &&
-                          dash + 1 < stem.size() &&
-                          stem.find_first_not_of("0123456789", dash + 1) == std::string::npos;
+    const bool per_seed =
+        ((name.rfind("seed-", 0) == 0 || name.rfind("queries-", 0) == 0 || ofAnyTask(name)) &&
+         ext == ".csv") ||
+        (name.rfind("ratings-", 0) == 0 && ext == ".jsonl");
     if (per_seed && !current.count(e.path().string())) fs::remove(e.path());
   }
   return summary;

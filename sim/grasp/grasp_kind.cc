@@ -12,6 +12,8 @@
 namespace arl {
 namespace {
 
+constexpr const char* kLabels = "labels";  // labels-K.csv, per seed
+
 class GraspKind final : public TaskKind {
  public:
   pb::TaskConfig::TaskCase field() const override { return pb::TaskConfig::kGrasp; }
@@ -71,13 +73,15 @@ class GraspKind final : public TaskKind {
   }
 
   bool gradesEveryRollout() const override { return true; }
+  std::vector<std::string> perSeedPrefixes() const override { return {kLabels}; }
 
   std::vector<ReportFile> reportFiles(const pb::ExperimentConfig& c,
                                       const std::vector<SeedRollouts>& runs) const override {
     const int per_iteration = static_cast<int>(c.policy_search().rollouts_per_iteration());
     std::vector<ReportFile> files;
     for (const SeedRollouts& r : runs) {
-      files.push_back({"labels-" + std::to_string(r.seed) + ".csv", labelsCsv(r, per_iteration)});
+      files.push_back({std::string(kLabels) + "-" + std::to_string(r.seed) + ".csv",
+                       labelsCsv(r, per_iteration)});
     }
     files.push_back({"grasp.json", graspSummary(runs, per_iteration).dump(2) + "\n"});
     return files;

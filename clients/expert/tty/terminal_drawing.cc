@@ -182,7 +182,7 @@ std::string drawRollout(const arl::dds::RewardQuery& q, int width, int height) {
   const std::vector<Point> ee = path(t);
   if (ee.empty()) return "  (this task sends no trajectory: judge it by its outcome)\n";
   try {
-    return drawScene(queryScene(q.task_config(), t), width, height);
+    return drawScene(queryScene(q.task_config(), t).scene, width, height);
   } catch (const std::exception&) {
     // A task this client does not know: the end effector's path alone.
   }

@@ -43,8 +43,9 @@ const char* shapeName(SceneMarker::Shape s) {
 
 nlohmann::json scene(const std::string& task_config, const arl::dds::DisplayTrajectory& t) {
   try {
-    nlohmann::json j = sceneView(queryScene(task_config, t));
-    j["kind"] = querySceneKind(task_config);
+    const QueryScene q = queryScene(task_config, t);
+    nlohmann::json j = sceneView(q.scene);
+    j["kind"] = q.kind;
     return j;
   } catch (const std::exception& e) {
     // A task this client does not know: the page falls back to the generic view.
