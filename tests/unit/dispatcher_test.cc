@@ -72,7 +72,7 @@ class DispatcherTest : public ::testing::Test {
   void SetUp() override {
     options_.worker_lease = 10s;
     options_.rollout_timeout = 30s;
-    options_.join_grace = 300ms;  // unless every worker's reader has matched the request writer
+    options_.join_grace = 60s;  // never reached: work goes only to workers whose endpoints match
     options_.outcome_dim = 2;
     options_.reexecute = truth;
     options_.probation = 100;  // every result audited, unless a test says otherwise
@@ -372,6 +372,46 @@ TEST_F(DispatcherTest, ALateResultFromAPartitionedWorkerIsIgnored) {
   kept.answer(1, kept_id, truth(episode(1)));
   ASSERT_TRUE(finished(1));
   EXPECT_EQ(d_->collect({1}).at(1).outcome(), truth(episode(1)));
+}
+
+// The request topic is shared by every experiment on the domain: another experiment's worker
+// matching the request writer must not pass for this experiment's worker, whose own reader has
+// not matched yet (its first requests would be lost, and the worker quarantined for not answering
+// them: integration.web_claims, in CI).
+TEST_F(DispatcherTest, WaitsForTheAnnouncedWorkersOwnEndpoints) {
+  start();
+  Peer other("dispatch-test-other-experiment");
+  matched(other);
+  // A worker that announces itself before its request reader and result writer exist.
+  dds::Participant late(testDomain(), "dispatch-test-late");
+  dds::Writer<arl::dds::WorkerStatus> status(late, topics::kWorkerStatus, dds::TopicClass::kWorker);
+  arl::dds::WorkerStatus s;
+  s.worker_id("late");
+  s.experiment_id(kExperiment);
+  s.kind(arl::dds::WORKER_SIM);
+  ASSERT_TRUE(pumpUntil([&] {
+    status.write(s);
+    return d_->liveWorkers() == std::vector<std::string>{"late"};
+  }));
+  EXPECT_FALSE(d_->waitForWorkers(1, 1500ms)) << "another experiment's reader passed for ours";
+  d_->submit({episode(1)});
+  ASSERT_FALSE(pumpUntil([&] { return !other.requests.take().empty(); }, 1s))
+      << "a request was sent to a worker that cannot hear it";
+
+  dds::Reader<arl::dds::RolloutRequest> requests(late, topics::kRolloutRequest,
+                                                 dds::TopicClass::kWork);
+  dds::Writer<arl::dds::RolloutResult> results(late, topics::kRolloutResult,
+                                               dds::TopicClass::kWork);
+  EXPECT_TRUE(d_->waitForWorkers(1, 10s));
+  std::optional<arl::dds::RolloutRequest> got;
+  ASSERT_TRUE(pumpUntil([&] {
+    for (auto& r : requests.take()) {
+      if (r.valid()) got = r.data;
+    }
+    return got.has_value();
+  }));
+  EXPECT_EQ(got->worker_id(), "late");
+  EXPECT_EQ(got->episode_id(), 1u);
 }
 
 }  // namespace

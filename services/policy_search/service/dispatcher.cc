@@ -34,9 +34,11 @@ Dispatcher::Dispatcher(dds::Participant& participant, std::string experiment_id,
       task_config_(std::move(task_config)),
       options_(options),
       workers_in_(participant, topics::kWorkerStatus, dds::TopicClass::kWorker),
-      requests_(participant, topics::kRolloutRequest, dds::TopicClass::kWork),
-      results_(participant, topics::kRolloutResult, dds::TopicClass::kWork),
-      audit_salt_((std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}()) {}
+      requests_(participant, topics::kRolloutRequest, dds::TopicClass::kWork, &request_readers_),
+      results_(participant, topics::kRolloutResult, dds::TopicClass::kWork, &result_writers_),
+      audit_salt_((std::uint64_t{std::random_device{}()} << 32) ^ std::random_device{}()) {
+  result_writers_.bind(results_.raw());
+}
 
 void Dispatcher::reject(const std::string& reason, const std::string& what) {
   ++rejections_[reason];
@@ -129,25 +131,26 @@ bool Dispatcher::waitForWorkers(int count, std::chrono::milliseconds timeout) {
     pollWorkers();
     std::vector<std::uint64_t> none;
     expireWorkers(&none);
-    if (static_cast<int>(workers_.size()) >= count) {
-      // Requests written before the worker's filtered reader matches would be lost.
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      return requests_.waitForReaders(count, std::max(left, 0ms));
-    }
+    // Requests written before a worker's filtered reader matches would be lost; a worker of
+    // another experiment matching our writer is no sign that ours has.
+    const auto ready = std::count_if(workers_.begin(), workers_.end(),
+                                     [&](auto& kv) { return connected(kv.second); });
+    if (ready >= count) return true;
     std::this_thread::sleep_for(20ms);
   }
   return false;
 }
 
-bool Dispatcher::eligible(const std::string& id, const Worker& w, Clock::time_point now) const {
-  // With as many matched request readers and result writers as known workers, every worker
-  // can already hear us and be heard (a result written before its writer matches is lost).
-  const int known = static_cast<int>(workers_.size());
-  const bool all_matched = requests_.matched() >= known && results_.matched() >= known;
+bool Dispatcher::connected(const Worker& w) {
+  return request_readers_.participantMatched(w.participant) &&
+         result_writers_.participantMatched(w.participant);
+}
+
+bool Dispatcher::eligible(const std::string& id, const Worker& w, Clock::time_point now) {
   if (quarantined_.count(id)) return false;
   if (w.load() >= options_.in_flight) return false;
-  return all_matched || now - w.first_seen >= options_.join_grace;
+  // join_grace is the last resort for a worker whose endpoints we never see matched (none known).
+  return connected(w) || now - w.first_seen >= options_.join_grace;
 }
 
 bool Dispatcher::assign(const Episode& e, int attempts) {

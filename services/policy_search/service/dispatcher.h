@@ -41,9 +41,10 @@ struct DispatchOptions {
   std::chrono::milliseconds worker_lease{2500};      // silence after which a worker is lost
   std::chrono::milliseconds rollout_timeout{60000};  // a request unanswered this long is moved
   int in_flight = 2;                                 // requests queued per worker
-  // A worker gets work only once announced this long: by then its filtered request reader and
-  // its result writer have matched (a request or result written before would be lost).
-  std::chrono::milliseconds join_grace{600};
+  // A worker gets work once its own filtered request reader and result writer have matched ours
+  // (a request or result written before would be lost), or, as a last resort, once it has been
+  // announced this long without our seeing the matches.
+  std::chrono::milliseconds join_grace{10000};
   int max_attempts = 3;  // a rollout failing this often fails the run
   // >0: a result whose outcome has another size, or a non-finite value, is bad: the episode
   // runs again, and a worker with `quarantine_after` bad results gets no more work.
@@ -165,8 +166,13 @@ class Dispatcher {
   void blame(const std::string& worker, bool at_once = false);
   void requeue(std::uint64_t id);
   void sendQueued();
-  // A worker that may take a request now (free slot, announced long enough), least loaded.
-  bool eligible(const std::string& id, const Worker& w, Clock::time_point now) const;
+  // A worker that may take a request now (free slot, and it can hear us and be heard).
+  bool eligible(const std::string& id, const Worker& w, Clock::time_point now);
+  // Whether worker `w`'s own request reader has matched our request writer and its result
+  // writer our result reader. Counting matches is not enough: the request topic is shared by
+  // every experiment on the domain, so another experiment's worker matching first would pass
+  // for this one (integration.web_claims lost both its first requests that way).
+  bool connected(const Worker& w);
   void sendDemonstrations();
   void expireDemonstrations();
   void takeDemonstration(const dds::Received<arl::dds::RolloutResult>& r);
@@ -176,6 +182,9 @@ class Dispatcher {
   std::string task_config_;
   DispatchOptions options_;
   dds::Reader<arl::dds::WorkerStatus> workers_in_;
+  // Before requests_ and results_: each endpoint reports its matches to them from birth.
+  dds::MatchedReaders request_readers_;
+  dds::MatchedWriters result_writers_;
   dds::Writer<arl::dds::RolloutRequest> requests_;
   dds::Reader<arl::dds::RolloutResult> results_;
   std::map<std::string, Worker> workers_;
