@@ -5,7 +5,8 @@ target_include_directories(arl_expert PUBLIC ${PROJECT_SOURCE_DIR})
 arl_warnings(arl_expert)
 
 add_library(arl_frontend STATIC arl/experiment_command.cc arl/run_command.cc
-            arl/store_commands.cc arl/scene_command.cc arl/scene_svg.cc)
+            arl/store_commands.cc arl/scene_command.cc arl/scene_svg.cc
+            arl/diagnostics_plot.cc)
 target_include_directories(arl_frontend PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_frontend PUBLIC arl_config arl_expert arl_report arl_service
                       arl_store PRIVATE Threads::Threads)

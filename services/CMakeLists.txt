@@ -31,7 +31,7 @@ arl_warnings(arl_checks)
 target_link_libraries(arl_dds PUBLIC arl_checks)
 
 # arl_report: experiment directories (CSV, summary.json, SVG curves).
-add_library(arl_report STATIC wiring/report.cc)
+add_library(arl_report STATIC wiring/report.cc wiring/svg_plot.cc)
 target_include_directories(arl_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(arl_report PUBLIC arl_config nlohmann_json::nlohmann_json)
 arl_warnings(arl_report)

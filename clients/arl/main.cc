@@ -1,11 +1,13 @@
 // `arl`: the ARL front end. `arl experiment` runs Table I in-process over seeds; `arl plot`
 // draws several experiments' curves in one figure.
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
+#include "clients/arl/diagnostics_plot.h"
 #include "clients/arl/experiment_command.h"
 #include "clients/arl/run_command.h"
 #include "clients/arl/scene_command.h"
@@ -13,6 +15,7 @@
 #include "services/common/dds/emergency_stop.h"
 #include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
+#include "services/wiring/config.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"ARL: active reward learning (Daniel et al., RSS 2014)"};
@@ -81,6 +84,11 @@ int main(int argc, char** argv) {
   plot->add_option("--set", scene_sets, "With --scene: a text-format fragment merged over it");
   plot->add_option("--out", plot_out, "SVG file to write")->capture_default_str();
   plot->add_option("--title", title, "Figure title");
+  std::string diagnostics_dir;
+  int diagnostics_seed = 0;
+  plot->add_option("--diagnostics", diagnostics_dir,
+                   "Draw DIR's per-iteration diagnostics (DIR/diagnostics.svg by default)");
+  plot->add_option("--seed", diagnostics_seed, "With --diagnostics: the seed (default: lowest)");
 
   std::string export_dir, export_ratings;
   CLI::App* exportc = app.add_subcommand("export", "Write an experiment store's ratings as JSONL");
@@ -135,6 +143,17 @@ int main(int argc, char** argv) {
     if (*plot && !scene_config.empty()) {
       return arl::runSceneCommand(scene_config, scene_sets,
                                   plot->count("--out") ? plot_out : "scene.svg");
+    }
+    if (*plot && !diagnostics_dir.empty()) {
+      // The lambda the run used, for the threshold line: its config.txt (else the default).
+      double lambda = arl::pb::ExperimentConfig().query().lambda();
+      if (std::filesystem::exists(diagnostics_dir + "/config.txt")) {
+        lambda = arl::loadConfig(diagnostics_dir + "/config.txt", {}).query().lambda();
+      }
+      std::cout << arl::writeDiagnosticsSvg(diagnostics_dir, diagnostics_seed,
+                                            plot->count("--out") ? plot_out : "", lambda)
+                << "\n";
+      return 0;
     }
     if (*plot && dirs.empty()) throw std::invalid_argument("arl plot needs DIRs or --scene CONFIG");
     if (*plot) return arl::runPlotCommand(dirs, plot_out, title);

@@ -21,7 +21,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "services/wiring/config.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/security.h"
 #include "services/common/dds/topics.h"
@@ -29,6 +28,7 @@
 #include "services/common/shutdown.h"
 #include "services/experiment/experiment.h"
 #include "services/store/experiment_store.h"
+#include "services/wiring/config.h"
 #include "sim/task_registry.h"
 
 extern char** environ;
@@ -443,6 +443,7 @@ int runStatusCommand(int domain, double wait_seconds, const std::string& securit
                 << " pending queries, noise std " << it->second.noise_std() << ", "
                 << it->second.experts() << " expert(s) connected"
                 << (model_alive[id] ? "" : " (reward service down)") << "\n";
+      if (!it->second.asking().empty()) std::cout << "  learner: " << it->second.asking() << "\n";
     }
     const std::string waits = waitingFor(s, it == m.end() ? nullptr : &it->second, model_alive[id]);
     if (!waits.empty()) std::cout << "  waiting for: " << waits << "\n";

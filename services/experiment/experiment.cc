@@ -34,7 +34,7 @@ PolicySearch makePolicySearch(const Task& task, const ExperimentOptions& options
 }
 
 AcquisitionAlgorithm makeAcquisitionAlgorithm(const Task& task, const ExperimentOptions& options) {
-  RewardModel model(task.outcomeDim(), options.hyperparameters, options.prior_mean);
+  RewardModel model(task.outcomeDim(), options.hyperparameters, options.prior_mean, options.kernel);
   for (const PriorRating& r : options.prior_ratings) model.addRating(r.outcome, r.rating);
   const AcquisitionOptions& a = options.acquisition;
   if (!options.prior_ratings.empty() && a.fit_hyperparameters &&
@@ -160,6 +160,16 @@ ExperimentResult runExperiment(const Task& task, const ExperimentOptions& option
       }
       const Prediction p = acquisition.predict(o);
       rewards.assign(p.mean.data(), p.mean.data() + p.mean.size());
+      // The iteration's own samples are the window's last.
+      const Eigen::Index n = static_cast<Eigen::Index>(episodes.size());
+      Eigen::VectorXd truth(task.hasGroundTruth() ? n : 0);
+      Eigen::MatrixXd own(task.outcomeDim(), n);
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const Rollout& r = rollouts.at(episodes[static_cast<std::size_t>(i)].id);
+        own.col(i) = r.outcome;
+        if (truth.size() > 0) truth[i] = r.ground_truth;
+      }
+      record.diagnostics = diagnose(acquisition, own, p.mean.tail(n), truth);
     }
     result.provenance.resize(
         result.queries.size(),

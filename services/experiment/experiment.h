@@ -7,9 +7,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "services/experiment/iteration_diagnostics.h"
 #include "services/policy_search/policy_search.h"
 #include "services/policy_search/reps.h"
 #include "services/reward_model/acquisition_algorithm.h"
@@ -36,6 +38,7 @@ struct ExperimentOptions {
   double initial_mean_std = 0.0;  // the initial mean is N(0, this^2) per component
   Hyperparameters hyperparameters;
   PriorMean prior_mean = PriorMean::kZero;
+  KernelKind kernel = KernelKind::kSquaredExponential;
   AcquisitionFunctionOptions function;
   AcquisitionOptions acquisition;
   // D before the first iteration (Fig. 11); the hyperparameters are fitted to it if fitting is on.
@@ -49,6 +52,7 @@ struct IterationRecord {
   double true_reward = 0.0;       // ground truth of the policy mean after this iteration's update
   double predicted_reward = 0.0;  // mean of mu(o) (or of the ratings) over this iteration's samples
   UpdateReport update;
+  std::optional<IterationDiagnostics> diagnostics;  // the reward model's (none in vanilla RL)
 };
 
 // Who gave a rating and how: the record's provenance columns (queries-K.csv).

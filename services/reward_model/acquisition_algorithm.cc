@@ -8,6 +8,44 @@
 
 namespace arl {
 
+std::string toString(StopReason reason) {
+  switch (reason) {
+    case StopReason::kNone:
+      return "no query loop yet";
+    case StopReason::kRatedArgmax:
+      return "the best outcome is already rated";
+    case StopReason::kThreshold:
+      return "the model explains the best outcome by the rating noise (below lambda)";
+    case StopReason::kBudget:
+      return "the query budget is spent";
+    case StopReason::kExhausted:
+      return "every outcome is rated";
+  }
+  return "unknown";
+}
+
+std::string toKey(StopReason reason) {
+  switch (reason) {
+    case StopReason::kNone:
+      return "none";
+    case StopReason::kRatedArgmax:
+      return "rated_argmax";
+    case StopReason::kThreshold:
+      return "threshold";
+    case StopReason::kBudget:
+      return "budget";
+    case StopReason::kExhausted:
+      return "exhausted";
+  }
+  return "unknown";
+}
+
+std::string AcquisitionAlgorithm::askingStatus() const {
+  if (quiet_since_ < 0) return "";
+  return "stopped asking since iteration " + std::to_string(quiet_since_) + ": " +
+         toString(last_loop_.stop);
+}
+
 AcquisitionAlgorithm::AcquisitionAlgorithm(RewardModel model,
                                            std::unique_ptr<AcquisitionFunction> function,
                                            AcquisitionOptions options, std::uint64_t seed)
@@ -141,9 +179,17 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
 
   std::vector<Query> asked;
   const int forced = queries_ == 0 ? options_.initial_ratings : 0;
+  last_loop_ = LoopReport{};
+  last_loop_.iteration = iteration;
+  auto stop = [&](StopReason reason, int* count) {
+    ++*count;
+    last_loop_.stop = reason;
+    last_loop_.asked = static_cast<int>(asked.size());
+  };
   for (;;) {
     if (allowance(iteration, static_cast<int>(asked.size())) <= 0) {
-      ++stops_.budget;
+      last_loop_.utility = last_loop_.sigma_ratio = std::numeric_limits<double>::quiet_NaN();
+      stop(StopReason::kBudget, &stops_.budget);
       break;
     }
     const Prediction posterior = model_.predict(candidates_);
@@ -158,19 +204,23 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
     const Eigen::Index nominee = warm_start ? argmaxEligible(posterior.variance, unrated)
                                             : function_->nominate(posterior, context, eligible);
     if (nominee < 0) {  // nothing left to ask about
-      ++stops_.exhausted;
-      break;
-    }
-    if (rated_[static_cast<std::size_t>(nominee)]) {  // sparse sampling
-      ++stops_.rated_argmax;
+      last_loop_.utility = last_loop_.sigma_ratio = std::numeric_limits<double>::quiet_NaN();
+      stop(StopReason::kExhausted, &stops_.exhausted);
       break;
     }
     const double beta = model_.hyperparameters().noiseVariance();
     const double variance =
         posterior.variance[nominee] + (options_.predictive_threshold ? beta : 0.0);
     const double ratio = std::sqrt(variance / beta);
+    last_loop_.sigma_ratio = ratio;
+    last_loop_.utility = warm_start ? std::numeric_limits<double>::quiet_NaN()
+                                    : function_->utility(posterior, context)[nominee];
+    if (rated_[static_cast<std::size_t>(nominee)]) {  // sparse sampling
+      stop(StopReason::kRatedArgmax, &stops_.rated_argmax);
+      break;
+    }
     if (!warm_start && !(ratio > options_.lambda)) {  // explained by the noise
-      ++stops_.threshold;
+      stop(StopReason::kThreshold, &stops_.threshold);
       break;
     }
 
@@ -196,6 +246,11 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
     fitAfterRating();
     // Portfolios learn from the posterior that includes the new rating (Hoffman et al.).
     if (!warm_start) function_->observe(model_.predict(candidates_));
+  }
+  if (!asked.empty()) {
+    quiet_since_ = -1;
+  } else if (quiet_since_ < 0) {
+    quiet_since_ = iteration;
   }
   return asked;
 }

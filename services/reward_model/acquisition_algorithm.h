@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "services/reward_model/acquisition_function.h"
@@ -67,6 +68,30 @@ struct StopCounts {
   int exhausted = 0;     // no eligible candidate left
 };
 
+// Why one iteration's query loop ended.
+enum class StopReason {
+  kNone,         // the loop has not run
+  kRatedArgmax,  // o+ was already rated (sparse sampling)
+  kThreshold,    // sigma(o+) / sqrt(beta) <= lambda: the model explains o+ by the noise
+  kBudget,       // the budget, its per-iteration share, or max_per_iteration
+  kExhausted,    // no eligible candidate left
+};
+// Words for a person ("the best outcome is already rated"); toKey gives a CSV-friendly name.
+std::string toString(StopReason reason);
+std::string toKey(StopReason reason);
+
+// What the last query loop did, and the nomination that ended it: the per-iteration
+// diagnostics of the acquisition (why a learner stops asking).
+struct LoopReport {
+  int iteration = -1;
+  int asked = 0;
+  StopReason stop = StopReason::kNone;
+  // u(o+) and sigma(o+) / sqrt(beta) of the final nomination (NaN when none was made: the budget
+  // or an empty candidate set ended the loop before it).
+  double utility = std::numeric_limits<double>::quiet_NaN();
+  double sigma_ratio = std::numeric_limits<double>::quiet_NaN();
+};
+
 // What an expert returns for an episode it cannot judge ("can't judge", distinct from a skip):
 // the candidate then counts as rated, so it is never asked again, but adds no observation.
 inline const double kCantJudge = std::numeric_limits<double>::quiet_NaN();
@@ -122,6 +147,11 @@ class AcquisitionAlgorithm {
   const AcquisitionFunction& function() const { return *function_; }
   int queries() const { return queries_; }
   const StopCounts& stops() const { return stops_; }
+  const LoopReport& lastLoop() const { return last_loop_; }
+  // In words, for a person watching a run: empty while the last query loop asked; otherwise
+  // "stopped asking since iteration K: <why the last loop stopped>", K being the first of the
+  // quiet iterations.
+  std::string askingStatus() const;
   int candidates() const { return static_cast<int>(candidate_ids_.size()); }
   const AcquisitionOptions& options() const { return options_; }
 
@@ -143,6 +173,8 @@ class AcquisitionAlgorithm {
   int queries_ = 0;    // questions put to the expert (an undone one included)
   int withdrawn_ = 0;  // of which taken back (undo): they no longer count against the budget
   StopCounts stops_;
+  LoopReport last_loop_;
+  int quiet_since_ = -1;  // the first iteration of the current run of loops that asked nothing
   int fits_ = 0;
   std::function<void(int, int)> fit_progress_;
   int not_positive_definite_ = 0;

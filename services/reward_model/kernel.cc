@@ -39,4 +39,40 @@ Eigen::MatrixXd squaredExponentialFromDistances(const Eigen::MatrixXd& d2, doubl
   });
 }
 
+const char* toString(KernelKind kind) {
+  return kind == KernelKind::kMatern52 ? "Matern 5/2" : "squared exponential";
+}
+
+Eigen::MatrixXd kernelMatrix(KernelKind kind, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                             const Hyperparameters& theta) {
+  if (kind == KernelKind::kSquaredExponential) return squaredExponential(a, b, theta);
+  const Eigen::MatrixXd d2 = squaredDistances(scaleByLengths(a, theta), scaleByLengths(b, theta));
+  return kernelFromDistances(kind, d2, theta.signal_std);
+}
+
+Eigen::MatrixXd kernelFromDistances(KernelKind kind, const Eigen::MatrixXd& d2, double signal_std) {
+  if (kind == KernelKind::kSquaredExponential) {
+    return squaredExponentialFromDistances(d2, signal_std);
+  }
+  const double s2 = signal_std * signal_std;
+  const double sqrt5 = std::sqrt(5.0);
+  return d2.unaryExpr([s2, sqrt5](double x) {
+    const double r = std::sqrt(x);
+    const double k = s2 * (1.0 + sqrt5 * r + 5.0 / 3.0 * x) * std::exp(-sqrt5 * r);
+    return k >= std::numeric_limits<double>::min() ? k : 0.0;
+  });
+}
+
+Eigen::MatrixXd lengthGradientFactor(KernelKind kind, const Eigen::MatrixXd& d2,
+                                     const Eigen::MatrixXd& k, double signal_std) {
+  if (kind == KernelKind::kSquaredExponential) return k;
+  const double s2 = signal_std * signal_std;
+  const double sqrt5 = std::sqrt(5.0);
+  return d2.unaryExpr([s2, sqrt5](double x) {
+    const double r = std::sqrt(x);
+    const double g = 5.0 / 3.0 * s2 * (1.0 + sqrt5 * r) * std::exp(-sqrt5 * r);
+    return g >= std::numeric_limits<double>::min() ? g : 0.0;
+  });
+}
+
 }  // namespace arl

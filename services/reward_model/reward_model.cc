@@ -100,10 +100,12 @@ double fitObjective(const std::vector<double>& x, std::vector<double>& grad, voi
 
 }  // namespace
 
-RewardModel::RewardModel(int outcome_dim, Hyperparameters hyperparameters, PriorMean prior_mean)
+RewardModel::RewardModel(int outcome_dim, Hyperparameters hyperparameters, PriorMean prior_mean,
+                         KernelKind kernel)
     : outcome_dim_(outcome_dim),
       hyperparameters_(std::move(hyperparameters)),
       prior_mean_(prior_mean),
+      kernel_(kernel),
       outcomes_(outcome_dim, 0),
       ratings_(0),
       chol_(0, 0),
@@ -133,7 +135,7 @@ void RewardModel::addRating(const Outcome& outcome, double rating) {
     throw std::invalid_argument("RewardModel::addRating: rating is not finite");
   }
   const Eigen::Index n = ratings_.size();
-  const Eigen::VectorXd k = squaredExponential(outcomes_, outcome, hyperparameters_).col(0);
+  const Eigen::VectorXd k = kernelMatrix(kernel_, outcomes_, outcome, hyperparameters_).col(0);
   const double kss = hyperparameters_.signal_std * hyperparameters_.signal_std +
                      hyperparameters_.noiseVariance() + jitter_;
 
@@ -211,7 +213,7 @@ void RewardModel::refactorise() {
     jitter_ = 0.0;
     return;
   }
-  Eigen::MatrixXd k = squaredExponential(outcomes_, outcomes_, hyperparameters_);
+  Eigen::MatrixXd k = kernelMatrix(kernel_, outcomes_, outcomes_, hyperparameters_);
   k.diagonal().array() += hyperparameters_.noiseVariance();
   if (!factorise(std::move(k), &chol_, &jitter_)) {
     throw std::runtime_error("RewardModel: covariance not positive definite with " +
@@ -237,7 +239,7 @@ Prediction RewardModel::predict(const Eigen::MatrixXd& outcomes) const {
   p.mean = Eigen::VectorXd::Constant(outcomes.cols(), priorMeanValue());
   p.variance = Eigen::VectorXd::Constant(outcomes.cols(), prior_variance);
   if (ratings_.size() == 0) return p;
-  Eigen::MatrixXd ks = squaredExponential(outcomes_, outcomes, hyperparameters_);  // n x m
+  Eigen::MatrixXd ks = kernelMatrix(kernel_, outcomes_, outcomes, hyperparameters_);  // n x m
   p.mean.noalias() += ks.transpose() * alpha_;
   factor().triangularView<Eigen::Lower>().solveInPlace(ks);  // V = L^-1 k
   p.variance.array() -= ks.colwise().squaredNorm().transpose().array();
@@ -260,7 +262,7 @@ double RewardModel::logMarginalLikelihood(const Hyperparameters& theta,
 
   const Eigen::MatrixXd scaled = scaleByLengths(outcomes_, theta);
   const Eigen::MatrixXd d2 = squaredDistances(scaled, scaled);
-  const Eigen::MatrixXd kf = squaredExponentialFromDistances(d2, theta.signal_std);
+  const Eigen::MatrixXd kf = kernelFromDistances(kernel_, d2, theta.signal_std);
   Eigen::MatrixXd k = kf;
   k.diagonal().array() += theta.noiseVariance();
   Eigen::MatrixXd chol;
@@ -286,14 +288,19 @@ double RewardModel::logMarginalLikelihood(const Hyperparameters& theta,
 
   Eigen::VectorXd& g = *gradient;
   const Eigen::MatrixXd wk = w.cwiseProduct(kf);
-  g[0] = wk.sum();  // dK/dlog(theta0) = 2 Kf
+  g[0] = wk.sum();  // dK/dlog(theta0) = 2 Kf, for either kernel
+  // dK/dlog(theta1_j) = G .* r_j^2 (kernel.h): for the squared exponential G = Kf.
+  const Eigen::MatrixXd wg =
+      kernel_ == KernelKind::kSquaredExponential
+          ? wk
+          : w.cwiseProduct(lengthGradientFactor(kernel_, d2, kf, theta.signal_std));
   if (theta.isotropic()) {
-    g[1] = 0.5 * wk.cwiseProduct(d2).sum();  // dK/dlog(theta1) = Kf .* |o - o'|^2 / theta1^2
+    g[1] = 0.5 * wg.cwiseProduct(d2).sum();
   } else {
     for (int j = 0; j < outcome_dim_; ++j) {
       const Eigen::VectorXd row = scaled.row(j).transpose();
       const Eigen::MatrixXd dj = squaredDistances(row.transpose(), row.transpose());
-      g[1 + j] = 0.5 * wk.cwiseProduct(dj).sum();
+      g[1 + j] = 0.5 * wg.cwiseProduct(dj).sum();
     }
   }
   g[g.size() - 1] = theta.noiseVariance() * w.trace();  // dK/dlog(sqrt(beta)) = 2 beta I

@@ -2,6 +2,7 @@
 //   R(o) = f(o) + eta,  eta ~ N(0, beta),  f ~ GP(m, k),  k(o, o') = theta0^2 exp(-|o - o'|^2 / (2
 //   theta1^2)) mu(o) = m + k^T K^-1 (R - m),  sigma^2(o) = k(o, o) - k^T K^-1 k,  K = [k(o_i, o_j)]
 //   + beta I.
+// k is the paper's squared exponential or, as an option, Matern 5/2 (kernel.h).
 // sigma is the latent (noise-free) std; the acquisition threshold sigma / sqrt(beta) > lambda needs
 // it. Adding one rating with fixed hyperparameters extends the Cholesky factor by one row, O(n^2).
 #pragma once
@@ -14,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "services/reward_model/hyperparameters.h"
+#include "services/reward_model/kernel.h"
 #include "services/reward_model/outcome.h"
 
 namespace arl {
@@ -33,12 +35,14 @@ enum class PriorMean {
 class RewardModel {
  public:
   RewardModel(int outcome_dim, Hyperparameters hyperparameters,
-              PriorMean prior_mean = PriorMean::kZero);
+              PriorMean prior_mean = PriorMean::kZero,
+              KernelKind kernel = KernelKind::kSquaredExponential);
 
   int outcomeDim() const { return outcome_dim_; }
   int size() const { return static_cast<int>(ratings_.size()); }
   const Hyperparameters& hyperparameters() const { return hyperparameters_; }
   PriorMean priorMean() const { return prior_mean_; }
+  KernelKind kernel() const { return kernel_; }
   // Columns are the rated outcomes o_1..o_n.
   const Eigen::MatrixXd& outcomes() const { return outcomes_; }
   const Eigen::VectorXd& ratings() const { return ratings_; }
@@ -95,6 +99,7 @@ class RewardModel {
   int outcome_dim_;
   Hyperparameters hyperparameters_;
   PriorMean prior_mean_;
+  KernelKind kernel_;
   Eigen::MatrixXd outcomes_;  // d x n
   Eigen::VectorXd ratings_;   // n
   // L (lower, L L^T = K) in the top-left n x n corner of a buffer with room to grow.

@@ -228,6 +228,7 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
   o.hyperparameters.length_scales = Eigen::VectorXd::Constant(
       rm.per_dimension_length_scales() ? outcome_dim : 1, rm.length_scale());
   o.prior_mean = rm.prior_mean() == pb::DATA_MEAN ? PriorMean::kDataMean : PriorMean::kZero;
+  o.kernel = rm.kernel() == pb::MATERN_52 ? KernelKind::kMatern52 : KernelKind::kSquaredExponential;
 
   const auto& q = c.query();
   switch (c.acquisition()) {

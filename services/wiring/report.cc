@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 
 #include "services/wiring/config.h"
 #include "services/wiring/prior_ratings.h"
+#include "services/wiring/svg_plot.h"
 #include "sim/task_registry.h"
 
 namespace arl {
@@ -81,6 +83,31 @@ void writeSeedCsv(const std::string& path, const SeedRun& run) {
     out << r.iteration << ',' << r.rollouts << ',' << r.queries << ',' << r.true_reward << ','
         << r.predicted_reward << ',' << r.update.sample_kl << ',' << r.update.policy_kl << ','
         << r.update.eta << '\n';
+  }
+}
+
+bool hasDiagnostics(const SeedRun& run) {
+  return std::any_of(run.result.iterations.begin(), run.result.iterations.end(),
+                     [](const IterationRecord& r) { return r.diagnostics.has_value(); });
+}
+
+void writeDiagnosticsCsv(const std::string& path, const SeedRun& run) {
+  std::ofstream out = openForWrite(path);
+  out << "iteration,queries,asked,stop,utility,sigma_ratio,signal_std,length_scale,noise_std,"
+         "outcome_spread,mu_range,rank_correlation,eta,sample_kl,policy_kl,effective_samples\n";
+  for (const IterationRecord& r : run.result.iterations) {
+    if (!r.diagnostics) continue;
+    const IterationDiagnostics& d = *r.diagnostics;
+    const Hyperparameters& h = d.hyperparameters;
+    // One length scale per row: the geometric mean of per-dimension ones (their common scale).
+    const double length = h.length_scales.size() == 0
+                              ? std::numeric_limits<double>::quiet_NaN()
+                              : std::exp(h.length_scales.array().log().mean());
+    out << r.iteration << ',' << r.queries << ',' << d.loop.asked << ',' << toKey(d.loop.stop)
+        << ',' << d.loop.utility << ',' << d.loop.sigma_ratio << ',' << h.signal_std << ','
+        << length << ',' << h.noise_std << ',' << d.outcome_spread << ',' << d.mu_range << ','
+        << d.rank_correlation << ',' << r.update.eta << ',' << r.update.sample_kl << ','
+        << r.update.policy_kl << ',' << r.update.effective_samples << '\n';
   }
 }
 
@@ -155,53 +182,6 @@ void writeJson(const std::string& path, const nlohmann::json& value) {
   out << value.dump(2) << '\n';
 }
 
-namespace {
-
-struct Panel {
-  double x0, y0, w, h;  // pixel box of the plot area
-  double xmin, xmax, ymin, ymax;
-  double px(double x) const { return x0 + (x - xmin) / (xmax - xmin) * w; }
-  double py(double y) const { return y0 + h - (y - ymin) / (ymax - ymin) * h; }
-};
-
-double niceStep(double range) {
-  const double raw = range / 5.0;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (raw <= m * mag) return m * mag;
-  }
-  return 10.0 * mag;
-}
-
-void axes(std::ostringstream& s, const Panel& p, const std::string& xlabel,
-          const std::string& ylabel) {
-  s << "<rect x='" << p.x0 << "' y='" << p.y0 << "' width='" << p.w << "' height='" << p.h
-    << "' fill='none' stroke='#333'/>\n";
-  const double xs = niceStep(p.xmax - p.xmin), ys = niceStep(p.ymax - p.ymin);
-  for (double x = std::ceil(p.xmin / xs) * xs; x <= p.xmax + 1e-9; x += xs) {
-    s << "<line x1='" << p.px(x) << "' y1='" << p.y0 + p.h << "' x2='" << p.px(x) << "' y2='"
-      << p.y0 + p.h + 5 << "' stroke='#333'/><text x='" << p.px(x) << "' y='" << p.y0 + p.h + 18
-      << "' text-anchor='middle'>" << x << "</text>\n";
-  }
-  for (double y = std::ceil(p.ymin / ys) * ys; y <= p.ymax + 1e-9; y += ys) {
-    s << "<line x1='" << p.x0 - 5 << "' y1='" << p.py(y) << "' x2='" << p.x0 + p.w << "' y2='"
-      << p.py(y) << "' stroke='#ddd'/><text x='" << p.x0 - 8 << "' y='" << p.py(y) + 4
-      << "' text-anchor='end'>" << y << "</text>\n";
-  }
-  s << "<text x='" << p.x0 + p.w / 2 << "' y='" << p.y0 + p.h + 36 << "' text-anchor='middle'>"
-    << xlabel << "</text>\n<text transform='translate(" << p.x0 - 48 << "," << p.y0 + p.h / 2
-    << ") rotate(-90)' text-anchor='middle'>" << ylabel << "</text>\n";
-}
-
-void line(std::ostringstream& s, const Panel& p, const std::vector<double>& x,
-          const std::vector<double>& y, const std::string& colour) {
-  s << "<polyline fill='none' stroke='" << colour << "' stroke-width='2' points='";
-  for (std::size_t i = 0; i < x.size(); ++i) s << p.px(x[i]) << ',' << p.py(y[i]) << ' ';
-  s << "'/>\n";
-}
-
-}  // namespace
-
 void writeCurvesSvg(const std::string& path, const std::string& title,
                     const std::vector<Curve>& curves) {
   static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
@@ -220,20 +200,21 @@ void writeCurvesSvg(const std::string& path, const std::string& title,
     rmax += 1;
   }
   const double pad = 0.05 * (rmax - rmin);
-  const Panel reward{70, 40, 380, 260, 0, xmax, rmin - pad, std::min(rmax + pad, 1000.0 + pad)};
-  const Panel queries{540, 40, 380, 260, 0, xmax, 0, qmax * 1.05};
+  const svg::Panel reward{70, 40,   380,        260,
+                          0,  xmax, rmin - pad, std::min(rmax + pad, 1000.0 + pad)};
+  const svg::Panel queries{540, 40, 380, 260, 0, xmax, 0, qmax * 1.05};
   std::ostringstream s;
   s << std::setprecision(6) << "<svg xmlns='http://www.w3.org/2000/svg' width='960' height='"
     << 360 + 18 * curves.size()
     << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
        "fill='white'/>\n<text x='480' y='22' text-anchor='middle' font-size='15'>"
     << title << "</text>\n";
-  axes(s, reward, "Rollouts", "True reward of the policy mean");
-  axes(s, queries, "Rollouts", "Expert queries");
+  svg::axes(s, reward, "Rollouts", "True reward of the policy mean");
+  svg::axes(s, queries, "Rollouts", "Expert queries");
   for (std::size_t k = 0; k < curves.size(); ++k) {
     const std::string colour = kColours[k % 8];
-    line(s, reward, curves[k].rollouts, curves[k].reward_mean, colour);
-    line(s, queries, curves[k].rollouts, curves[k].queries_mean, colour);
+    svg::line(s, reward, curves[k].rollouts, curves[k].reward_mean, colour);
+    svg::line(s, queries, curves[k].rollouts, curves[k].queries_mean, colour);
     const double y = 362 + 18 * static_cast<double>(k);
     s << "<line x1='70' y1='" << y - 4 << "' x2='95' y2='" << y - 4 << "' stroke='" << colour
       << "' stroke-width='2'/><text x='102' y='" << y << "'>" << curves[k].label << "</text>\n";
@@ -279,6 +260,9 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
     for (const SeedRun& r : runs) {
       writeSeedCsv(stage("seed-" + std::to_string(r.seed) + ".csv"), r);
       writeQueriesCsv(stage("queries-" + std::to_string(r.seed) + ".csv"), r);
+      if (hasDiagnostics(r)) {
+        writeDiagnosticsCsv(stage("diagnostics-" + std::to_string(r.seed) + ".csv"), r);
+      }
       writeRatingsJsonl(stage("ratings-" + std::to_string(r.seed) + ".jsonl"), r.result.queries,
                         "programmed");
       simulation += r.simulation_seconds;
@@ -329,10 +313,10 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
     const std::string ext = e.path().extension().string();
-    const bool per_seed =
-        ((name.rfind("seed-", 0) == 0 || name.rfind("queries-", 0) == 0 || ofAnyTask(name)) &&
-         ext == ".csv") ||
-        (name.rfind("ratings-", 0) == 0 && ext == ".jsonl");
+    const bool per_seed = ((name.rfind("seed-", 0) == 0 || name.rfind("queries-", 0) == 0 ||
+                            name.rfind("diagnostics-", 0) == 0 || ofAnyTask(name)) &&
+                           ext == ".csv") ||
+                          (name.rfind("ratings-", 0) == 0 && ext == ".jsonl");
     if (per_seed && !current.count(e.path().string())) fs::remove(e.path());
   }
   return summary;

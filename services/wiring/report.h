@@ -32,6 +32,12 @@ struct Curve {
 };
 
 void writeSeedCsv(const std::string& path, const SeedRun& run);
+// Whether any iteration carries the reward model's diagnostics (not in vanilla RL).
+bool hasDiagnostics(const SeedRun& run);
+// Per iteration: the query loop (queries asked, why it stopped, u and sigma ratio of its last
+// nomination), the hyperparameters against the iteration's outcome spread, mu's range and rank
+// correlation with the ground truth, and REPS's eta, KLs and effective sample size.
+void writeDiagnosticsCsv(const std::string& path, const SeedRun& run);
 // Every query the expert answered: iteration, episode, rating, sigma(o+)/sqrt(beta).
 void writeQueriesCsv(const std::string& path, const SeedRun& run);
 // Everything but wall_seconds is a function of the configuration alone.

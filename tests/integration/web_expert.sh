@@ -75,5 +75,15 @@ n=$(( $(wc -l < "$Q") - 1 ))
 [ "$n" -ge 2 ] || fail "only $n ratings stored"
 awk -F, 'NR > 1 && ($5 != "alice" || $6 != "web") { exit 1 }' "$Q" || { cat "$Q"; fail "a rating not from alice/web"; }
 grep -c ',1500,' "$Q" > /dev/null && fail "the refused 1500 was stored"
+# The panel's words on asking, against the record: quiet since the iteration after the last
+# one with a query, if that was not the last of the run's 3 iterations.
+last=$(awk -F, 'NR > 1 { if ($1 > m) m = $1 } END { print m + 0 }' "$Q")
+said=$(json_get "$WORK/typed.json" "['final_progress']")
+if [ "$last" -lt 2 ]; then
+  echo "$said" | grep -qF "stopped asking since iteration $((last + 1)): " ||
+    fail "the panel says '$said' at the end, not that the learner stopped asking after iteration $last"
+else
+  echo "$said" | grep -q "stopped asking" && fail "the panel says '$said', but the last iteration asked"
+fi
 ls "$SHOTS"/*.png > /dev/null || fail "no screenshots"
 echo "web_expert: passed ($n ratings stored, screenshots in $SHOTS)"

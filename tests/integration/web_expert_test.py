@@ -182,6 +182,14 @@ try:
     wait(lambda: current() == "", "the page to show nothing pending")
 
     wait(lambda: driver.title == "ARL rating", "the title without a count")
+    # Whether the learner still asked at the end, in the panel's words (web_expert.sh checks
+    # them against the record): the finished status carries the model's last word.
+    poll(lambda: "finished" in text("progress") and "stopped asking" in text("progress"), 10)
+    with open(RESULT) as f:
+        result = json.load(f)
+    result["final_progress"] = text("progress")
+    with open(RESULT, "w") as f:
+        json.dump(result, f)
     shot("finished")
     print("web_expert_test: rated %d queries" % len(rated))
 finally:

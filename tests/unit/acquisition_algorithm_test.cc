@@ -61,6 +61,18 @@ TEST(AcquisitionAlgorithmTest, SparseSamplingStopsWhenArgmaxIsRated) {
   EXPECT_EQ(algo.candidates(), 2);
   EXPECT_EQ(algo.stops().rated_argmax, 1);
   EXPECT_EQ(algo.stops().threshold + algo.stops().budget + algo.stops().exhausted, 0);
+  // The loop's report: one question, ended by the rated argmax o = 0, whose sigma ratio is
+  // 0.0995 / 0.1 and whose PI is Phi((9.90 - 10 - 0.01) / 0.0995) = Phi(-1.1).
+  const LoopReport& loop = algo.lastLoop();
+  EXPECT_EQ(loop.iteration, 0);
+  EXPECT_EQ(loop.asked, 1);
+  EXPECT_EQ(loop.stop, StopReason::kRatedArgmax);
+  EXPECT_NEAR(loop.sigma_ratio, std::sqrt(1.0 - 1.0 / 1.01) / 0.1, 1e-9);
+  EXPECT_NEAR(
+      loop.utility,
+      0.5 * std::erfc((10.0 - 10.0 / 1.01 + 0.01) / std::sqrt(1.0 - 1.0 / 1.01) / std::sqrt(2.0)),
+      1e-9);
+  EXPECT_EQ(toString(loop.stop), "the best outcome is already rated");
 
   // Confirm the reason for stopping independently: PI's argmax over all candidates is o = 0.
   Eigen::MatrixXd c(1, 2);
@@ -104,6 +116,9 @@ TEST(AcquisitionAlgorithmTest, LambdaThresholdIsStrict) {
   EXPECT_TRUE(no.update(0, {1, 2, 3}, {scalar(0.0), scalar(4.0), scalar(8.0)}, expert).empty());
   EXPECT_EQ(calls, 0);
   EXPECT_EQ(no.stops().threshold, 1);
+  EXPECT_EQ(no.lastLoop().stop, StopReason::kThreshold);
+  EXPECT_EQ(no.lastLoop().asked, 0);
+  EXPECT_NEAR(no.lastLoop().sigma_ratio, 2.0, 1e-12);
 
   AcquisitionOptions below = fixedHyperparameters();
   below.lambda = 1.99;
@@ -210,6 +225,11 @@ TEST(AcquisitionAlgorithmTest, MaxPerIterationIsRespected) {
         algo.update(it, ids, outcomes, [](std::uint64_t, const Outcome&) { return 0.0; });
     EXPECT_EQ(asked.size(), 2u) << "iteration " << it;
     for (const Query& q : asked) EXPECT_EQ(q.iteration, it);
+    // Ended by the cap before a third nomination: no utility or ratio to report.
+    EXPECT_EQ(algo.lastLoop().stop, StopReason::kBudget);
+    EXPECT_EQ(algo.lastLoop().iteration, it);
+    EXPECT_EQ(algo.lastLoop().asked, 2);
+    EXPECT_TRUE(std::isnan(algo.lastLoop().utility));
   }
   EXPECT_EQ(algo.queries(), 12);
 }

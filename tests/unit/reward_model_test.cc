@@ -182,10 +182,10 @@ TEST(RewardModelTest, KernelMatchesFormula) {
 // --- log marginal likelihood gradient ---------------------------------------------------------
 
 RewardModel randomModel(int dim, int n, const Hyperparameters& h, PriorMean prior,
-                        std::uint64_t seed) {
+                        std::uint64_t seed, KernelKind kernel = KernelKind::kSquaredExponential) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
-  RewardModel model(dim, h, prior);
+  RewardModel model(dim, h, prior, kernel);
   for (int i = 0; i < n; ++i) {
     Eigen::VectorXd o(dim);
     double sum = 0.0;  // summed by hand: GCC 12 flags a false array-bounds on o.sum()
@@ -215,8 +215,9 @@ Hyperparameters fromLog(const Eigen::VectorXd& x) {
   return h;
 }
 
-void checkGradient(const Hyperparameters& h, PriorMean prior) {
-  const RewardModel model = randomModel(3, 25, h, prior, 11);
+void checkGradient(const Hyperparameters& h, PriorMean prior,
+                   KernelKind kernel = KernelKind::kSquaredExponential) {
+  const RewardModel model = randomModel(3, 25, h, prior, 11, kernel);
   Eigen::VectorXd g;
   const double value = model.logMarginalLikelihood(h, &g);
   ASSERT_TRUE(std::isfinite(value));
@@ -258,6 +259,50 @@ TEST(RewardModelTest, LmlGradientPerDimensionDataMean) {
   Hyperparameters h = isotropic(2.5, 1.0, 0.7);
   h.length_scales = Eigen::Vector3d(0.6, 1.4, 3.0);
   checkGradient(h, PriorMean::kDataMean);
+}
+
+// Matern 5/2's length-scale derivative is its own term (kernel.h's G): a wrong factor (say the
+// squared exponential's G = k, or a missing (1 + sqrt5 r)) fails these.
+TEST(RewardModelTest, LmlGradientMaternIsotropic) {
+  checkGradient(isotropic(2.5, 0.9, 0.7), PriorMean::kZero, KernelKind::kMatern52);
+}
+
+TEST(RewardModelTest, LmlGradientMaternPerDimension) {
+  Hyperparameters h = isotropic(2.5, 1.0, 0.7);
+  h.length_scales = Eigen::Vector3d(0.6, 1.4, 3.0);
+  checkGradient(h, PriorMean::kDataMean, KernelKind::kMatern52);
+}
+
+TEST(RewardModelTest, MaternMatchesFormulaAndIsLessSmooth) {
+  Hyperparameters h = isotropic(1.7, 1.0, 1.0);
+  h.length_scales = Eigen::Vector3d(0.5, 2.0, 1.3);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::MatrixXd a(3, 4), b(3, 2);
+  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = n(rng);
+  for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = n(rng);
+  const Eigen::MatrixXd k = kernelMatrix(KernelKind::kMatern52, a, b, h);
+  for (Eigen::Index i = 0; i < 4; ++i) {
+    for (Eigen::Index j = 0; j < 2; ++j) {
+      const double r = (a.col(i) - b.col(j)).cwiseQuotient(h.length_scales).norm();
+      const double expected = 1.7 * 1.7 * (1.0 + std::sqrt(5.0) * r + 5.0 / 3.0 * r * r) *
+                              std::exp(-std::sqrt(5.0) * r);
+      EXPECT_NEAR(k(i, j), expected, 1e-12);
+    }
+  }
+  // The same length scale: at a tenth of it, Matern 5/2 has lost more correlation than the
+  // squared exponential (1 - 5 r^2 / 6 against 1 - r^2 / 2 near 0), so nearby outcomes can differ.
+  const Hyperparameters one = isotropic(1.0, 1.0, 1.0);
+  Eigen::MatrixXd o0 = Eigen::MatrixXd::Zero(1, 1), o1 = Eigen::MatrixXd::Constant(1, 1, 0.1);
+  const double se = kernelMatrix(KernelKind::kSquaredExponential, o0, o1, one)(0, 0);
+  const double m52 = kernelMatrix(KernelKind::kMatern52, o0, o1, one)(0, 0);
+  EXPECT_NEAR(1.0 - se, 0.005, 1e-4);
+  EXPECT_NEAR(1.0 - m52, 5.0 / 6.0 * 0.01, 2e-4);
+  // A Matern model predicts through the same formulas: mu at a rated outcome near its rating.
+  RewardModel model(1, isotropic(10.0, 1.0, 0.01), PriorMean::kZero, KernelKind::kMatern52);
+  model.addRating(Eigen::VectorXd::Constant(1, 0.0), 7.0);
+  EXPECT_NEAR(model.predict(o0).mean[0], 7.0 * 100.0 / (100.0 + 1e-4), 1e-9);
+  EXPECT_NEAR(model.predict(o1).mean[0], 7.0 * 100.0 * m52 / (100.0 + 1e-4), 1e-9);
 }
 
 TEST(RewardModelTest, LmlWithOtherThetaMatchesModelBuiltWithIt) {

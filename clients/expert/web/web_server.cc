@@ -63,6 +63,7 @@ std::string stateEvent(const RatingDesk& desk) {
                            {"queries", s.queries()},
                            {"query_budget", s.query_budget()},
                            {"mean_predicted_reward", s.mean_predicted_reward()},
+                           {"asking", s.asking()},
                            {"finished", s.finished()}});
   }
   json history = json::array();

@@ -184,7 +184,7 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
       for (const auto& m : models_.take()) {
         if (m.valid() && m.data.experiment_id() == experiment_id_ &&
             rewarder_.admits(dds::participantOf(m.info))) {
-          relayQueries(m.data.queries());
+          relayModel(m.data.queries(), m.data.asking());
         }
       }
       for (auto& r : reward_replies_.take()) {
@@ -224,6 +224,13 @@ int PolicyService::rewardReaderMatches() const {
 
 void PolicyService::publishStatus(int iteration, int rollouts, int queries, double predicted,
                                   bool finished) {
+  // The model's last word on asking, published before its reply (reward_service.cc).
+  for (const auto& m : models_.take()) {
+    if (m.valid() && m.data.experiment_id() == experiment_id_ &&
+        rewarder_.admits(dds::participantOf(m.info))) {
+      last_status_.asking(m.data.asking());
+    }
+  }
   arl::dds::ExperimentStatus s;
   s.experiment_id(experiment_id_);
   s.task(taskName(config_));
@@ -240,13 +247,15 @@ void PolicyService::publishStatus(int iteration, int rollouts, int queries, doub
   s.finished(finished);
   s.quarantined_workers(dispatcher_.quarantinedWorkers());
   setRejections(s, dispatcher_, foreign_replies_);
+  s.asking(last_status_.asking());
   last_status_ = s;
   status_.write(s);
 }
 
-void PolicyService::relayQueries(std::uint32_t queries) {
-  if (queries == last_status_.queries()) return;
+void PolicyService::relayModel(std::uint32_t queries, const std::string& asking) {
+  if (queries == last_status_.queries() && asking == last_status_.asking()) return;
   last_status_.queries(queries);
+  last_status_.asking(asking);
   status_.write(last_status_);
 }
 

@@ -15,10 +15,10 @@
 #include "arl.pb.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/sender.h"
-#include "services/wiring/report.h"
 #include "services/policy_search/service/demonstration_gate.h"
 #include "services/policy_search/service/dispatcher.h"
 #include "services/policy_search/service/policy_journal.h"
+#include "services/wiring/report.h"
 
 namespace arl {
 
@@ -55,8 +55,8 @@ class PolicyService {
   void publishStatus(int iteration, int rollouts, int queries, double predicted, bool finished);
   // The reward service's count of queries asked (ModelStatus.queries, the pending one
   // included) in the status, written again when it changed: the experts' pages show it while
-  // they rate, not after the iteration.
-  void relayQueries(std::uint32_t queries);
+  // they rate, not after the iteration. With it, whether the learner still asks (in words).
+  void relayModel(std::uint32_t queries, const std::string& asking);
   // The last status again, saying what the service now waits for.
   void publishWaiting(const std::string& waiting_for);
   // Demonstration on request: takes the experts' DemonstrationRequests, hands admitted ones to

@@ -7,12 +7,12 @@
 #include <stdexcept>
 #include <thread>
 
-#include "services/wiring/config.h"
 #include "services/common/convert.h"
 #include "services/common/message_checks.h"
 #include "services/common/record_convert.h"
 #include "services/common/shutdown.h"
 #include "services/reward_model/service/rating_verdict.h"
+#include "services/wiring/config.h"
 
 namespace arl {
 namespace {
@@ -231,8 +231,10 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request, bool r
   // After a restart the requester's reply reader may not have matched yet: a reply written
   // before would be lost (the requester re-sends on the match, answered from answered_).
   replies_.waitForReaders(1, 2s);
-  replies_.write(reply);
+  // The status first: the requester, once it has the reply, reads the loop's outcome with it
+  // (ModelStatus.asking, relayed to the experts' pages).
   publishModelStatus(0);
+  replies_.write(reply);
 }
 
 arl::dds::RewardReply RewardService::answer(const arl::dds::RewardRequest& request,
@@ -569,6 +571,7 @@ void RewardService::publishModelStatus(int pending) {
   s.log_marginal_likelihood(m.logMarginalLikelihood());
   s.pending_since_unix_ns(pending ? pending_slot_.asked_unix_ns : 0);
   s.experts(static_cast<uint32_t>(ratings_.matched()));
+  if (!options_.vanilla) s.asking(acquisition_.askingStatus());
   for (const auto& [reason, n] : rejections_) {
     s.rejection_reasons().push_back(reason);
     s.rejection_counts().push_back(n);

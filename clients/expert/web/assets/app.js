@@ -84,7 +84,8 @@ function renderProgress(list) {
         '<div class="sub">iteration ' + e.iteration + " · rollouts " + e.rollouts + "/" + e.total_rollouts +
         " · " + e.queries + (e.queries === 1 ? " query" : " queries") + " so far" +
         (e.query_budget > 0 ? ", " + Math.max(0, e.query_budget - e.queries) + " left of " + e.query_budget : " (no budget limit)") +
-        " · predicted reward " + fmt(e.mean_predicted_reward) + "</div></div>";
+        " · predicted reward " + fmt(e.mean_predicted_reward) + "</div>" +
+        (e.asking ? '<div class="sub asking">' + esc(e.asking) + "</div>" : "") + "</div>";
   }).join("");
   const c = curves[(state.current || list[0]).experiment_id] || [];
   const svg = $("curve");
