@@ -161,14 +161,23 @@ TEST(RewardModelTest, KernelEntriesAreNeverSubnormal) {
   }
 }
 
+// theta with per-dimension length scales, and two sets of random 3-d outcomes (4 and 2 columns).
+struct KernelScene {
+  Hyperparameters h;
+  Eigen::MatrixXd a, b;
+  explicit KernelScene(std::uint64_t seed) : h(isotropic(1.7, 1.0, 1.0)), a(3, 4), b(3, 2) {
+    h.length_scales = Eigen::Vector3d(0.5, 2.0, 1.3);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = n(rng);
+    for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = n(rng);
+  }
+};
+
 TEST(RewardModelTest, KernelMatchesFormula) {
-  Hyperparameters h = isotropic(1.7, 1.0, 1.0);
-  h.length_scales = Eigen::Vector3d(0.5, 2.0, 1.3);
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd a(3, 4), b(3, 2);
-  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = n(rng);
-  for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = n(rng);
+  const KernelScene scene(3);
+  const Hyperparameters& h = scene.h;
+  const Eigen::MatrixXd &a = scene.a, &b = scene.b;
   const Eigen::MatrixXd k = squaredExponential(a, b, h);
   ASSERT_EQ(k.rows(), 4);
   ASSERT_EQ(k.cols(), 2);
@@ -274,13 +283,9 @@ TEST(RewardModelTest, LmlGradientMaternPerDimension) {
 }
 
 TEST(RewardModelTest, MaternMatchesFormulaAndIsLessSmooth) {
-  Hyperparameters h = isotropic(1.7, 1.0, 1.0);
-  h.length_scales = Eigen::Vector3d(0.5, 2.0, 1.3);
-  std::mt19937_64 rng(8);
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd a(3, 4), b(3, 2);
-  for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = n(rng);
-  for (Eigen::Index i = 0; i < b.size(); ++i) b.data()[i] = n(rng);
+  const KernelScene scene(8);
+  const Hyperparameters& h = scene.h;
+  const Eigen::MatrixXd &a = scene.a, &b = scene.b;
   const Eigen::MatrixXd k = kernelMatrix(KernelKind::kMatern52, a, b, h);
   for (Eigen::Index i = 0; i < 4; ++i) {
     for (Eigen::Index j = 0; j < 2; ++j) {
