@@ -8,37 +8,29 @@
 
 namespace arl {
 
-std::string toString(StopReason reason) {
-  switch (reason) {
-    case StopReason::kNone:
-      return "no query loop yet";
-    case StopReason::kRatedArgmax:
-      return "the best outcome is already rated";
-    case StopReason::kThreshold:
-      return "the model explains the best outcome by the rating noise (below lambda)";
-    case StopReason::kBudget:
-      return "the query budget is spent";
-    case StopReason::kExhausted:
-      return "every outcome is rated";
-  }
-  return "unknown";
-}
+namespace {
 
-std::string toKey(StopReason reason) {
-  switch (reason) {
-    case StopReason::kNone:
-      return "none";
-    case StopReason::kRatedArgmax:
-      return "rated_argmax";
-    case StopReason::kThreshold:
-      return "threshold";
-    case StopReason::kBudget:
-      return "budget";
-    case StopReason::kExhausted:
-      return "exhausted";
-  }
-  return "unknown";
-}
+struct StopText {
+  const char* key;    // for a CSV column
+  const char* words;  // for a person
+};
+
+// In StopReason's order.
+const StopText kStopTexts[] = {
+    {"none", "no query loop yet"},
+    {"rated_argmax", "the best outcome is already rated"},
+    {"threshold", "the model explains the best outcome by the rating noise (below lambda)"},
+    {"budget", "the query budget is spent"},
+    {"exhausted", "every outcome is rated"},
+};
+
+const StopText& stopText(StopReason reason) { return kStopTexts[static_cast<std::size_t>(reason)]; }
+
+}  // namespace
+
+std::string toString(StopReason reason) { return stopText(reason).words; }
+
+std::string toKey(StopReason reason) { return stopText(reason).key; }
 
 std::string AcquisitionAlgorithm::askingStatus() const {
   if (quiet_since_ < 0) return "";

@@ -687,5 +687,35 @@ TEST(AcquisitionAlgorithmTest, AmendmentsAreDeterministic) {
   EXPECT_LT(a.first, plain.first);  // the observation there moved down by 3
 }
 
+// The words and keys follow StopReason's order (a table in acquisition_algorithm.cc).
+TEST(AcquisitionAlgorithmTest, StopReasonsHaveTheirOwnWordsAndKeys) {
+  EXPECT_EQ(toKey(StopReason::kNone), "none");
+  EXPECT_EQ(toKey(StopReason::kRatedArgmax), "rated_argmax");
+  EXPECT_EQ(toKey(StopReason::kThreshold), "threshold");
+  EXPECT_EQ(toKey(StopReason::kBudget), "budget");
+  EXPECT_EQ(toKey(StopReason::kExhausted), "exhausted");
+  EXPECT_EQ(toString(StopReason::kBudget), "the query budget is spent");
+  EXPECT_EQ(toString(StopReason::kExhausted), "every outcome is rated");
+}
+
+// Quiet since the first loop without a question, and said so until a loop asks again.
+TEST(AcquisitionAlgorithmTest, AskingStatusNamesTheFirstQuietIteration) {
+  AcquisitionOptions o = fixedHyperparameters();
+  o.budget = 2;
+  AcquisitionAlgorithm algo = make(AcquisitionKind::kUCB, o, theta(1.0, 1.0, 0.1));
+  SpreadScene scene;
+  std::vector<std::uint64_t> ids;
+  std::vector<Outcome> outcomes;
+  const Expert zero = [](std::uint64_t, const Outcome&) { return 0.0; };
+  scene.iteration(5, &ids, &outcomes);
+  ASSERT_EQ(algo.update(0, ids, outcomes, zero).size(), 2u);
+  EXPECT_EQ(algo.askingStatus(), "");
+  for (int it = 1; it < 4; ++it) {
+    scene.iteration(5, &ids, &outcomes);
+    EXPECT_TRUE(algo.update(it, ids, outcomes, zero).empty());
+    EXPECT_EQ(algo.askingStatus(), "stopped asking since iteration 1: the query budget is spent");
+  }
+}
+
 }  // namespace
 }  // namespace arl
