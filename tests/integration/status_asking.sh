@@ -5,7 +5,8 @@
 # spent", K being the iteration after the last one with a query in the record.
 source "$(dirname "$0")/lib.sh" "$@"
 CFG="$SRC/configs/via1_budget10.txtpb"
-SET='query { budget: 3 } total_rollouts: 1600'
+# Long enough (300 iterations, a few seconds) for `arl status` to catch it on a fast machine.
+SET='query { budget: 3 } total_rollouts: 6000'
 E=asking-test
 start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CFG" --set "$SET"
 start w1 "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id $E-w1 --experiment $E
