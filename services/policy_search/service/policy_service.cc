@@ -181,12 +181,7 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
       // A reward service (re)started since the request went out missed it: send it again now
       // rather than after the time-out.
       if (rewardReaderMatches() != matches) break;
-      for (const auto& m : models_.take()) {
-        if (m.valid() && m.data.experiment_id() == experiment_id_ &&
-            rewarder_.admits(dds::participantOf(m.info))) {
-          relayModel(m.data.queries(), m.data.asking());
-        }
-      }
+      if (const auto m = takeModelStatus()) relayModel(m->queries(), m->asking());
       for (auto& r : reward_replies_.take()) {
         if (!r.valid() || r.data.experiment_id() != experiment_id_ ||
             r.data.iteration() != request.iteration()) {
@@ -225,12 +220,7 @@ int PolicyService::rewardReaderMatches() const {
 void PolicyService::publishStatus(int iteration, int rollouts, int queries, double predicted,
                                   bool finished) {
   // The model's last word on asking, published before its reply (reward_service.cc).
-  for (const auto& m : models_.take()) {
-    if (m.valid() && m.data.experiment_id() == experiment_id_ &&
-        rewarder_.admits(dds::participantOf(m.info))) {
-      last_status_.asking(m.data.asking());
-    }
-  }
+  if (const auto m = takeModelStatus()) last_status_.asking(m->asking());
   arl::dds::ExperimentStatus s;
   s.experiment_id(experiment_id_);
   s.task(taskName(config_));
@@ -250,6 +240,17 @@ void PolicyService::publishStatus(int iteration, int rollouts, int queries, doub
   s.asking(last_status_.asking());
   last_status_ = s;
   status_.write(s);
+}
+
+std::optional<arl::dds::ModelStatus> PolicyService::takeModelStatus() {
+  std::optional<arl::dds::ModelStatus> latest;
+  for (const auto& m : models_.take()) {
+    if (m.valid() && m.data.experiment_id() == experiment_id_ &&
+        rewarder_.admits(dds::participantOf(m.info))) {
+      latest = m.data;
+    }
+  }
+  return latest;
 }
 
 void PolicyService::relayModel(std::uint32_t queries, const std::string& asking) {

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <deque>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -57,6 +58,8 @@ class PolicyService {
   // included) in the status, written again when it changed: the experts' pages show it while
   // they rate, not after the iteration. With it, whether the learner still asks (in words).
   void relayModel(std::uint32_t queries, const std::string& asking);
+  // The latest ModelStatus from this experiment's reward service since the last call, if any.
+  std::optional<arl::dds::ModelStatus> takeModelStatus();
   // The last status again, saying what the service now waits for.
   void publishWaiting(const std::string& waiting_for);
   // Demonstration on request: takes the experts' DemonstrationRequests, hands admitted ones to
