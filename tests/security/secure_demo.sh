@@ -2,6 +2,9 @@
 # the answer but not RolloutRequest (it may not send work), yet a terminal client with that
 # identity gets a demonstration, because arl-policy (whose grant has RolloutRequest) dispatches
 # it to the worker. The run's summary equals that of the unsecured run of the same seed.
+# The programmed expert starts only after the demonstration has arrived: until then the experiment
+# waits at its first query, so it cannot end before the client's secure handshakes are done
+# (CI once saw a 3.4 s run end while they were still going).
 source "$(dirname "$0")/common.sh" "$1" "$2"
 pki=$WORK/pki
 "$MAKE_PKI" "$pki" reward policy worker-1 expert-programmed expert-hana 2> "$WORK/pki.log" ||
@@ -15,29 +18,23 @@ publishes policy arl/demonstration && subscribes policy arl/demonstration_reques
   fail "the policy service's grant lacks the demonstration topics"
 publishes worker-1 arl/demonstration && fail "a worker may answer demonstrations"
 
-LONGER="total_rollouts: 800"  # twice the config: time for the handshakes before the end
-run_plain plain --set "$LONGER"
+run_plain plain
 E=sec
-start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CONFIG" --set "$LONGER" \
-  --security "$pki/reward"
+start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CONFIG" --security "$pki/reward"
 start worker "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id w1 --experiment $E \
   --security "$pki/worker-1"
-start expert "$BIN/arl-expert" programmed --expert-id programmed --domain $DOMAIN --experiment $E \
-  "$CONFIG" --set "$LONGER" --security "$pki/expert-programmed"
 mkfifo "$WORK/tty.in"
 exec 3<> "$WORK/tty.in"
 ( trap - EXIT; exec "$BIN/arl-expert" tty --domain $DOMAIN --experiment $E --expert-id hana \
     --security "$pki/expert-hana" ) <&3 > "$WORK/tty.log" 2>&1 &
 PIDS+=("$!")
-sleep 2  # the handshakes, so that the experiment does not end before the client has joined
-start policy "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CONFIG" --set "$LONGER" \
-  --out "$WORK/secure" \
+start policy "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CONFIG" --out "$WORK/secure" \
   --no-progress --security "$pki/policy"
 answers() { grep -cE "Demonstration of episode 2 (arrived|refused|failed)|Demonstration not asked" "$WORK/tty.log" || true; }
 deadline=$(( $(date +%s) + 60 ))
 until grep -q "Demonstration of episode 2 arrived" "$WORK/tty.log"; do
   [ "$(date +%s)" -lt "$deadline" ] || fail "no demonstration of episode 2 arrived"
-  kill -0 "$PID_policy" 2> /dev/null || fail "the experiment ended before the demonstration"
+  kill -0 "$PID_policy" 2> /dev/null || fail "the experiment ended with no expert to rate it"
   n=$(answers)
   echo "d 2" >&3
   until [ "$(answers)" -gt "$n" ]; do
@@ -47,6 +44,9 @@ until grep -q "Demonstration of episode 2 arrived" "$WORK/tty.log"; do
 done
 grep -q "Demonstration of episode 2 arrived: re-executed on w1" "$WORK/tty.log" ||
   fail "the demonstration: $(grep 'episode 2' "$WORK/tty.log" | tail -2)"
+[ -e "$WORK/secure/summary.json" ] && fail "the experiment ended before its expert joined"
+start expert "$BIN/arl-expert" programmed --expert-id programmed --domain $DOMAIN --experiment $E \
+  "$CONFIG" --security "$pki/expert-programmed"
 wait "$PID_policy" || fail "arl-policy failed"
 same_summary "$WORK/plain/summary.json" "$WORK/secure/summary.json"
 exec 3>&-
