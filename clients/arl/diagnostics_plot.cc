@@ -100,6 +100,7 @@ const char* stopColour(const std::string& stop) {
   if (stop == "threshold") return "#9467bd";
   if (stop == "budget") return "#7f7f7f";
   if (stop == "exhausted") return "#000000";
+  if (stop == "settled") return "#2ca02c";
   return "#ffffff";
 }
 
@@ -198,7 +199,7 @@ std::string writeDiagnosticsSvg(const std::string& dir, int seed, const std::str
       << "iteration " << x[i] << ": " << stops[i] << "</title></rect>\n";
   }
   double lx = 570;
-  for (const char* k : {"rated_argmax", "threshold", "budget", "exhausted"}) {
+  for (const char* k : {"rated_argmax", "threshold", "settled", "budget", "exhausted"}) {
     s << "<rect x='" << lx << "' y='582' width='10' height='10' fill='" << stopColour(k)
       << "'/><text x='" << lx + 14 << "' y='591' font-size='11'>" << k << "</text>\n";
     lx += 22 + 6.5 * static_cast<double>(std::string(k).size());

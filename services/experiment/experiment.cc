@@ -42,10 +42,15 @@ AcquisitionAlgorithm makeAcquisitionAlgorithm(const Task& task, const Experiment
     model.fitHyperparameters(a.bounds, a.restarts,
                              episodeSeed(options.seed, SeedStream::kModel, 2));
   }
+  const std::uint64_t seed = episodeSeed(options.seed, SeedStream::kModel, 1);
+  if (isUpdateRule(options.function.kind)) {
+    return AcquisitionAlgorithm(std::move(model), makeUpdateRule(options.function),
+                                options.acquisition, seed);
+  }
   return AcquisitionAlgorithm(
       std::move(model),
       makeAcquisitionFunction(options.function, episodeSeed(options.seed, SeedStream::kModel, 0)),
-      options.acquisition, episodeSeed(options.seed, SeedStream::kModel, 1));
+      options.acquisition, seed);
 }
 
 double iterationMean(const std::vector<double>& window_rewards, std::size_t count) {

@@ -8,6 +8,9 @@ add_library(arl_reward_model STATIC
   expected_improvement.cc
   upper_confidence_bound.cc
   gp_hedge.cc
+  sample_weights.cc
+  weight_uncertainty.cc
+  expected_policy_divergence.cc
   acquisition_algorithm.cc
   make_acquisition_function.cc)
 target_include_directories(arl_reward_model PUBLIC ${PROJECT_SOURCE_DIR})

@@ -22,6 +22,7 @@ const StopText kStopTexts[] = {
     {"threshold", "the model explains the best outcome by the rating noise (below lambda)"},
     {"budget", "the query budget is spent"},
     {"exhausted", "every outcome is rated"},
+    {"settled", "no rating would change the policy update enough (below the rule's threshold)"},
 };
 
 const StopText& stopText(StopReason reason) { return kStopTexts[static_cast<std::size_t>(reason)]; }
@@ -47,6 +48,21 @@ AcquisitionAlgorithm::AcquisitionAlgorithm(RewardModel model,
       seed_(seed),
       candidates_(model_.outcomeDim(), 0) {
   if (!function_) throw std::invalid_argument("AcquisitionAlgorithm: no acquisition function");
+  checkOptions();
+}
+
+AcquisitionAlgorithm::AcquisitionAlgorithm(RewardModel model, std::unique_ptr<UpdateRule> rule,
+                                           AcquisitionOptions options, std::uint64_t seed)
+    : model_(std::move(model)),
+      rule_(std::move(rule)),
+      options_(options),
+      seed_(seed),
+      candidates_(model_.outcomeDim(), 0) {
+  if (!rule_) throw std::invalid_argument("AcquisitionAlgorithm: no update rule");
+  checkOptions();
+}
+
+void AcquisitionAlgorithm::checkOptions() const {
   if (!(options_.lambda >= 0.0)) {
     throw std::invalid_argument("AcquisitionAlgorithm: lambda must be >= 0");
   }
@@ -185,16 +201,30 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
       break;
     }
     const Prediction posterior = model_.predict(candidates_);
-    const AcquisitionContext context{incumbent(), model_.size(), d};
     std::vector<bool> unrated(rated_.size());
     for (std::size_t i = 0; i < rated_.size(); ++i) unrated[i] = !rated_[i];
-    // Sparse sampling searches rated outcomes too, so that a rated argmax can stop the loop.
-    const std::vector<bool> eligible =
-        options_.sparse ? std::vector<bool>(rated_.size(), true) : unrated;
     const bool warm_start = static_cast<int>(asked.size()) < forced;
-    // A warm start asks where the model knows least among the unrated outcomes.
-    const Eigen::Index nominee = warm_start ? argmaxEligible(posterior.variance, unrated)
-                                            : function_->nominate(posterior, context, eligible);
+    Eigen::Index nominee = -1;
+    double utility = std::numeric_limits<double>::quiet_NaN();
+    if (warm_start) {  // asks where the model knows least among the unrated outcomes
+      nominee = argmaxEligible(posterior.variance, unrated);
+    } else if (rule_) {  // among this iteration's samples, the rating worth most to the update
+      const Eigen::Index n = candidates_.cols() - c0;
+      const Eigen::VectorXd value = rule_->value(model_, candidates_.rightCols(n));
+      const std::vector<bool> batch_unrated(unrated.begin() + c0, unrated.end());
+      const Eigen::Index k = argmaxEligible(value, batch_unrated);
+      if (k >= 0) {
+        nominee = c0 + k;
+        utility = value[k];
+      }
+    } else {
+      const AcquisitionContext context{incumbent(), model_.size(), d};
+      // Sparse sampling searches rated outcomes too, so that a rated argmax can stop the loop.
+      const std::vector<bool> eligible =
+          options_.sparse ? std::vector<bool>(rated_.size(), true) : unrated;
+      nominee = function_->nominate(posterior, context, eligible);
+      if (nominee >= 0) utility = function_->utility(posterior, context)[nominee];
+    }
     if (nominee < 0) {  // nothing left to ask about
       last_loop_.utility = last_loop_.sigma_ratio = std::numeric_limits<double>::quiet_NaN();
       stop(StopReason::kExhausted, &stops_.exhausted);
@@ -205,13 +235,16 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
         posterior.variance[nominee] + (options_.predictive_threshold ? beta : 0.0);
     const double ratio = std::sqrt(variance / beta);
     last_loop_.sigma_ratio = ratio;
-    last_loop_.utility = warm_start ? std::numeric_limits<double>::quiet_NaN()
-                                    : function_->utility(posterior, context)[nominee];
+    last_loop_.utility = utility;
     if (rated_[static_cast<std::size_t>(nominee)]) {  // sparse sampling
       stop(StopReason::kRatedArgmax, &stops_.rated_argmax);
       break;
     }
-    if (!warm_start && !(ratio > options_.lambda)) {  // explained by the noise
+    if (!warm_start && rule_ && !(utility > rule_->threshold())) {
+      stop(StopReason::kSettled, &stops_.threshold);
+      break;
+    }
+    if (!warm_start && !rule_ && !(ratio > options_.lambda)) {  // explained by the noise
       stop(StopReason::kThreshold, &stops_.threshold);
       break;
     }
@@ -237,7 +270,7 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
     asked.push_back(Query{episode, iteration, shown, rating, ratio});
     fitAfterRating();
     // Portfolios learn from the posterior that includes the new rating (Hoffman et al.).
-    if (!warm_start) function_->observe(model_.predict(candidates_));
+    if (!warm_start && function_) function_->observe(model_.predict(candidates_));
   }
   if (!asked.empty()) {
     quiet_since_ = -1;

@@ -3,6 +3,9 @@
 //   repeat: o+ = argmax u(o); if o+ is rated -> stop (sparse sampling);
 //           else if sigma(o+) / sqrt(beta) > lambda -> query the expert, D = D u {(o+, R+)},
 //                update the GP and its hyperparameters; else -> stop.
+// With an UpdateRule instead of an acquisition function (issue 17), the loop nominates among this
+// iteration's unrated samples the one the rule values most and asks while that value exceeds the
+// rule's threshold (no sparse-sampling stop: the rule judges the batch, not an incumbent).
 // The expert is a callback, so the same code serves the in-process runner and the DDS service.
 #pragma once
 
@@ -15,6 +18,7 @@
 
 #include "services/reward_model/acquisition_function.h"
 #include "services/reward_model/reward_model.h"
+#include "services/reward_model/update_rule.h"
 
 namespace arl {
 
@@ -63,9 +67,10 @@ struct Query {
 // Why the query loop ended, counted over all iterations.
 struct StopCounts {
   int rated_argmax = 0;  // o+ was already rated (sparse sampling)
-  int threshold = 0;     // sigma(o+) / sqrt(beta) <= lambda
-  int budget = 0;        // the budget, its per-iteration share, or max_per_iteration
-  int exhausted = 0;     // no eligible candidate left
+  int threshold =
+      0;           // sigma(o+) / sqrt(beta) <= lambda, or an update rule's value <= its threshold
+  int budget = 0;  // the budget, its per-iteration share, or max_per_iteration
+  int exhausted = 0;  // no eligible candidate left
 };
 
 // Why one iteration's query loop ended.
@@ -75,6 +80,7 @@ enum class StopReason {
   kThreshold,    // sigma(o+) / sqrt(beta) <= lambda: the model explains o+ by the noise
   kBudget,       // the budget, its per-iteration share, or max_per_iteration
   kExhausted,    // no eligible candidate left
+  kSettled,      // an update rule: no rating is worth its threshold (counted as `threshold`)
 };
 // Words for a person ("the best outcome is already rated"); toKey gives a CSV-friendly name.
 std::string toString(StopReason reason);
@@ -86,8 +92,8 @@ struct LoopReport {
   int iteration = -1;
   int asked = 0;
   StopReason stop = StopReason::kNone;
-  // u(o+) and sigma(o+) / sqrt(beta) of the final nomination (NaN when none was made: the budget
-  // or an empty candidate set ended the loop before it).
+  // u(o+) (an update rule's value) and sigma(o+) / sqrt(beta) of the final nomination (NaN when
+  // none was made: the budget or an empty candidate set ended the loop before it).
   double utility = std::numeric_limits<double>::quiet_NaN();
   double sigma_ratio = std::numeric_limits<double>::quiet_NaN();
 };
@@ -111,6 +117,8 @@ using Expert = std::function<double(std::uint64_t episode_id, const Outcome& out
 class AcquisitionAlgorithm {
  public:
   AcquisitionAlgorithm(RewardModel model, std::unique_ptr<AcquisitionFunction> function,
+                       AcquisitionOptions options, std::uint64_t seed);
+  AcquisitionAlgorithm(RewardModel model, std::unique_ptr<UpdateRule> rule,
                        AcquisitionOptions options, std::uint64_t seed);
 
   // Adds the iteration's outcomes to the candidates and runs the query loop. Returns the
@@ -144,7 +152,10 @@ class AcquisitionAlgorithm {
   }
 
   const RewardModel& model() const { return model_; }
-  const AcquisitionFunction& function() const { return *function_; }
+  // Exactly one of the two is set.
+  const AcquisitionFunction* function() const { return function_.get(); }
+  const UpdateRule* rule() const { return rule_.get(); }
+  std::string criterionName() const { return function_ ? function_->name() : rule_->name(); }
   int queries() const { return queries_; }
   const StopCounts& stops() const { return stops_; }
   const LoopReport& lastLoop() const { return last_loop_; }
@@ -156,12 +167,14 @@ class AcquisitionAlgorithm {
   const AcquisitionOptions& options() const { return options_; }
 
  private:
+  void checkOptions() const;
   double incumbent() const;
   void fitAfterRating();
   int allowance(int iteration, int asked_this_iteration) const;
 
   RewardModel model_;
   std::unique_ptr<AcquisitionFunction> function_;
+  std::unique_ptr<UpdateRule> rule_;
   AcquisitionOptions options_;
   std::uint64_t seed_;
   Eigen::MatrixXd candidates_;  // d x c, every outcome seen so far

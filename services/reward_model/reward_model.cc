@@ -247,6 +247,23 @@ Prediction RewardModel::predict(const Eigen::MatrixXd& outcomes) const {
   return p;
 }
 
+JointPrediction RewardModel::predictJoint(const Eigen::MatrixXd& outcomes) const {
+  if (outcomes.rows() != outcome_dim_) {
+    throw std::invalid_argument("RewardModel::predictJoint: outcomes have " +
+                                std::to_string(outcomes.rows()) + " rows, the model expects " +
+                                std::to_string(outcome_dim_));
+  }
+  JointPrediction p;
+  p.mean = Eigen::VectorXd::Constant(outcomes.cols(), priorMeanValue());
+  p.covariance = kernelMatrix(kernel_, outcomes, outcomes, hyperparameters_);
+  if (ratings_.size() == 0) return p;
+  Eigen::MatrixXd ks = kernelMatrix(kernel_, outcomes_, outcomes, hyperparameters_);  // n x m
+  p.mean.noalias() += ks.transpose() * alpha_;
+  factor().triangularView<Eigen::Lower>().solveInPlace(ks);
+  p.covariance.noalias() -= ks.transpose() * ks;
+  return p;
+}
+
 double RewardModel::logMarginalLikelihood() const {
   if (ratings_.size() == 0) return 0.0;
   const Eigen::VectorXd centred = ratings_.array() - priorMeanValue();

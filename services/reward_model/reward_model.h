@@ -20,6 +20,12 @@
 
 namespace arl {
 
+// Joint posterior of f at a batch of outcomes: what rules on the ranking of a batch need.
+struct JointPrediction {
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd covariance;  // latent: Cov[f(o_i), f(o_j)], without the noise beta
+};
+
 // Predictive posterior for a batch of outcomes.
 struct Prediction {
   Eigen::VectorXd mean;
@@ -61,6 +67,8 @@ class RewardModel {
 
   // Posterior at each column of `outcomes` (d x m).
   Prediction predict(const Eigen::MatrixXd& outcomes) const;
+  // Mean and full latent covariance k(O*, O*) - k*^T K^-1 k* at the columns (d x m): O(n m^2).
+  JointPrediction predictJoint(const Eigen::MatrixXd& outcomes) const;
 
   // log p(R | O, theta) of D under the current hyperparameters.
   double logMarginalLikelihood() const;

@@ -160,6 +160,8 @@ void validateConfig(const pb::ExperimentConfig& c) {
   require(rm.rating_scale() >= 0.0, "reward_model.rating_scale", "must be >= 0 (0: the task's)");
   const auto& q = c.query();
   require(q.lambda() >= 0.0, "query.lambda", "must be >= 0");
+  require(q.weight_threshold() >= 0.0, "query.weight_threshold", "must be >= 0");
+  require(q.epd_threshold() >= 0.0, "query.epd_threshold", "must be >= 0");
   require(q.ucb_v() > 0.0, "query.ucb_v", "must be > 0");
   require(q.ucb_delta() > 0.0 && q.ucb_delta() < 1.0, "query.ucb_delta", "must be in (0, 1)");
   require(q.hedge_eta() > 0.0, "query.hedge_eta", "must be > 0");
@@ -241,6 +243,12 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
     case pb::HEDGE:
       o.function.kind = AcquisitionKind::kHedge;
       break;
+    case pb::WEIGHT_UNCERTAINTY:
+      o.function.kind = AcquisitionKind::kWeightUncertainty;
+      break;
+    case pb::EPD:
+      o.function.kind = AcquisitionKind::kEpd;
+      break;
     default:
       o.function.kind = AcquisitionKind::kPI;
       break;
@@ -250,6 +258,9 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
   o.function.ucb_delta = q.ucb_delta();
   o.function.hedge_eta = q.hedge_eta() / scale;
   o.function.hedge_update_all = q.hedge_update_all();
+  o.function.reps_epsilon = ps.epsilon();
+  o.function.weight_threshold = q.weight_threshold();
+  o.function.epd_threshold = q.epd_threshold();
 
   AcquisitionOptions& a = o.acquisition;
   a.lambda = q.lambda();
@@ -290,6 +301,7 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
   }
   if (q.no_queries()) {  // the threshold is never passed and nothing is forced
     a.lambda = std::numeric_limits<double>::infinity();
+    o.function.weight_threshold = o.function.epd_threshold = a.lambda;
     a.initial_ratings = 0;
   }
   if (rm.has_prior_ratings()) o.prior_ratings = readPriorRatings(rm.prior_ratings(), outcome_dim);

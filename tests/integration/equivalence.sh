@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `arl run` with 1 and 3 workers gives the summary.json and CSV of the in-process runner,
 # on the via-point task, on the ODE five-link task, on the ODE grasping task (and its label report),
-# on the throwing task and its contextual form
+# on the throwing task and its contextual form, with the rules on the policy update
+# (WEIGHT_UNCERTAINTY, EPD)
 # and in vanilla mode (more than 10 episodes and queries, so the keyed topics run past Fast DDS's
 # default of 10 instances).
 source "$(dirname "$0")/lib.sh" "$@"
@@ -19,6 +20,12 @@ check() {
 }
 check via2 "$SRC/configs/via2_budget20.txtpb"
 check five "$SRC/configs/five_link_pi.txtpb" --set 'total_rollouts: 400'
+# The query rules on the policy update: the reward service's loop follows them as in process.
+check wu "$SRC/configs/five_link_pi.txtpb" --set 'total_rollouts: 200' \
+  --set 'acquisition: WEIGHT_UNCERTAINTY'
+check epd "$SRC/configs/via2_budget20.txtpb" --set 'acquisition: EPD'
+grep -q '"acquisition": "WEIGHT_UNCERTAINTY"' "$WORK/wu-run3/summary.json" ||
+  fail "the WEIGHT_UNCERTAINTY run did not say its rule"
 # Vanilla RL over DDS: the expert rates every rollout (100 queries, each its own instance).
 check vanilla "$SRC/configs/five_link_vanilla.txtpb" --set 'total_rollouts: 100'
 # The grasping task (ODE hand, 3 iterations of 15): the programmed expert re-runs a queried grasp
@@ -42,4 +49,4 @@ grep -q "task.grasp.joint_failure' runs in process only" "$WORK/jf.log" || { cat
 FASTRTPS_DEFAULT_PROFILES_FILE="$SRC/deploy/fastdds-profiles.xml" check xml "$SRC/configs/via1_budget10.txtpb"
 q=$(json_get "$WORK/five-run3/summary.json" "['queries']['max']")
 python3 -c "import sys; sys.exit(0 if float('$q') > 10 else 1)" || fail "only $q queries: need > 10"
-echo "equivalence: 16 passed, 0 failed"
+echo "equivalence: 20 passed, 0 failed"

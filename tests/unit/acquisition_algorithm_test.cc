@@ -343,7 +343,7 @@ TEST(AcquisitionAlgorithmTest, HedgeGainsComeFromThePosteriorAfterTheRating) {
       algo.update(0, {100, 101}, {scalar(0.0), scalar(5.0)}, twoCandidateExpert);
   ASSERT_EQ(asked.size(), 1u);
   ASSERT_EQ(asked[0].episode_id, 100u);
-  const auto* hedge = dynamic_cast<const GpHedge*>(&algo.function());
+  const auto* hedge = dynamic_cast<const GpHedge*>(algo.function());
   ASSERT_NE(hedge, nullptr);
   ASSERT_EQ(hedge->gains().size(), 3);
   const double updated = algo.predict(Eigen::MatrixXd::Zero(1, 1)).mean[0];
@@ -415,8 +415,12 @@ TEST(AcquisitionAlgorithmTest, RejectsMalformedInput) {
                                     budget, 0),
                std::invalid_argument);
   EXPECT_THROW(
-      AcquisitionAlgorithm(RewardModel(1, theta(1, 1, 1)), nullptr, AcquisitionOptions{}, 0),
+      AcquisitionAlgorithm(RewardModel(1, theta(1, 1, 1)), std::unique_ptr<AcquisitionFunction>(),
+                           AcquisitionOptions{}, 0),
       std::invalid_argument);
+  EXPECT_THROW(AcquisitionAlgorithm(RewardModel(1, theta(1, 1, 1)), std::unique_ptr<UpdateRule>(),
+                                    AcquisitionOptions{}, 0),
+               std::invalid_argument);
 }
 
 TEST(AcquisitionAlgorithmTest, FitsHyperparametersAfterQueries) {
@@ -694,6 +698,7 @@ TEST(AcquisitionAlgorithmTest, StopReasonsHaveTheirOwnWordsAndKeys) {
   EXPECT_EQ(toKey(StopReason::kThreshold), "threshold");
   EXPECT_EQ(toKey(StopReason::kBudget), "budget");
   EXPECT_EQ(toKey(StopReason::kExhausted), "exhausted");
+  EXPECT_EQ(toKey(StopReason::kSettled), "settled");
   EXPECT_EQ(toString(StopReason::kBudget), "the query budget is spent");
   EXPECT_EQ(toString(StopReason::kExhausted), "every outcome is rated");
 }

@@ -2,6 +2,7 @@
 #include "services/wiring/config.h"
 
 #include <unistd.h>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -117,6 +118,8 @@ TEST(ConfigTest, ValidationNamesTheField) {
       {"reward_model { length_scale: -2 }", "reward_model.length_scale"},
       {"reward_model { min_noise_std: 50 max_noise_std: 10 }", "reward_model.min_noise_std"},
       {"query { lambda: -0.5 }", "query.lambda"},
+      {"query { weight_threshold: -1 }", "query.weight_threshold"},
+      {"query { epd_threshold: -0.1 }", "query.epd_threshold"},
       {"query { ucb_delta: 1.5 }", "query.ucb_delta"},
       {"query { hedge_eta: 0 }", "query.hedge_eta"},
       {"expert { noise_std: -1 }", "expert.noise_std"},
@@ -313,6 +316,24 @@ TEST(ConfigTest, ToExperimentOptionsCopiesEveryGroup) {
             AcquisitionKind::kUCB);
   EXPECT_EQ(toExperimentOptions(parseConfig("", "c")).function.kind, AcquisitionKind::kPI);
   EXPECT_EQ(taskName(parseConfig("", "c")), "five_link");
+}
+
+// The rules on the policy update mirror the policy search's epsilon and take their thresholds.
+TEST(ConfigTest, UpdateRules) {
+  const ExperimentOptions r =
+      toExperimentOptions(parseConfig("acquisition: WEIGHT_UNCERTAINTY policy_search { epsilon: "
+                                      "0.7 } query { weight_threshold: 0.2 }",
+                                      "c"));
+  EXPECT_EQ(r.function.kind, AcquisitionKind::kWeightUncertainty);
+  EXPECT_EQ(r.function.reps_epsilon, 0.7);
+  EXPECT_EQ(r.function.weight_threshold, 0.2);
+  const ExperimentOptions e =
+      toExperimentOptions(parseConfig("acquisition: EPD query { epd_threshold: 0.3 }", "c"));
+  EXPECT_EQ(e.function.kind, AcquisitionKind::kEpd);
+  EXPECT_EQ(e.function.epd_threshold, 0.3);
+  EXPECT_TRUE(std::isinf(
+      toExperimentOptions(parseConfig("acquisition: EPD query { no_queries: true }", "c"))
+          .function.epd_threshold));
 }
 
 TEST(ConfigTest, RewardConstantsAreInUnitsOfTheRatingScale) {
