@@ -54,6 +54,11 @@ pb::RewardReplyRecord toRecord(const dds::RewardReply& r) {
   out.set_stops_budget(r.stops_budget());
   out.set_stops_exhausted(r.stops_exhausted());
   out.set_error(r.error());
+  out.set_loop_asked(r.loop_asked());
+  out.set_loop_stop(r.loop_stop());
+  out.set_loop_utility(r.loop_utility());
+  out.set_loop_sigma_ratio(r.loop_sigma_ratio());
+  out.set_outcome_scale(r.outcome_scale());
   return out;
 }
 
@@ -77,6 +82,11 @@ dds::RewardReply fromRecord(const pb::RewardReplyRecord& r, const std::string& e
   out.stops_budget(r.stops_budget());
   out.stops_exhausted(r.stops_exhausted());
   out.error(r.error());
+  out.loop_asked(r.loop_asked());
+  out.loop_stop(r.loop_stop());
+  out.loop_utility(r.loop_utility());
+  out.loop_sigma_ratio(r.loop_sigma_ratio());
+  out.outcome_scale(r.outcome_scale());
   return out;
 }
 
@@ -88,6 +98,7 @@ pb::RolloutResultRecord toRecord(const dds::RolloutResult& r) {
   put(out.mutable_outcome(), r.outcome());
   *out.mutable_trajectory() = toRecord(r.trajectory());
   out.set_simulation_seconds(r.simulation_seconds());
+  out.set_ground_truth(r.ground_truth());
   return out;
 }
 
@@ -100,6 +111,7 @@ dds::RolloutResult fromRecord(const pb::RolloutResultRecord& r, const std::strin
   out.outcome(vec(r.outcome()));
   out.trajectory(fromRecord(r.trajectory()));
   out.simulation_seconds(r.simulation_seconds());
+  out.ground_truth(r.ground_truth());
   return out;
 }
 

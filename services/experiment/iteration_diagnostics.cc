@@ -54,10 +54,17 @@ double outcomeSpread(const Eigen::MatrixXd& outcomes) {
 IterationDiagnostics diagnose(const AcquisitionAlgorithm& acquisition,
                               const Eigen::MatrixXd& outcomes, const Eigen::VectorXd& mu,
                               const Eigen::VectorXd& ground_truth) {
+  return diagnose(acquisition.lastLoop(), acquisition.model().hyperparameters(),
+                  acquisition.outcomeScale(), outcomes, mu, ground_truth);
+}
+
+IterationDiagnostics diagnose(const LoopReport& loop, const Hyperparameters& hyperparameters,
+                              double outcome_scale, const Eigen::MatrixXd& outcomes,
+                              const Eigen::VectorXd& mu, const Eigen::VectorXd& ground_truth) {
   IterationDiagnostics d;
-  d.loop = acquisition.lastLoop();
-  d.hyperparameters = acquisition.model().hyperparameters();
-  d.outcome_spread = outcomeSpread(outcomes) / acquisition.outcomeScale();
+  d.loop = loop;
+  d.hyperparameters = hyperparameters;
+  d.outcome_spread = outcomeSpread(outcomes) / outcome_scale;
   if (mu.size() > 0) d.mu_range = mu.maxCoeff() - mu.minCoeff();
   if (ground_truth.size() == mu.size()) d.rank_correlation = spearman(mu, ground_truth);
   return d;

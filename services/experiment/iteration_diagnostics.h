@@ -40,5 +40,10 @@ double outcomeSpread(const Eigen::MatrixXd& outcomes);
 IterationDiagnostics diagnose(const AcquisitionAlgorithm& acquisition,
                               const Eigen::MatrixXd& outcomes, const Eigen::VectorXd& mu,
                               const Eigen::VectorXd& ground_truth);
+// The same from what the reward service reports (the DDS path): the loop, the hyperparameters
+// after it and the outcome scale.
+IterationDiagnostics diagnose(const LoopReport& loop, const Hyperparameters& hyperparameters,
+                              double outcome_scale, const Eigen::MatrixXd& outcomes,
+                              const Eigen::VectorXd& mu, const Eigen::VectorXd& ground_truth);
 
 }  // namespace arl

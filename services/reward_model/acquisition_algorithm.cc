@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,13 @@ const StopText& stopText(StopReason reason) { return kStopTexts[static_cast<std:
 std::string toString(StopReason reason) { return stopText(reason).words; }
 
 std::string toKey(StopReason reason) { return stopText(reason).key; }
+
+StopReason stopReasonFromKey(const std::string& key) {
+  for (std::size_t i = 0; i < std::size(kStopTexts); ++i) {
+    if (key == kStopTexts[i].key) return static_cast<StopReason>(i);
+  }
+  throw std::invalid_argument("unknown query-loop stop '" + key + "'");
+}
 
 std::string AcquisitionAlgorithm::askingStatus() const {
   if (quiet_since_ < 0) return "";

@@ -85,6 +85,8 @@ enum class StopReason {
 // Words for a person ("the best outcome is already rated"); toKey gives a CSV-friendly name.
 std::string toString(StopReason reason);
 std::string toKey(StopReason reason);
+// The reason whose key this is; throws std::invalid_argument naming an unknown key.
+StopReason stopReasonFromKey(const std::string& key);
 
 // What the last query loop did, and the nomination that ended it: the per-iteration
 // diagnostics of the acquisition (why a learner stops asking).

@@ -3,10 +3,10 @@
 #include <chrono>
 #include <iostream>
 
-#include "services/wiring/config.h"
 #include "services/common/convert.h"
 #include "services/common/dds/worker_filter.h"
 #include "services/common/shutdown.h"
+#include "services/wiring/config.h"
 
 namespace arl {
 
@@ -67,6 +67,7 @@ arl::dds::RolloutResult RolloutWorker::execute(const arl::dds::RolloutRequest& r
     result.simulation_seconds(std::chrono::duration<double>(Clock::now() - t0).count());
     result.outcome(toWire(r.outcome));
     result.trajectory(toWire(r.trajectory));
+    result.ground_truth(r.ground_truth);
   } catch (const std::exception& e) {
     result.error(std::string("worker ") + worker_id_ + ": " + e.what());
   }

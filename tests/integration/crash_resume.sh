@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # kill -9 of arl-reward, of arl-policy, of both at once, and of a worker, at points in time drawn
 # by a seeded RNG, under `arl run` (which restarts the killed process on the experiment store):
-# each run's summary.json equals the uninterrupted run's (wall time aside), and every rating the
+# each run's summary.json and diagnostics equal the uninterrupted run's (wall time aside), and every rating the
 # model used is in the store exactly once (and none more; no more acknowledged than stored).
 # Then the power-cut model: the store copied while the services run (both frozen for the copy)
 # resumes with `arl run --resume` to the same result.
@@ -45,6 +45,9 @@ for target in arl-reward arl-policy both worker; do
     wait $arl_pid || fail "$name: arl run failed after kill -9 at ${delay_ms} ms"
     [ -n "$killed" ] && kills=$((kills + 1))
     same_summary "$WORK/ref/summary.json" "$WORK/$name/summary.json"
+    # The diagnostics too: a replayed iteration's come from the stored reply and results.
+    cmp "$WORK/ref/diagnostics-1.csv" "$WORK/$name/diagnostics-1.csv" ||
+      fail "$name: the diagnostics differ after kill -9 at ${delay_ms} ms"
     acked=$(sed -n 's/.* \([0-9]*\) ratings acknowledged as stored/\1/p' "$WORK/$name.log" |
             paste -sd+ | bc)
     line=$(python3 "$CHECK" "$WORK/$name/store/experiment.sqlite" "$WORK/$name/queries-1.csv" \

@@ -2,7 +2,7 @@
 # `arl run` with 1 and 3 workers gives the summary.json and CSV of the in-process runner,
 # on the via-point task, on the ODE five-link task, on the ODE grasping task (and its label report),
 # on the throwing task and its contextual form, with the rules on the policy update
-# (WEIGHT_UNCERTAINTY, EPD)
+# (WEIGHT_UNCERTAINTY, EPD), and the per-iteration diagnostics alike
 # and in vanilla mode (more than 10 episodes and queries, so the keyed topics run past Fast DDS's
 # default of 10 instances).
 source "$(dirname "$0")/lib.sh" "$@"
@@ -16,6 +16,11 @@ check() {
     cmp "$WORK/$name-inproc/seed-1.csv" "$WORK/$name-run$n/seed-1.csv" || fail "$name CSV, $n workers"
     cmp "$WORK/$name-inproc/queries-1.csv" "$WORK/$name-run$n/queries-1.csv" ||
       fail "$name queries CSV, $n workers"
+    # The per-iteration diagnostics, from what the reward service reports (none for vanilla).
+    if [ -e "$WORK/$name-inproc/diagnostics-1.csv" ]; then
+      cmp "$WORK/$name-inproc/diagnostics-1.csv" "$WORK/$name-run$n/diagnostics-1.csv" ||
+        fail "$name diagnostics CSV, $n workers"
+    fi
   done
 }
 check via2 "$SRC/configs/via2_budget20.txtpb"
@@ -47,6 +52,8 @@ if "$BIN/arl" run "$SRC/configs/grasp_box_joint_failure.txtpb" --domain $DOMAIN 
 grep -q "task.grasp.joint_failure' runs in process only" "$WORK/jf.log" || { cat "$WORK/jf.log"; fail "joint failure: no reason given"; }
 # The same with the shipped XML profiles in force.
 FASTRTPS_DEFAULT_PROFILES_FILE="$SRC/deploy/fastdds-profiles.xml" check xml "$SRC/configs/via1_budget10.txtpb"
+[ -e "$WORK/wu-run3/diagnostics-1.csv" ] || fail "arl run wrote no diagnostics"
+grep -q ',settled,' "$WORK/wu-run3/diagnostics-1.csv" || fail "the rule's loop never settled"
 q=$(json_get "$WORK/five-run3/summary.json" "['queries']['max']")
 python3 -c "import sys; sys.exit(0 if float('$q') > 10 else 1)" || fail "only $q queries: need > 10"
 echo "equivalence: 20 passed, 0 failed"

@@ -699,6 +699,11 @@ TEST(AcquisitionAlgorithmTest, StopReasonsHaveTheirOwnWordsAndKeys) {
   EXPECT_EQ(toKey(StopReason::kBudget), "budget");
   EXPECT_EQ(toKey(StopReason::kExhausted), "exhausted");
   EXPECT_EQ(toKey(StopReason::kSettled), "settled");
+  for (const StopReason r : {StopReason::kNone, StopReason::kRatedArgmax, StopReason::kThreshold,
+                             StopReason::kBudget, StopReason::kExhausted, StopReason::kSettled}) {
+    EXPECT_EQ(stopReasonFromKey(toKey(r)), r);
+  }
+  EXPECT_THROW(stopReasonFromKey("bored"), std::invalid_argument);
   EXPECT_EQ(toString(StopReason::kBudget), "the query budget is spent");
   EXPECT_EQ(toString(StopReason::kExhausted), "every outcome is rated");
 }

@@ -11,6 +11,7 @@
 #include "services/common/dds/topics.h"
 #include "services/common/message_checks.h"
 #include "services/common/shutdown.h"
+#include "services/experiment/iteration_diagnostics.h"
 #include "services/wiring/config.h"
 #include "sim/task_registry.h"
 
@@ -20,6 +21,34 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// The in-process runner's diagnostics of an iteration, from what the reward service reported:
+// the iteration's own samples are the window's last, as there.
+IterationDiagnostics diagnoseReply(const Task& task, const std::vector<Episode>& episodes,
+                                   const std::map<std::uint64_t, arl::dds::RolloutResult>& results,
+                                   const arl::dds::RewardReply& reply) {
+  const Eigen::Index n = static_cast<Eigen::Index>(episodes.size());
+  Eigen::MatrixXd own(task.outcomeDim(), n);
+  Eigen::VectorXd truth(task.hasGroundTruth() ? n : 0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const arl::dds::RolloutResult& r = results.at(episodes[static_cast<std::size_t>(i)].id);
+    own.col(i) = fromWire(r.outcome());
+    if (truth.size() > 0) truth[i] = r.ground_truth();
+  }
+  LoopReport loop;
+  loop.iteration = static_cast<int>(reply.iteration());
+  loop.asked = static_cast<int>(reply.loop_asked());
+  loop.stop = reply.loop_stop().empty() ? StopReason::kNone : stopReasonFromKey(reply.loop_stop());
+  loop.utility = reply.loop_utility();
+  loop.sigma_ratio = reply.loop_sigma_ratio();
+  Hyperparameters h;
+  h.signal_std = reply.signal_std();
+  h.length_scales = fromWire(reply.length_scales());
+  h.noise_std = reply.noise_std();
+  const Eigen::VectorXd mu = fromWire(reply.mean()).tail(n);
+  return diagnose(loop, h, reply.outcome_scale() > 0.0 ? reply.outcome_scale() : 1.0, own, mu,
+                  truth);
+}
 
 // The dispatcher checks every result's outcome against the task's dimension, and audits
 // results by re-executing them here (on a task of its own: the dispatcher's calls never
@@ -377,6 +406,8 @@ SeedRun PolicyService::run() {
     record.iteration = it;
     const std::vector<double> rewards(reply.mean().begin(), reply.mean().end());
     record.predicted_reward = iterationMean(rewards, episodes.size());
+    if (config_.acquisition() != pb::VANILLA)
+      record.diagnostics = diagnoseReply(*task, episodes, window_results, reply);
     for (std::size_t q = 0; q < reply.query_episode_ids().size(); ++q) {
       const std::uint64_t id = reply.query_episode_ids()[q];
       const auto r = window_results.find(id);

@@ -282,6 +282,12 @@ arl::dds::RewardReply RewardService::answer(const arl::dds::RewardRequest& reque
   reply.stops_threshold(static_cast<uint32_t>(stops.threshold));
   reply.stops_budget(static_cast<uint32_t>(stops.budget));
   reply.stops_exhausted(static_cast<uint32_t>(stops.exhausted));
+  const LoopReport& loop = acquisition_.lastLoop();
+  reply.loop_asked(static_cast<uint32_t>(loop.asked));
+  reply.loop_stop(toKey(loop.stop));
+  reply.loop_utility(loop.utility);
+  reply.loop_sigma_ratio(loop.sigma_ratio);
+  reply.outcome_scale(acquisition_.outcomeScale());
   return reply;
 }
 
