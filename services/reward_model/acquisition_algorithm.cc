@@ -50,27 +50,25 @@ std::string AcquisitionAlgorithm::askingStatus() const {
 AcquisitionAlgorithm::AcquisitionAlgorithm(RewardModel model,
                                            std::unique_ptr<AcquisitionFunction> function,
                                            AcquisitionOptions options, std::uint64_t seed)
-    : model_(std::move(model)),
-      function_(std::move(function)),
-      options_(options),
-      seed_(seed),
-      candidates_(model_.outcomeDim(), 0) {
-  if (!function_) throw std::invalid_argument("AcquisitionAlgorithm: no acquisition function");
-  checkOptions();
-}
+    : AcquisitionAlgorithm(std::move(model), std::move(function), nullptr, options, seed) {}
 
 AcquisitionAlgorithm::AcquisitionAlgorithm(RewardModel model, std::unique_ptr<UpdateRule> rule,
                                            AcquisitionOptions options, std::uint64_t seed)
+    : AcquisitionAlgorithm(std::move(model), nullptr, std::move(rule), options, seed) {}
+
+AcquisitionAlgorithm::AcquisitionAlgorithm(RewardModel model,
+                                           std::unique_ptr<AcquisitionFunction> function,
+                                           std::unique_ptr<UpdateRule> rule,
+                                           AcquisitionOptions options, std::uint64_t seed)
     : model_(std::move(model)),
+      function_(std::move(function)),
       rule_(std::move(rule)),
       options_(options),
       seed_(seed),
       candidates_(model_.outcomeDim(), 0) {
-  if (!rule_) throw std::invalid_argument("AcquisitionAlgorithm: no update rule");
-  checkOptions();
-}
-
-void AcquisitionAlgorithm::checkOptions() const {
+  if (!function_ && !rule_) {
+    throw std::invalid_argument("AcquisitionAlgorithm: no acquisition function or update rule");
+  }
   if (!(options_.lambda >= 0.0)) {
     throw std::invalid_argument("AcquisitionAlgorithm: lambda must be >= 0");
   }

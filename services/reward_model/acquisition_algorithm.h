@@ -169,7 +169,9 @@ class AcquisitionAlgorithm {
   const AcquisitionOptions& options() const { return options_; }
 
  private:
-  void checkOptions() const;
+  AcquisitionAlgorithm(RewardModel model, std::unique_ptr<AcquisitionFunction> function,
+                       std::unique_ptr<UpdateRule> rule, AcquisitionOptions options,
+                       std::uint64_t seed);
   double incumbent() const;
   void fitAfterRating();
   int allowance(int iteration, int asked_this_iteration) const;

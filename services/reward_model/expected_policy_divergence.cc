@@ -10,14 +10,7 @@ namespace arl {
 
 ExpectedPolicyDivergence::ExpectedPolicyDivergence(double epsilon, double threshold)
     : epsilon_(epsilon), threshold_(threshold) {
-  if (!(epsilon > 0.0)) {
-    throw std::invalid_argument("ExpectedPolicyDivergence: the REPS epsilon must be > 0, got " +
-                                std::to_string(epsilon));
-  }
-  if (!(threshold >= 0.0)) {
-    throw std::invalid_argument("ExpectedPolicyDivergence: the threshold must be >= 0, got " +
-                                std::to_string(threshold));
-  }
+  checkRuleParameters("ExpectedPolicyDivergence", epsilon, threshold);
 }
 
 Eigen::VectorXd ExpectedPolicyDivergence::value(const RewardModel& model,

@@ -6,6 +6,7 @@
 // sample while that value exceeds the rule's threshold.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/Core>
@@ -23,5 +24,18 @@ class UpdateRule {
   // Ask only while the nominee's value exceeds this (in the rule's own units).
   virtual double threshold() const = 0;
 };
+
+// The rules' shared parameters: REPS's KL bound and the rule's threshold. Throws
+// std::invalid_argument naming the rule on epsilon <= 0 or a threshold < 0.
+inline void checkRuleParameters(const std::string& rule, double epsilon, double threshold) {
+  if (!(epsilon > 0.0)) {
+    throw std::invalid_argument(rule + ": the REPS epsilon must be > 0, got " +
+                                std::to_string(epsilon));
+  }
+  if (!(threshold >= 0.0)) {
+    throw std::invalid_argument(rule + ": the threshold must be >= 0, got " +
+                                std::to_string(threshold));
+  }
+}
 
 }  // namespace arl

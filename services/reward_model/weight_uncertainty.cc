@@ -24,14 +24,7 @@ Eigen::MatrixXd squareRoot(const Eigen::MatrixXd& covariance) {
 
 WeightUncertainty::WeightUncertainty(double epsilon, double threshold)
     : epsilon_(epsilon), threshold_(threshold) {
-  if (!(epsilon > 0.0)) {
-    throw std::invalid_argument("WeightUncertainty: the REPS epsilon must be > 0, got " +
-                                std::to_string(epsilon));
-  }
-  if (!(threshold >= 0.0)) {
-    throw std::invalid_argument("WeightUncertainty: the threshold must be >= 0, got " +
-                                std::to_string(threshold));
-  }
+  checkRuleParameters("WeightUncertainty", epsilon, threshold);
 }
 
 double WeightUncertainty::orderError(const Eigen::VectorXd& g, const Eigen::VectorXd& f,

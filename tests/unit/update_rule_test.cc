@@ -73,6 +73,27 @@ struct Scene {
   }
 };
 
+// A batch whose order a model has pinned down with thirteen precise ratings along it, and a
+// model that has seen nothing near it.
+struct OrderScene {
+  Eigen::MatrixXd batch = row({0.0, 0.3, 0.6, 0.9, 1.2});
+  RewardModel known{1, Hyperparameters::isotropic(10.0, 1.0, 0.1)};
+  RewardModel unknown{1, Hyperparameters::isotropic(10.0, 1.0, 0.1)};
+  OrderScene() {
+    for (int k = 0; k <= 12; ++k) known.addRating(row({0.1 * k}).col(0), 10.0 * 0.1 * k);
+    unknown.addRating(row({3.0}).col(0), 1.0);
+  }
+};
+
+// Under the known order no sample is worth the rule's threshold; under the unknown one some is.
+void expectOnlyTheUnknownOrderAsks(const UpdateRule& rule) {
+  const OrderScene scene;
+  const Eigen::VectorXd known = rule.value(scene.known, scene.batch);
+  const Eigen::VectorXd unknown = rule.value(scene.unknown, scene.batch);
+  EXPECT_LT(known.maxCoeff(), rule.threshold()) << rule.name() << ": " << known.transpose();
+  EXPECT_GT(unknown.maxCoeff(), rule.threshold()) << rule.name() << ": " << unknown.transpose();
+}
+
 TEST(RewardModelJointTest, MatchesTheMarginalsAndIsSymmetric) {
   const Scene s;
   const Prediction m = s.model.predict(s.batch);
@@ -144,16 +165,7 @@ TEST(WeightUncertaintyTest, ANoisyRatingIsWorthLess) {
 // Where many precise ratings pin the order down, the weights are settled; the same batch under
 // a model that has seen nothing near it is worth asking about.
 TEST(WeightUncertaintyTest, KnownOrderIsNotWorthAskingUnknownOrderIs) {
-  const Eigen::MatrixXd batch = row({0.0, 0.3, 0.6, 0.9, 1.2});
-  RewardModel known(1, Hyperparameters::isotropic(10.0, 1.0, 0.1));
-  RewardModel unknown = known;
-  for (int k = 0; k <= 12; ++k) known.addRating(row({0.1 * k}).col(0), 10.0 * 0.1 * k);
-  unknown.addRating(row({3.0}).col(0), 1.0);
-  const WeightUncertainty rule(1.0, 0.05);
-  const Eigen::VectorXd u_known = rule.value(known, batch);
-  const Eigen::VectorXd u_unknown = rule.value(unknown, batch);
-  EXPECT_LT(u_known.maxCoeff(), 0.05) << u_known.transpose();
-  EXPECT_GT(u_unknown.maxCoeff(), 0.05) << u_unknown.transpose();
+  expectOnlyTheUnknownOrderAsks(WeightUncertainty(1.0, 0.05));
 }
 
 // A flat posterior mean over samples of unknown order leaves the weights uncertain: the rule
@@ -205,16 +217,7 @@ TEST(ExpectedPolicyDivergenceTest, IsTheMeanKlAfterTheTwoHypotheticalRatings) {
 // A rating where the model already knows the order moves the update little; where it knows
 // nothing, much.
 TEST(ExpectedPolicyDivergenceTest, KnownOrderIsWorthLittle) {
-  const Eigen::MatrixXd batch = row({0.0, 0.3, 0.6, 0.9, 1.2});
-  RewardModel known(1, Hyperparameters::isotropic(10.0, 1.0, 0.1));
-  RewardModel unknown = known;
-  for (int k = 0; k <= 12; ++k) known.addRating(row({0.1 * k}).col(0), 10.0 * 0.1 * k);
-  unknown.addRating(row({3.0}).col(0), 1.0);
-  const ExpectedPolicyDivergence rule(1.0, 0.1);
-  const Eigen::VectorXd known_epd = rule.value(known, batch);
-  const Eigen::VectorXd unknown_epd = rule.value(unknown, batch);
-  EXPECT_LT(known_epd.maxCoeff(), 0.1) << known_epd.transpose();
-  EXPECT_GT(unknown_epd.maxCoeff(), 0.1) << unknown_epd.transpose();
+  expectOnlyTheUnknownOrderAsks(ExpectedPolicyDivergence(1.0, 0.1));
 }
 
 TEST(UpdateRuleTest, BadParametersAreRefused) {
