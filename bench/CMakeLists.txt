@@ -63,7 +63,8 @@ if(ARL_BUILD_TESTS)
                   -- bash ${ARL_BENCH}/paper_experiments.sh @BIN@ @OUT@ 1)
   arl_bench_smoke(web_latency "\"visible_median_ms\""
                   -- bash ${ARL_BENCH}/web_latency.sh @BIN@ 5)
-  arl_bench_smoke(hw_bridge_latency "added [0-9.]+ ms per rollout"
+  # The added latency is a difference of two medians: within the noise it can come out negative.
+  arl_bench_smoke(hw_bridge_latency "added -?[0-9.]+ ms per rollout \\(outcomes identical\\)"
                   -- bash ${ARL_BENCH}/hw_bridge_latency.sh @BIN@ 5)
   arl_bench_smoke(run_gp_compare "1 start from theta"
                   -- bash ${ARL_BENCH}/run_gp_compare.sh @BIN@ --sizes 30 --seeds 1 --repeats 1)

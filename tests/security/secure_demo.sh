@@ -2,9 +2,11 @@
 # the answer but not RolloutRequest (it may not send work), yet a terminal client with that
 # identity gets a demonstration, because arl-policy (whose grant has RolloutRequest) dispatches
 # it to the worker. The run's summary equals that of the unsecured run of the same seed.
-# The programmed expert starts only after the demonstration has arrived: until then the experiment
-# waits at its first query, so it cannot end before the client's secure handshakes are done
-# (CI once saw a 3.4 s run end while they were still going).
+# The experiment starts as `arl run --expert none` and the client joins once its services wait
+# for an expert (start_waiting_run): a secure participant already on the domain when the services
+# start can keep two of them from pairing on Fast DDS 2.9.1 (docs/DEPLOY.md "DDS Security"), and
+# CI saw exactly that when the client started first. The programmed expert starts only after the
+# demonstration has arrived, so the experiment cannot end before it (CI once saw a 3.4 s run do so).
 source "$(dirname "$0")/common.sh" "$1" "$2"
 pki=$WORK/pki
 "$MAKE_PKI" "$pki" reward policy worker-1 expert-programmed expert-hana 2> "$WORK/pki.log" ||
@@ -19,22 +21,17 @@ publishes policy arl/demonstration && subscribes policy arl/demonstration_reques
 publishes worker-1 arl/demonstration && fail "a worker may answer demonstrations"
 
 run_plain plain
-E=sec
-start reward "$BIN/arl-reward" --domain $DOMAIN --experiment $E "$CONFIG" --security "$pki/reward"
-start worker "$BIN/arl-sim-worker" --domain $DOMAIN --worker-id w1 --experiment $E \
-  --security "$pki/worker-1"
+start_waiting_run secure "$pki"
 mkfifo "$WORK/tty.in"
 exec 3<> "$WORK/tty.in"
-( trap - EXIT; exec "$BIN/arl-expert" tty --domain $DOMAIN --experiment $E --expert-id hana \
+( trap - EXIT; exec "$BIN/arl-expert" tty --domain $DOMAIN --experiment sec --expert-id hana \
     --security "$pki/expert-hana" ) <&3 > "$WORK/tty.log" 2>&1 &
 PIDS+=("$!")
-start policy "$BIN/arl-policy" --domain $DOMAIN --experiment $E "$CONFIG" --out "$WORK/secure" \
-  --no-progress --security "$pki/policy"
 answers() { grep -cE "Demonstration of episode 2 (arrived|refused|failed)|Demonstration not asked" "$WORK/tty.log" || true; }
 deadline=$(( $(date +%s) + 60 ))
 until grep -q "Demonstration of episode 2 arrived" "$WORK/tty.log"; do
   [ "$(date +%s)" -lt "$deadline" ] || fail "no demonstration of episode 2 arrived"
-  kill -0 "$PID_policy" 2> /dev/null || fail "the experiment ended with no expert to rate it"
+  kill -0 "$PID_secure" 2> /dev/null || fail "the experiment ended with no expert to rate it"
   n=$(answers)
   echo "d 2" >&3
   until [ "$(answers)" -gt "$n" ]; do
@@ -42,12 +39,10 @@ until grep -q "Demonstration of episode 2 arrived" "$WORK/tty.log"; do
     sleep 0.05
   done
 done
-grep -q "Demonstration of episode 2 arrived: re-executed on w1" "$WORK/tty.log" ||
+grep -q "Demonstration of episode 2 arrived: re-executed on sec-w1" "$WORK/tty.log" ||
   fail "the demonstration: $(grep 'episode 2' "$WORK/tty.log" | tail -2)"
 [ -e "$WORK/secure/summary.json" ] && fail "the experiment ended before its expert joined"
-start expert "$BIN/arl-expert" programmed --expert-id programmed --domain $DOMAIN --experiment $E \
-  "$CONFIG" --security "$pki/expert-programmed"
-wait "$PID_policy" || fail "arl-policy failed"
+finish_run secure "$pki"
 same_summary "$WORK/plain/summary.json" "$WORK/secure/summary.json"
 exec 3>&-
 echo "PASS"
