@@ -39,7 +39,9 @@ nothing_through() {
 }
 
 # start_waiting_run NAME [PKI]: `arl run` in the background with no expert (it waits at its first
-# query), so that intruders join a live experiment with queries pending. Secure with PKI.
+# query), so that intruders join a live experiment with queries pending. Secure with PKI. It
+# returns once the first query is in the experiment's store: the services have paired (the run
+# prints that it waits for an expert as it starts, before their secure handshakes are done).
 # finish_run NAME [PKI] then starts the programmed expert and waits for the run to end.
 # (Intruders join after the services: on Fast DDS 2.9.1 a secure participant already on the
 # domain when a whole experiment starts at once sometimes kept two of the new services from
@@ -51,6 +53,16 @@ start_waiting_run() {
   start "$name" "$BIN/arl" run "$CONFIG" --out "$WORK/$name" --no-progress --domain "$DOMAIN" \
     --experiment sec --expert none "${sec[@]}"
   wait_for "$WORK/$name.log" "waits for an expert" 20
+  local store=$WORK/$name/store/experiment.sqlite deadline=$(( $(date +%s) + 60 ))
+  until python3 - "$store" 2> /dev/null <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(f"file:{sys.argv[1]}?mode=ro", uri=True)
+sys.exit(0 if db.execute("SELECT COUNT(*) FROM queries").fetchone()[0] > 0 else 1)
+PY
+  do
+    [ "$(date +%s)" -lt "$deadline" ] || fail "$name: no query in its store within 60 s"
+    sleep 0.2
+  done
 }
 finish_run() {
   local name=$1 pki=${2:-}
