@@ -24,6 +24,7 @@ const StopText kStopTexts[] = {
     {"budget", "the query budget is spent"},
     {"exhausted", "every outcome is rated"},
     {"settled", "no rating would change the policy update enough (below the rule's threshold)"},
+    {"unknown", "a reason this version does not know (the reward service is of another version)"},
 };
 
 const StopText& stopText(StopReason reason) { return kStopTexts[static_cast<std::size_t>(reason)]; }
@@ -64,6 +65,7 @@ AcquisitionAlgorithm::AcquisitionAlgorithm(RewardModel model,
       function_(std::move(function)),
       rule_(std::move(rule)),
       options_(options),
+      bounds_(options.bounds),
       seed_(seed),
       candidates_(model_.outcomeDim(), 0) {
   if (!function_ && !rule_) {
@@ -74,6 +76,9 @@ AcquisitionAlgorithm::AcquisitionAlgorithm(RewardModel model,
   }
   if (options_.budget < 0 || options_.max_per_iteration < 0 || options_.initial_ratings < 0) {
     throw std::invalid_argument("AcquisitionAlgorithm: budgets must be >= 0");
+  }
+  if (!(options_.local_length_scale >= 0.0) || !std::isfinite(options_.local_length_scale)) {
+    throw std::invalid_argument("AcquisitionAlgorithm: local_length_scale must be >= 0 and finite");
   }
 }
 
@@ -90,10 +95,29 @@ void AcquisitionAlgorithm::fitAfterRating() {
     std::function<void(int)> progress;
     if (fit_progress_) progress = [&](int evaluations) { fit_progress_(fit_index, evaluations); };
     const RewardModel::FitResult fit = model_.fitHyperparameters(
-        options_.bounds, options_.restarts, seed_ + static_cast<std::uint64_t>(fit_index),
-        options_.prior, progress);
+        bounds_, options_.restarts, seed_ + static_cast<std::uint64_t>(fit_index), options_.prior,
+        progress);
     not_positive_definite_ += fit.not_positive_definite;
   }
+}
+
+void AcquisitionAlgorithm::capLengthScale(const Eigen::MatrixXd& batch) {
+  const Eigen::VectorXd range = batch.rowwise().maxCoeff() - batch.rowwise().minCoeff();
+  const double spread = std::sqrt(range.squaredNorm() / static_cast<double>(range.size()));
+  // Never at or below the lower bound: the fit needs a non-empty box (a batch of equal
+  // outcomes has no scale of its own and leaves the bound where the options put it).
+  const double floor = 2.0 * options_.bounds.min_length_scale;
+  bounds_.max_length_scale = options_.bounds.max_length_scale;
+  if (spread > 0.0) {
+    bounds_.max_length_scale =
+        std::clamp(options_.local_length_scale * spread, floor, options_.bounds.max_length_scale);
+  }
+  Hyperparameters theta = model_.hyperparameters();
+  if (theta.length_scales.maxCoeff() <= bounds_.max_length_scale) return;
+  theta.length_scales = theta.length_scales.cwiseMin(bounds_.max_length_scale);
+  model_.setHyperparameters(theta);
+  // theta0 and beta follow the shorter length scale (as after a rating, with the same seeds).
+  fitAfterRating();
 }
 
 void AcquisitionAlgorithm::amend(const Amendment& a) {
@@ -189,6 +213,9 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
     candidates_.col(c0 + static_cast<Eigen::Index>(i)) = outcomes[i] / outcome_scale_;
     candidate_ids_.push_back(episode_ids[i]);
     rated_.push_back(false);
+  }
+  if (options_.local_length_scale > 0.0 && outcomes.size() > 1) {
+    capLengthScale(candidates_.rightCols(static_cast<Eigen::Index>(outcomes.size())));
   }
 
   std::vector<Query> asked;

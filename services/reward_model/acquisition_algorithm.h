@@ -53,6 +53,14 @@ struct AcquisitionOptions {
   // length scale (and its prior) is in units of the initial exploration on any task. One scale
   // for all dimensions: the geometry of the outcome space (and the isotropic kernel) is kept.
   OutcomeScaling outcome_scaling = OutcomeScaling::kNone;
+  // >0: every iteration caps each length scale at this multiple of the spread of the
+  // iteration's own outcomes (the RMS over dimensions of each dimension's range, in the units
+  // the GP sees) and refits under the cap. A departure from the paper (issue 17, DESIGN "The
+  // recipe"): as the policy contracts, a length scale fitted on the early, wide iterations
+  // smooths the iteration's samples into one flat, confident mean; a length scale at the
+  // iteration's own scale keeps the model able to tell them apart, as a local (trust-region)
+  // model would, while far ratings, many length scales away, stop shaping it.
+  double local_length_scale = 0.0;
 };
 
 // One question put to the expert and its answer.
@@ -81,6 +89,7 @@ enum class StopReason {
   kBudget,       // the budget, its per-iteration share, or max_per_iteration
   kExhausted,    // no eligible candidate left
   kSettled,      // an update rule: no rating is worth its threshold (counted as `threshold`)
+  kUnknown,      // reported by a reward service of another version, under a key not known here
 };
 // Words for a person ("the best outcome is already rated"); toKey gives a CSV-friendly name.
 std::string toString(StopReason reason);
@@ -167,6 +176,9 @@ class AcquisitionAlgorithm {
   std::string askingStatus() const;
   int candidates() const { return static_cast<int>(candidate_ids_.size()); }
   const AcquisitionOptions& options() const { return options_; }
+  // The length-scale bound the fits use now: options().bounds.max_length_scale, or lower
+  // under local_length_scale.
+  double maxLengthScale() const { return bounds_.max_length_scale; }
 
  private:
   AcquisitionAlgorithm(RewardModel model, std::unique_ptr<AcquisitionFunction> function,
@@ -174,12 +186,15 @@ class AcquisitionAlgorithm {
                        std::uint64_t seed);
   double incumbent() const;
   void fitAfterRating();
+  // local_length_scale: the cap for this batch (d x n, in GP units), applied to the model.
+  void capLengthScale(const Eigen::MatrixXd& batch);
   int allowance(int iteration, int asked_this_iteration) const;
 
   RewardModel model_;
   std::unique_ptr<AcquisitionFunction> function_;
   std::unique_ptr<UpdateRule> rule_;
   AcquisitionOptions options_;
+  HyperparameterBounds bounds_;  // options_.bounds, with the iteration's cap on theta1
   std::uint64_t seed_;
   Eigen::MatrixXd candidates_;  // d x c, every outcome seen so far
   std::vector<std::uint64_t> candidate_ids_;

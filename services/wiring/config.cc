@@ -157,6 +157,8 @@ void validateConfig(const pb::ExperimentConfig& c) {
   require(rm.signal_log_sd() > 0.0, "reward_model.signal_log_sd", "must be > 0");
   require(rm.length_log_sd() > 0.0, "reward_model.length_log_sd", "must be > 0");
   require(rm.noise_log_sd() > 0.0, "reward_model.noise_log_sd", "must be > 0");
+  require(rm.local_length_scale() >= 0.0 && std::isfinite(rm.local_length_scale()),
+          "reward_model.local_length_scale", "must be >= 0 (0: off) and finite");
   require(rm.rating_scale() >= 0.0, "reward_model.rating_scale", "must be >= 0 (0: the task's)");
   const auto& q = c.query();
   require(q.lambda() >= 0.0, "query.lambda", "must be >= 0");
@@ -281,6 +283,7 @@ ExperimentOptions toExperimentOptions(const pb::ExperimentConfig& c) {
   a.bounds.max_length_scale = rm.max_length_scale();
   a.bounds.min_noise_std = scale * rm.min_noise_std();
   a.bounds.max_noise_std = scale * rm.max_noise_std();
+  a.local_length_scale = rm.local_length_scale();
   a.prior.enabled = rm.hyperprior();
   a.prior.signal_std = o.hyperparameters.signal_std;
   a.prior.signal_log_sd = rm.signal_log_sd();

@@ -28,7 +28,9 @@ check five "$SRC/configs/five_link_pi.txtpb" --set 'total_rollouts: 400'
 # The query rules on the policy update: the reward service's loop follows them as in process.
 check wu "$SRC/configs/five_link_pi.txtpb" --set 'total_rollouts: 200' \
   --set 'acquisition: WEIGHT_UNCERTAINTY'
-check epd "$SRC/configs/via2_budget20.txtpb" --set 'acquisition: EPD'
+# EPD with the length scale capped at the iteration's spread (a refit each iteration).
+check epd "$SRC/configs/via2_budget20.txtpb" --set 'acquisition: EPD' \
+  --set 'reward_model { local_length_scale: 3 }'
 grep -q '"acquisition": "WEIGHT_UNCERTAINTY"' "$WORK/wu-run3/summary.json" ||
   fail "the WEIGHT_UNCERTAINTY run did not say its rule"
 # Vanilla RL over DDS: the expert rates every rollout (100 queries, each its own instance).

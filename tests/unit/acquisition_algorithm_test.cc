@@ -8,6 +8,7 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -443,6 +444,48 @@ TEST(AcquisitionAlgorithmTest, FitsHyperparametersAfterQueries) {
       << algo.model().hyperparameters().toString();
 }
 
+// local_length_scale: a length scale fitted on a wide first iteration of a smooth (linear)
+// reward is long; once an iteration contracts to a spread of 0.1, the fit's bound is 2 x 0.1 and
+// the model's length scale is at most that, while the same run without the option keeps the
+// long one. A wide iteration afterwards gives the options' bound back.
+TEST(AcquisitionAlgorithmTest, LocalLengthScaleFollowsTheIterationsSpread) {
+  auto run = [](double local) {
+    AcquisitionOptions o;
+    o.lambda = 0.0;
+    o.sparse = false;
+    o.budget = 12;
+    o.local_length_scale = local;
+    AcquisitionAlgorithm algo = make(AcquisitionKind::kUCB, o, theta(1.0, 1.0, 1.0));
+    std::vector<std::uint64_t> ids;
+    std::vector<Outcome> outcomes;
+    for (int i = 0; i < 12; ++i) {
+      ids.push_back(static_cast<std::uint64_t>(i));
+      outcomes.push_back(scalar(0.5 * i));
+    }
+    const Expert linear = [](std::uint64_t, const Outcome& x) { return 10.0 * x[0]; };
+    algo.update(0, ids, outcomes, linear);
+    const double wide = algo.model().hyperparameters().length_scales[0];
+    algo.update(1, {20, 21, 22}, {scalar(2.0), scalar(2.05), scalar(2.1)}, linear);
+    const double contracted = algo.model().hyperparameters().length_scales[0];
+    const double bound = algo.maxLengthScale();
+    algo.update(2, {30, 31}, {scalar(0.0), scalar(5.0)}, linear);
+    return std::make_tuple(wide, contracted, bound, algo.maxLengthScale());
+  };
+  const auto [wide, contracted, bound, widened] = run(2.0);
+  EXPECT_GT(wide, 1.0);  // the first iteration's spread is 5.5: a bound of 11
+  EXPECT_NEAR(bound, 0.2, 1e-12);
+  EXPECT_LE(contracted, 0.2 + 1e-12);
+  EXPECT_NEAR(widened, 10.0, 1e-12);  // 2 x 5
+  const auto [plain_wide, plain_contracted, plain_bound, plain_widened] = run(0.0);
+  EXPECT_GT(plain_wide, 1.0);
+  EXPECT_EQ(plain_contracted, plain_wide);  // no rating, no fit: nothing changed it
+  EXPECT_EQ(plain_bound, AcquisitionOptions{}.bounds.max_length_scale);
+  (void)plain_widened;
+  AcquisitionOptions bad;
+  bad.local_length_scale = -1.0;
+  EXPECT_THROW(make(AcquisitionKind::kUCB, bad, theta(1.0, 1.0, 1.0)), std::invalid_argument);
+}
+
 // Records the context it is asked in and nominates a fixed candidate (or the last, if fewer).
 class SpyFunction final : public AcquisitionFunction {
  public:
@@ -699,8 +742,10 @@ TEST(AcquisitionAlgorithmTest, StopReasonsHaveTheirOwnWordsAndKeys) {
   EXPECT_EQ(toKey(StopReason::kBudget), "budget");
   EXPECT_EQ(toKey(StopReason::kExhausted), "exhausted");
   EXPECT_EQ(toKey(StopReason::kSettled), "settled");
-  for (const StopReason r : {StopReason::kNone, StopReason::kRatedArgmax, StopReason::kThreshold,
-                             StopReason::kBudget, StopReason::kExhausted, StopReason::kSettled}) {
+  EXPECT_EQ(toKey(StopReason::kUnknown), "unknown");
+  for (const StopReason r :
+       {StopReason::kNone, StopReason::kRatedArgmax, StopReason::kThreshold, StopReason::kBudget,
+        StopReason::kExhausted, StopReason::kSettled, StopReason::kUnknown}) {
     EXPECT_EQ(stopReasonFromKey(toKey(r)), r);
   }
   EXPECT_THROW(stopReasonFromKey("bored"), std::invalid_argument);

@@ -116,6 +116,8 @@ TEST(ConfigTest, ValidationNamesTheField) {
       {"policy_search { initial_std: 0 }", "policy_search.initial_std"},
       {"reward_model { noise_std: 0 }", "reward_model.noise_std"},
       {"reward_model { length_scale: -2 }", "reward_model.length_scale"},
+      {"reward_model { local_length_scale: -1 }", "reward_model.local_length_scale"},
+      {"reward_model { local_length_scale: inf }", "reward_model.local_length_scale"},
       {"reward_model { min_noise_std: 50 max_noise_std: 10 }", "reward_model.min_noise_std"},
       {"query { lambda: -0.5 }", "query.lambda"},
       {"query { weight_threshold: -1 }", "query.weight_threshold"},
@@ -334,6 +336,14 @@ TEST(ConfigTest, UpdateRules) {
   EXPECT_TRUE(std::isinf(
       toExperimentOptions(parseConfig("acquisition: EPD query { no_queries: true }", "c"))
           .function.epd_threshold));
+}
+
+// The cap on the length scale at the iteration's spread: off by default, in outcome-scale units.
+TEST(ConfigTest, LocalLengthScale) {
+  EXPECT_EQ(toExperimentOptions(parseConfig("", "c")).acquisition.local_length_scale, 0.0);
+  EXPECT_EQ(toExperimentOptions(parseConfig("reward_model { local_length_scale: 3 }", "c"))
+                .acquisition.local_length_scale,
+            3.0);
 }
 
 TEST(ConfigTest, RewardConstantsAreInUnitsOfTheRatingScale) {

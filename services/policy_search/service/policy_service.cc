@@ -38,7 +38,15 @@ IterationDiagnostics diagnoseReply(const Task& task, const std::vector<Episode>&
   LoopReport loop;
   loop.iteration = static_cast<int>(reply.iteration());
   loop.asked = static_cast<int>(reply.loop_asked());
-  loop.stop = reply.loop_stop().empty() ? StopReason::kNone : stopReasonFromKey(reply.loop_stop());
+  loop.stop = StopReason::kNone;
+  if (!reply.loop_stop().empty()) {
+    try {
+      loop.stop = stopReasonFromKey(reply.loop_stop());
+    } catch (const std::invalid_argument&) {
+      // A reward service of another version: a diagnostics column is no reason to stop a run.
+      loop.stop = StopReason::kUnknown;
+    }
+  }
   loop.utility = reply.loop_utility();
   loop.sigma_ratio = reply.loop_sigma_ratio();
   Hyperparameters h;
