@@ -424,6 +424,17 @@ TEST(AcquisitionAlgorithmTest, RejectsMalformedInput) {
                std::invalid_argument);
 }
 
+// Iteration 0 on twelve outcomes 0, 0.5, ..., 5.5 (episodes 0..11).
+void updateOnGrid(AcquisitionAlgorithm* algo, const Expert& expert) {
+  std::vector<std::uint64_t> ids;
+  std::vector<Outcome> outcomes;
+  for (int i = 0; i < 12; ++i) {
+    ids.push_back(static_cast<std::uint64_t>(i));
+    outcomes.push_back(scalar(0.5 * i));
+  }
+  algo->update(0, ids, outcomes, expert);
+}
+
 TEST(AcquisitionAlgorithmTest, FitsHyperparametersAfterQueries) {
   // With fitting on, the model's theta moves away from a poor start once there are ratings.
   AcquisitionOptions o;
@@ -431,14 +442,7 @@ TEST(AcquisitionAlgorithmTest, FitsHyperparametersAfterQueries) {
   o.sparse = false;
   o.max_per_iteration = 12;
   AcquisitionAlgorithm algo = make(AcquisitionKind::kUCB, o, theta(1.0, 1.0, 1.0));
-  std::vector<std::uint64_t> ids;
-  std::vector<Outcome> outcomes;
-  for (int i = 0; i < 12; ++i) {
-    ids.push_back(static_cast<std::uint64_t>(i));
-    outcomes.push_back(scalar(0.5 * i));
-  }
-  algo.update(0, ids, outcomes,
-              [](std::uint64_t, const Outcome& x) { return 200.0 * std::sin(x[0]); });
+  updateOnGrid(&algo, [](std::uint64_t, const Outcome& x) { return 200.0 * std::sin(x[0]); });
   EXPECT_EQ(algo.model().size(), 12);
   EXPECT_GT(algo.model().hyperparameters().signal_std, 10.0)
       << algo.model().hyperparameters().toString();
@@ -456,14 +460,8 @@ TEST(AcquisitionAlgorithmTest, LocalLengthScaleFollowsTheIterationsSpread) {
     o.budget = 12;
     o.local_length_scale = local;
     AcquisitionAlgorithm algo = make(AcquisitionKind::kUCB, o, theta(1.0, 1.0, 1.0));
-    std::vector<std::uint64_t> ids;
-    std::vector<Outcome> outcomes;
-    for (int i = 0; i < 12; ++i) {
-      ids.push_back(static_cast<std::uint64_t>(i));
-      outcomes.push_back(scalar(0.5 * i));
-    }
     const Expert linear = [](std::uint64_t, const Outcome& x) { return 10.0 * x[0]; };
-    algo.update(0, ids, outcomes, linear);
+    updateOnGrid(&algo, linear);
     const double wide = algo.model().hyperparameters().length_scales[0];
     algo.update(1, {20, 21, 22}, {scalar(2.0), scalar(2.05), scalar(2.1)}, linear);
     const double contracted = algo.model().hyperparameters().length_scales[0];
