@@ -142,7 +142,7 @@ std::vector<int> diagnosedSeeds(const std::string& dir) {
 }
 
 std::string writeDiagnosticsSvg(const std::string& dir, int seed, const std::string& out,
-                                double lambda) {
+                                const LoopThreshold& threshold) {
   const std::vector<int> seeds = diagnosedSeeds(dir);
   if (seeds.empty()) {
     throw std::runtime_error(dir +
@@ -179,11 +179,22 @@ std::string writeDiagnosticsSvg(const std::string& dir, int seed, const std::str
         "log10, rating units");
   panel(s, 90, 330, x, {{column(csv, "rank_correlation", path), "#2ca02c", "Spearman(mu, truth)"}},
         "rank correlation", {-1.05, 1.05});
-  std::vector<double> threshold(x.size(), lambda > 0.0 ? std::log10(lambda) : kNaN);
-  panel(s, 570, 330, x,
-        {{log10Of(column(csv, "sigma_ratio", path)), "#1f77b4", "sigma(o+)/sqrt(beta)"},
-         {threshold, "#9467bd", "lambda"}},
-        "log10");
+  const std::vector<double> line(x.size(),
+                                 threshold.value > 0.0 ? std::log10(threshold.value) : kNaN);
+  if (threshold.rule) {
+    std::ostringstream label;
+    label << "threshold " << threshold.value;
+    panel(s, 570, 330, x,
+          {{log10Of(column(csv, "sigma_ratio", path)), "#1f77b4", "sigma(o+)/sqrt(beta)"},
+           {log10Of(column(csv, "utility", path)), "#ff7f0e", "u(o+) (rule)"},
+           {line, "#9467bd", label.str()}},
+          "log10");
+  } else {
+    panel(s, 570, 330, x,
+          {{log10Of(column(csv, "sigma_ratio", path)), "#1f77b4", "sigma(o+)/sqrt(beta)"},
+           {line, "#9467bd", "lambda"}},
+          "log10");
+  }
   panel(s, 90, 640, x, {{log10Of(column(csv, "eta", path)), "#8c564b", "REPS eta"}},
         "log10, rating units");
   panel(s, 570, 640, x,

@@ -145,13 +145,20 @@ int main(int argc, char** argv) {
                                   plot->count("--out") ? plot_out : "scene.svg");
     }
     if (*plot && !diagnostics_dir.empty()) {
-      // The lambda the run used, for the threshold line: its config.txt (else the default).
-      double lambda = arl::pb::ExperimentConfig().query().lambda();
+      // The threshold the run's loops used, for its line: from its config.txt (else the
+      // default): lambda, or the rule's own.
+      arl::pb::ExperimentConfig config;
       if (std::filesystem::exists(diagnostics_dir + "/config.txt")) {
-        lambda = arl::loadConfig(diagnostics_dir + "/config.txt", {}).query().lambda();
+        config = arl::loadConfig(diagnostics_dir + "/config.txt", {});
+      }
+      arl::LoopThreshold threshold{config.query().lambda(), false};
+      if (config.acquisition() == arl::pb::WEIGHT_UNCERTAINTY) {
+        threshold = {config.query().weight_threshold(), true};
+      } else if (config.acquisition() == arl::pb::EPD) {
+        threshold = {config.query().epd_threshold(), true};
       }
       std::cout << arl::writeDiagnosticsSvg(diagnostics_dir, diagnostics_seed,
-                                            plot->count("--out") ? plot_out : "", lambda)
+                                            plot->count("--out") ? plot_out : "", threshold)
                 << "\n";
       return 0;
     }

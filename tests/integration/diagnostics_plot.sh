@@ -63,6 +63,21 @@ done
   fail "diagnostics.svg: not one stop cell per iteration"
 [ "$(grep -c '<polyline' "$SVG")" -ge 8 ] || fail "diagnostics.svg: too few lines drawn"
 
+grep -qF "u(o+) (rule)" "$SVG" && fail "a PI run's plot drew a rule's value"
+
+# A rule on the policy update: its value against its threshold, and no lambda line (lambda plays
+# no part in its loop).
+"$BIN/arl" experiment "$SRC/configs/via1_budget10.txtpb" --seeds 1 --set 'total_rollouts: 200' \
+  --set 'acquisition: WEIGHT_UNCERTAINTY query { weight_threshold: 0.04 }' --out "$WORK/wu" \
+  --no-progress > "$WORK/wu.log" 2>&1 || fail "arl experiment (WEIGHT_UNCERTAINTY) failed"
+"$BIN/arl" plot --diagnostics "$WORK/wu" > "$WORK/plotwu.log" 2>&1 || fail "arl plot of the rule's run failed"
+for text in "u(o+) (rule)" "settled"; do
+  grep -qF -- "$text" "$WORK/wu/diagnostics.svg" || fail "the rule's diagnostics.svg lacks '$text'"
+done
+grep -qF ">lambda<" "$WORK/wu/diagnostics.svg" && fail "the rule's diagnostics.svg drew lambda"
+# The line is the run's own threshold, not the default 0.05.
+grep -qF ">threshold 0.04<" "$WORK/wu/diagnostics.svg" || fail "the rule's threshold line is not the run's (0.04)"
+
 "$BIN/arl" plot --diagnostics "$RUN" --seed 2 > "$WORK/plot2.log" 2>&1 || fail "--seed 2 failed"
 grep -qF "seed 2" "$RUN/diagnostics-2.svg" || fail "diagnostics-2.svg is not seed 2's"
 if "$BIN/arl" plot --diagnostics "$RUN" --seed 9 > "$WORK/plot9.log" 2>&1; then
