@@ -29,6 +29,13 @@ const StopText kStopTexts[] = {
 
 const StopText& stopText(StopReason reason) { return kStopTexts[static_cast<std::size_t>(reason)]; }
 
+// The RMS over dimensions of each dimension's range over the columns: the outcome scale of
+// OutcomeScaling::kRange and the spread local_length_scale multiplies.
+double rmsRange(const Eigen::MatrixXd& batch) {
+  const Eigen::VectorXd range = batch.rowwise().maxCoeff() - batch.rowwise().minCoeff();
+  return std::sqrt(range.squaredNorm() / static_cast<double>(range.size()));
+}
+
 }  // namespace
 
 std::string toString(StopReason reason) { return stopText(reason).words; }
@@ -102,8 +109,7 @@ void AcquisitionAlgorithm::fitAfterRating() {
 }
 
 void AcquisitionAlgorithm::capLengthScale(const Eigen::MatrixXd& batch) {
-  const Eigen::VectorXd range = batch.rowwise().maxCoeff() - batch.rowwise().minCoeff();
-  const double spread = std::sqrt(range.squaredNorm() / static_cast<double>(range.size()));
+  const double spread = rmsRange(batch);
   // Never at or below the lower bound: the fit needs a non-empty box (a batch of equal
   // outcomes has no scale of its own and leaves the bound where the options put it).
   const double floor = 2.0 * options_.bounds.min_length_scale;
@@ -197,8 +203,7 @@ std::vector<Query> AcquisitionAlgorithm::update(int iteration,
       }
       double scale = 0.0;
       if (options_.outcome_scaling == OutcomeScaling::kRange) {
-        const Eigen::VectorXd range = batch.rowwise().maxCoeff() - batch.rowwise().minCoeff();
-        scale = std::sqrt(range.squaredNorm() / static_cast<double>(range.size()));
+        scale = rmsRange(batch);
       } else {
         const Eigen::MatrixXd centred = batch.colwise() - batch.rowwise().mean();
         scale = std::sqrt(centred.squaredNorm() / static_cast<double>(centred.size()));

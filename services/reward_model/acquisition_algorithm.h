@@ -57,9 +57,10 @@ struct AcquisitionOptions {
   // iteration's own outcomes (the RMS over dimensions of each dimension's range, in the units
   // the GP sees) and refits under the cap. A departure from the paper (issue 17, DESIGN "The
   // recipe"): as the policy contracts, a length scale fitted on the early, wide iterations
-  // smooths the iteration's samples into one flat, confident mean; a length scale at the
-  // iteration's own scale keeps the model able to tell them apart, as a local (trust-region)
-  // model would, while far ratings, many length scales away, stop shaping it.
+  // smooths the iteration's samples into one flat, confident mean; the cap is meant to keep
+  // the model at the iteration's own scale, as a local (trust-region) model would, while far
+  // ratings, many length scales away, stop shaping it. Measured, it ranks the samples worse
+  // where the rule fails (docs/RESULTS.md, issue 17), so it is off by default.
   double local_length_scale = 0.0;
 };
 
