@@ -68,11 +68,31 @@ finish_run() {
   local name=$1 pki=${2:-}
   local sec=()
   [ -n "$pki" ] && sec=(--security "$pki/expert-programmed")
-  start "${name}_expert" "$BIN/arl-expert" programmed --domain "$DOMAIN" --experiment sec \
-    "$CONFIG" "${sec[@]}"
-  local pid_var="PID_$name"
+  local pid_var="PID_$name" expert_var="PID_${name}_expert"
+  local store=$WORK/$name/store/experiment.sqlite attempt deadline
+  # A secure participant that joins a running secure experiment sometimes never pairs on Fast
+  # DDS 2.9.1 (docs/DEPLOY.md "DDS Security"; issue 21). The expert has paired once a rating is
+  # in the store (or the run has ended): if not within 20 s, a new expert process is started,
+  # at most three times. What the test checks of the run is unchanged.
+  for attempt in 1 2 3; do
+    start "${name}_expert" "$BIN/arl-expert" programmed --domain "$DOMAIN" --experiment sec \
+      "$CONFIG" "${sec[@]}"
+    deadline=$(( $(date +%s) + 20 ))
+    until ! kill -0 "${!pid_var}" 2> /dev/null || python3 - "$store" 2> /dev/null <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(f"file:{sys.argv[1]}?mode=ro", uri=True)
+sys.exit(0 if db.execute("SELECT COUNT(*) FROM ratings").fetchone()[0] > 0 else 1)
+PY
+    do
+      [ "$(date +%s)" -lt "$deadline" ] || break
+      sleep 0.2
+    done
+    [ "$(date +%s)" -lt "$deadline" ] && break
+    echo "finish_run $name: the programmed expert did not pair in 20 s (attempt $attempt)" >&2
+    kill -TERM "${!expert_var}" 2> /dev/null || true
+    wait "${!expert_var}" 2> /dev/null || true
+  done
   wait "${!pid_var}" || fail "arl run $name failed"
-  local expert_var="PID_${name}_expert"
   kill -TERM "${!expert_var}" 2> /dev/null || true
   wait "${!expert_var}" 2> /dev/null || true
 }
