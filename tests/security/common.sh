@@ -38,6 +38,16 @@ nothing_through() {
   fi
 }
 
+# store_has STORE TABLE: the experiment store (read-only) has a row in TABLE (false while the
+# run has not created it yet).
+store_has() {
+  python3 - "$1" "$2" 2> /dev/null <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(f"file:{sys.argv[1]}?mode=ro", uri=True)
+sys.exit(0 if db.execute(f"SELECT COUNT(*) FROM {sys.argv[2]}").fetchone()[0] > 0 else 1)
+PY
+}
+
 # start_waiting_run NAME [PKI]: `arl run` in the background with no expert (it waits at its first
 # query), so that intruders join a live experiment with queries pending. Secure with PKI. It
 # returns once the first query is in the experiment's store: the services have paired (the run
@@ -54,12 +64,7 @@ start_waiting_run() {
     --experiment sec --expert none "${sec[@]}"
   wait_for "$WORK/$name.log" "waits for an expert" 20
   local store=$WORK/$name/store/experiment.sqlite deadline=$(( $(date +%s) + 60 ))
-  until python3 - "$store" 2> /dev/null <<'PY'
-import sqlite3, sys
-db = sqlite3.connect(f"file:{sys.argv[1]}?mode=ro", uri=True)
-sys.exit(0 if db.execute("SELECT COUNT(*) FROM queries").fetchone()[0] > 0 else 1)
-PY
-  do
+  until store_has "$store" queries; do
     [ "$(date +%s)" -lt "$deadline" ] || fail "$name: no query in its store within 60 s"
     sleep 0.2
   done
@@ -78,12 +83,7 @@ finish_run() {
     start "${name}_expert" "$BIN/arl-expert" programmed --domain "$DOMAIN" --experiment sec \
       "$CONFIG" "${sec[@]}"
     deadline=$(( $(date +%s) + 20 ))
-    until ! kill -0 "${!pid_var}" 2> /dev/null || python3 - "$store" 2> /dev/null <<'PY'
-import sqlite3, sys
-db = sqlite3.connect(f"file:{sys.argv[1]}?mode=ro", uri=True)
-sys.exit(0 if db.execute("SELECT COUNT(*) FROM ratings").fetchone()[0] > 0 else 1)
-PY
-    do
+    until ! kill -0 "${!pid_var}" 2> /dev/null || store_has "$store" ratings; do
       [ "$(date +%s)" -lt "$deadline" ] || break
       sleep 0.2
     done
