@@ -4,11 +4,11 @@
 #include <iostream>
 
 #include "clients/expert/programmed_expert.h"
-#include "services/wiring/config.h"
 #include "services/common/convert.h"
 #include "services/common/message_checks.h"
 #include "services/common/shutdown.h"
 #include "services/experiment/experiment.h"
+#include "services/wiring/config.h"
 
 namespace arl {
 
@@ -21,11 +21,12 @@ ExpertClient::Link::Link(std::unique_ptr<dds::Participant> p)
       acks(*participant, topics::kRatingAck, dds::TopicClass::kWork) {}
 
 ExpertClient::ExpertClient(Connect connect, std::string expert_id, std::string experiment_id,
-                           std::chrono::milliseconds lease)
+                           std::chrono::milliseconds lease, std::chrono::milliseconds replace_after)
     : connect_(std::move(connect)),
       expert_id_(std::move(expert_id)),
       experiment_id_(std::move(experiment_id)),
       lease_(lease),
+      replace_after_(replace_after),
       link_(std::make_unique<Link>(connect_())) {}
 
 void ExpertClient::run(const RatingPolicy& rate) {
@@ -33,15 +34,34 @@ void ExpertClient::run(const RatingPolicy& rate) {
   waiter->attach(link_->queries.raw());
   waiter->attach(link_->acks.raw());
   auto last = std::chrono::steady_clock::now();
+  auto matched_at = last;  // when a reward service last read this client's ratings
+  auto unmatched_limit = replace_after_;
   while (!shutdownRequested()) {
     waiter->wait(20ms);
     const auto now = std::chrono::steady_clock::now();
+    if (link_->ratings.matched() > 0) {
+      matched_at = now;
+      unmatched_limit = replace_after_;
+    }
     // The loop turns every 20 ms: a gap of most of a lease means this process was stopped, and
     // the others may have dropped its participant while it kept theirs.
-    if (now - last > lease_ * 2 / 3) {
-      std::cerr << "[" << expert_id_ << "] suspended for "
-                << std::chrono::duration_cast<std::chrono::milliseconds>(now - last).count()
-                << " ms: rejoining with a new participant\n";
+    const bool suspended = now - last > lease_ * 2 / 3;
+    // No reward service for a while: none may be running, or Fast DDS 2.9.1 never completed
+    // this pair's discovery (the start-up stall, DEPLOY "DDS Security"), which a new
+    // participant recovers from. Twice as long each time, up to 16 times, while none appears.
+    const bool unmatched = replace_after_.count() > 0 && now - matched_at > unmatched_limit;
+    if (suspended || unmatched) {
+      if (suspended) {
+        std::cerr << "[" << expert_id_ << "] suspended for "
+                  << std::chrono::duration_cast<std::chrono::milliseconds>(now - last).count()
+                  << " ms: rejoining with a new participant\n";
+      } else {
+        std::cerr << "[" << expert_id_ << "] no reward service read ratings for "
+                  << std::chrono::duration_cast<std::chrono::seconds>(now - matched_at).count()
+                  << " s: rejoining with a new participant\n";
+        matched_at = now;
+        unmatched_limit = std::min(unmatched_limit * 2, replace_after_ * 16);
+      }
       waiter.reset();
       link_.reset();  // the endpoints, then the participant
       link_ = std::make_unique<Link>(connect_());

@@ -9,7 +9,8 @@
 // has been dropped by the others while it may still believe in them; Fast DDS 2.9 then does not
 // exchange the endpoints again (the one-sided lease expiry of eProsima/Fast-DDS#155), so the
 // client rejoins with a new participant, and the re-announced pending query brings its
-// unacknowledged rating again.
+// unacknowledged rating again. It rejoins likewise when no reward service has read its ratings
+// for a while: a pair whose discovery Fast DDS 2.9.1 never completed is found again.
 #pragma once
 
 #include <chrono>
@@ -33,10 +34,12 @@ class ExpertClient {
  public:
   using Connect = std::function<std::unique_ptr<dds::Participant>()>;
   // `connect` makes the participant, again after a suspension; `lease` is its lease duration.
+  // replace_after: no reward service matched for this long, the client rejoins too (0: never).
   ExpertClient(Connect connect, std::string expert_id, std::string experiment_id,
-               std::chrono::milliseconds lease = std::chrono::milliseconds(3000));
+               std::chrono::milliseconds lease = std::chrono::milliseconds(3000),
+               std::chrono::milliseconds replace_after = std::chrono::milliseconds(10000));
   void run(const RatingPolicy& rate);       // until shutdownRequested()
-  int rejoins() const { return rejoins_; }  // new participants after a suspension
+  int rejoins() const { return rejoins_; }  // new participants (a suspension, no reward service)
   int rated() const { return static_cast<int>(answers_.size()); }
   int acknowledged() const { return accepted_; }  // ACCEPTED acks received
   void reportAcknowledged() const;                // one line on stderr
@@ -53,6 +56,7 @@ class ExpertClient {
   std::string expert_id_;
   std::string experiment_id_;
   std::chrono::milliseconds lease_;
+  std::chrono::milliseconds replace_after_;
   std::unique_ptr<Link> link_;
   int rejoins_ = 0;
   struct Answer {

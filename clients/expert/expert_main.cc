@@ -96,6 +96,13 @@ int main(int argc, char** argv) {
   programmed->add_option("--expert-id", expert_id, "Name in ratings (default: programmed)");
   programmed->add_flag("--any-experiment", any_experiment,
                        "Rate the queries of every experiment on the domain");
+  double replace_after = 10.0;
+  programmed
+      ->add_option("--replace-after", replace_after,
+                   "Seconds without a reward service reading ratings before rejoining with a new "
+                   "DDS participant (then twice as long each time); 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 
   PersonOptions person;
   CLI::App* web = app.add_subcommand("web", "Serve the rating page through which a person rates");
@@ -121,7 +128,8 @@ int main(int argc, char** argv) {
           return std::make_unique<arl::dds::Participant>(options.domain, "arl-expert/" + expert_id,
                                                          options.security);
         },
-        expert_id, any_experiment ? "" : options.experiment);
+        expert_id, any_experiment ? "" : options.experiment, std::chrono::milliseconds(3000),
+        std::chrono::milliseconds(static_cast<long>(replace_after * 1000)));
     client.run(arl::programmedRatings(config.expert().noise_std(), config.seed()));
     client.reportAcknowledged();
   } catch (const std::exception& e) {

@@ -158,5 +158,40 @@ TEST(ExpertClientTest, AfterASuspensionRejoinsWithANewParticipantAndSendsTheRati
   EXPECT_EQ(asked.load(), 1) << "the expert was asked twice";
 }
 
+// A client that no reward service reads rejoins with a new participant, twice as late each time
+// (the recovery from a pair whose discovery Fast DDS 2.9.1 never completed); once a service
+// reads its ratings it stays, and its rating reaches that service from the new participant.
+TEST(ExpertClientTest, RejoinsWhileNoRewardServiceReadsItsRatingsAndStaysOnceOneDoes) {
+  clearShutdownRequest();
+  const int domain = 205 + static_cast<int>((getpid() + 17) % 25);
+  ExpertClient expert(
+      [domain] { return std::make_unique<dds::Participant>(domain, "expert-alone"); }, "expert-3",
+      "ec-alone", 3000ms, 400ms);
+  RunningExpert running(expert);
+  // Rejoins at about 0.4 s and 0.4 + 0.8 s: two within 1.6 s, not four (no back-off) nor zero.
+  std::this_thread::sleep_for(1600ms);
+  const int alone = expert.rejoins();
+  EXPECT_GE(alone, 1) << "a client nobody reads never rejoined";
+  EXPECT_LE(alone, 2) << "the rejoins did not back off";
+
+  dds::Participant service(domain, "fake-reward-service");
+  dds::Writer<arl::dds::RewardQuery> queries(service, topics::kRewardQuery,
+                                             dds::TopicClass::kQuery);
+  dds::Reader<arl::dds::ExpertRating> ratings(service, topics::kExpertRating,
+                                              dds::TopicClass::kWork);
+  ASSERT_TRUE(ratings.waitForWriters(1, 10s));
+  std::this_thread::sleep_for(300ms);  // the client's side of the match as well
+  const int matched = expert.rejoins();
+  std::this_thread::sleep_for(2000ms);  // more than the longest back-off so far (1.6 s)
+  EXPECT_EQ(expert.rejoins(), matched) << "the client rejoined while a service read it";
+  ASSERT_TRUE(queries.waitForReaders(1, 10s));
+  std::this_thread::sleep_for(200ms);
+  ASSERT_TRUE(queries.write(pendingQuery("ec-alone", 4)));
+  const auto got = ratingsWithin(ratings, 5s);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].query_id(), 4u);
+  EXPECT_EQ(running.asked.load(), 1);
+}
+
 }  // namespace
 }  // namespace arl

@@ -74,24 +74,11 @@ finish_run() {
   local sec=()
   [ -n "$pki" ] && sec=(--security "$pki/expert-programmed")
   local pid_var="PID_$name" expert_var="PID_${name}_expert"
-  local store=$WORK/$name/store/experiment.sqlite attempt deadline
-  # A secure participant that joins a running secure experiment sometimes never pairs on Fast
-  # DDS 2.9.1 (docs/DEPLOY.md "DDS Security"; issue 21). The expert has paired once a rating is
-  # in the store (or the run has ended): if not within 20 s, a new expert process is started,
-  # at most three times. What the test checks of the run is unchanged.
-  for attempt in 1 2 3; do
-    start "${name}_expert" "$BIN/arl-expert" programmed --domain "$DOMAIN" --experiment sec \
-      "$CONFIG" "${sec[@]}"
-    deadline=$(( $(date +%s) + 20 ))
-    until ! kill -0 "${!pid_var}" 2> /dev/null || store_has "$store" ratings; do
-      [ "$(date +%s)" -lt "$deadline" ] || break
-      sleep 0.2
-    done
-    [ "$(date +%s)" -lt "$deadline" ] && break
-    echo "finish_run $name: the programmed expert did not pair in 20 s (attempt $attempt)" >&2
-    kill -TERM "${!expert_var}" 2> /dev/null || true
-    wait "${!expert_var}" 2> /dev/null || true
-  done
+  # One expert process: a secure participant joining a running secure experiment sometimes
+  # never pairs on Fast DDS 2.9.1 (docs/DEPLOY.md "DDS Security"), and the expert then rejoins
+  # with a new participant by itself (--replace-after, 10 s by default).
+  start "${name}_expert" "$BIN/arl-expert" programmed --domain "$DOMAIN" --experiment sec \
+    "$CONFIG" "${sec[@]}"
   wait "${!pid_var}" || fail "arl run $name failed"
   kill -TERM "${!expert_var}" 2> /dev/null || true
   wait "${!expert_var}" 2> /dev/null || true

@@ -1,5 +1,7 @@
 // arl-policy: the policy-search service; runs one experiment to its end.
+#include <chrono>
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
@@ -25,6 +27,12 @@ int main(int argc, char** argv) {
                  "Seconds before an unanswered rollout moves to another worker")
       ->capture_default_str();
   app.add_option("--startup-timeout", startup_timeout, "Seconds to wait for workers and arl-reward")
+      ->capture_default_str();
+  double replace_after = 10.0;
+  app.add_option("--replace-after", replace_after,
+                 "Seconds without workers or arl-reward before starting again with a new DDS "
+                 "participant (then twice as long each time, within --startup-timeout); 0: never")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_flag("!--no-progress", policy.progress, "No progress line");
   app.add_option("--audit-fraction", policy.dispatch.audit_fraction,
@@ -58,16 +66,46 @@ int main(int argc, char** argv) {
     policy.reward_timeout = ms(reward_timeout);
     policy.dispatch.rollout_timeout = ms(rollout_timeout);
     policy.startup_timeout = ms(startup_timeout);
-    arl::dds::Participant participant(options.domain, "arl-policy/" + options.experiment,
-                                      options.security);
-    arl::PolicyService service(participant, options.experiment, config, policy);
-    // A run that fails or is interrupted mid-rollout must not leave a robot moving.
-    arl::dds::EmergencyStopButton estop(participant, options.experiment, "arl-policy");
+    // Fast DDS 2.9.1 at times never completes the discovery of one pair of participants
+    // started together (DEPLOY "DDS Security": the start-up stall). A new participant is
+    // discovered afresh by everyone, so a start that has not found its peers in
+    // `replace_after` starts again with one, waiting twice as long each time, until the
+    // start-up time-out. Nothing has run yet: the store is only reopened.
+    struct Attempt {
+      std::unique_ptr<arl::dds::Participant> participant;
+      std::unique_ptr<arl::PolicyService> service;
+      // A run that fails or is interrupted mid-rollout must not leave a robot moving.
+      std::unique_ptr<arl::dds::EmergencyStopButton> estop;
+    };
+    const auto start = std::chrono::steady_clock::now();
+    Attempt a;
+    for (auto wait = ms(replace_after > 0 ? replace_after : startup_timeout);; wait *= 2) {
+      a = Attempt{};  // the endpoints, then the participant
+      a.participant = std::make_unique<arl::dds::Participant>(
+          options.domain, "arl-policy/" + options.experiment, options.security);
+      a.service =
+          std::make_unique<arl::PolicyService>(*a.participant, options.experiment, config, policy);
+      a.estop = std::make_unique<arl::dds::EmergencyStopButton>(*a.participant, options.experiment,
+                                                                "arl-policy");
+      const auto left = policy.startup_timeout - (std::chrono::steady_clock::now() - start);
+      const auto this_time =
+          std::min(wait, std::chrono::duration_cast<std::chrono::milliseconds>(left));
+      const std::string missing = a.service->awaitPeers(this_time);
+      if (missing.empty() || arl::shutdownRequested() ||
+          std::chrono::steady_clock::now() - start >= policy.startup_timeout) {
+        break;  // run() reports what is still missing
+      }
+      std::cerr << "[arl-policy] " << missing << " within " << this_time.count() / 1000.0
+                << " s: starting again with a new participant (--replace-after)\n";
+    }
+    arl::PolicyService& service = *a.service;
+    const double startup =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const arl::SeedRun run = [&] {
       try {
         return service.run();
       } catch (const std::exception& e) {
-        if (const int bridges = estop.press(e.what(), std::chrono::seconds(1)); bridges > 0) {
+        if (const int bridges = a.estop->press(e.what(), std::chrono::seconds(1)); bridges > 0) {
           std::cerr << "[arl-policy] emergency stop sent: heard by " << bridges
                     << " robot bridge(s) on the domain\n";
         }
@@ -77,9 +115,8 @@ int main(int argc, char** argv) {
     std::cout << "experiment " << options.experiment << ": final true reward "
               << run.result.final_true_reward << ", "
               << (run.result.iterations.empty() ? 0 : run.result.iterations.back().queries)
-              << " queries, " << run.wall_seconds << " s (start-up " << service.time().startup
-              << " s, rollouts " << service.time().rollouts << " s, rewards "
-              << service.time().rewards << " s)\n";
+              << " queries, " << run.wall_seconds << " s (start-up " << startup << " s, rollouts "
+              << service.time().rollouts << " s, rewards " << service.time().rewards << " s)\n";
   } catch (const std::exception& e) {
     std::cerr << "arl-policy: error: " << e.what() << "\n";
     arl::dds::exitProcess(2);

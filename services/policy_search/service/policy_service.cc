@@ -305,6 +305,30 @@ void PolicyService::publishWaiting(const std::string& waiting_for) {
   status_.write(last_status_);
 }
 
+std::string PolicyService::awaitPeers(std::chrono::milliseconds timeout) {
+  const auto t0 = Clock::now();
+  publishStatus(0, 0, 0, 0.0, false);
+  publishWaiting("workers");
+  if (journal_.durable() && journal_.storedIterations() > 0 && !resume_said_) {
+    std::cerr << "[arl-policy] store " << journal_.file() << ": resuming after "
+              << journal_.storedIterations() << " stored iteration(s)\n";
+  }
+  resume_said_ = true;
+  std::string missing;
+  if (!dispatcher_.waitForWorkers(options_.min_workers, timeout)) {
+    missing = "no rollout worker appeared";
+  } else {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::max(Clock::duration::zero(), timeout - (Clock::now() - t0)));
+    if (!reward_requests_.waitForReaders(1, left) || !reward_replies_.waitForWriters(1, left)) {
+      missing = "no reward-model service answered";
+    }
+  }
+  time_.startup += std::chrono::duration<double>(Clock::now() - t0).count();
+  missing_peers_ = missing;
+  return missing;
+}
+
 SeedRun PolicyService::run() {
   const auto t0 = Clock::now();
   const std::unique_ptr<Task> task = makeTask(config_.task());
@@ -314,23 +338,11 @@ SeedRun PolicyService::run() {
   const int iterations = options.total_rollouts / per_iteration;
   const std::string task_config = taskConfigText(config_.task());
 
-  publishStatus(0, 0, 0, 0.0, false);
-  publishWaiting("workers");
-  if (journal_.durable() && journal_.storedIterations() > 0) {
-    std::cerr << "[arl-policy] store " << journal_.file() << ": resuming after "
-              << journal_.storedIterations() << " stored iteration(s)\n";
-  }
-  if (!dispatcher_.waitForWorkers(options_.min_workers, options_.startup_timeout)) {
-    throw std::runtime_error("no rollout worker appeared within " +
+  if (!missing_peers_) awaitPeers(options_.startup_timeout);
+  if (!missing_peers_->empty()) {
+    throw std::runtime_error(*missing_peers_ + " within " +
                              std::to_string(options_.startup_timeout.count() / 1000) + " s");
   }
-  if (!reward_requests_.waitForReaders(1, options_.startup_timeout) ||
-      !reward_replies_.waitForWriters(1, options_.startup_timeout)) {
-    throw std::runtime_error("no reward-model service answered within " +
-                             std::to_string(options_.startup_timeout.count() / 1000) + " s");
-  }
-
-  time_.startup = std::chrono::duration<double>(Clock::now() - t0).count();
   SeedRun run;
   run.seed = config_.seed();
   ExperimentResult& result = run.result;

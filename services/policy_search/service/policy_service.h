@@ -46,7 +46,13 @@ class PolicyService {
  public:
   PolicyService(dds::Participant& participant, std::string experiment_id,
                 const pb::ExperimentConfig& config, PolicyServiceOptions options);
-  // Runs the experiment to the end; returns the run (what summary.json is made of).
+  // Waits at most `timeout` for the peers a run needs (options' min_workers workers, the reward
+  // service). Returns "" when they are all matched, else what is missing, in words; run() then
+  // waits no more (and fails if something was missing). A caller may instead give up on this
+  // participant and start again with a new one.
+  std::string awaitPeers(std::chrono::milliseconds timeout);
+  // Runs the experiment to the end (awaiting the peers first unless awaitPeers() found them);
+  // returns the run (what summary.json is made of).
   SeedRun run();
   const PolicyServiceTime& time() const { return time_; }
 
@@ -90,6 +96,8 @@ class PolicyService {
   dds::Writer<arl::dds::ExperimentStatus> status_;
   std::uint64_t next_request_id_ = 1;
   PolicyServiceTime time_;
+  std::optional<std::string> missing_peers_;  // set by awaitPeers(): "" when all were there
+  bool resume_said_ = false;
   PolicyJournal journal_;
   arl::dds::ExperimentStatus last_status_;
   dds::Reader<arl::dds::DemonstrationRequest> demo_requests_;
