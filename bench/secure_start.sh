@@ -5,7 +5,7 @@
 # are waiting as well (no certificate, another CA's, an expired one, and three granted identities
 # that only listen). With --load (the default) two CPU hogs run throughout, as a parallel build
 # would. A run counts as failed when it exits non-zero or outlives its 120 s; the script reports
-# the failures, the policy's and the expert's participant replacements and the median run time.
+# the failures, the services' and the expert's participant replacements and the median run time.
 #
 # Usage: bench/secure_start.sh BUILD_DIR [RUNS] [--intruders] [--no-load]
 source "$(dirname "$0")/lib.sh" "$1"
@@ -22,10 +22,10 @@ done
 CONFIG=$SRC/configs/via1_budget5.txtpb
 MAKE_PKI=$SRC/deploy/security/make-pki.sh
 pki=$WORK/pki other=$WORK/other
-checked "$MAKE_PKI" "$pki" reward policy worker-1 expert-programmed expert-w1 expert-w2 \
+checked pki "$MAKE_PKI" "$pki" reward policy worker-1 expert-programmed expert-w1 expert-w2 \
   expert-w3 status
-checked "$MAKE_PKI" "$other" expert-x
-checked "$MAKE_PKI" --expired "$pki" expert-old
+checked pki-other "$MAKE_PKI" "$other" expert-x
+checked pki-expired "$MAKE_PKI" --expired "$pki" expert-old
 hogs=()
 if [ "$LOAD" = 1 ]; then
   for _ in 1 2; do (trap - EXIT; exec sha256sum /dev/zero) & hogs+=("$!"); done
@@ -33,7 +33,7 @@ fi
 stop_hogs() { for p in "${hogs[@]:-}"; do [ -n "$p" ] && kill "$p" 2> /dev/null || true; done; }
 trap 'stop_hogs; _bench_cleanup' EXIT
 
-failed=0 restarts=0 rejoins=0 times=()
+failed=0 restarts=0 rejoins=0 crashes=0 times=()
 for i in $(seq 1 "$RUNS"); do
   domain=$(( 30 + i % 150 ))
   dir=$(fresh "run$i")
@@ -59,11 +59,21 @@ for i in $(seq 1 "$RUNS"); do
     echo "run $i failed:"; tail -n 5 "$dir/run.log" | sed 's/^/  /'
   fi
   restarts=$((restarts + $(grep -c 'starting again with a new participant' "$dir/run.log" || true)))
+  grep 'starting again with a new participant' "$dir/run.log" | sed "s/^/  run $i: /" || true
   for p in "${waiting[@]}"; do kill "$p" 2> /dev/null || true; done
-  wait "${waiting[@]}" 2> /dev/null || true
-  rejoins=$((rejoins + $(cat "$dir"/waiting-0.log | grep -c 'rejoining with a new participant' || true)))
+  for k in "${!waiting[@]}"; do
+    rc=0
+    wait "${waiting[$k]}" 2> /dev/null || rc=$?
+    # 143: ended by our SIGTERM; anything else is a crash worth seeing.
+    if [ "$rc" != 0 ] && [ "$rc" != 143 ]; then
+      crashes=$((crashes + 1))
+      echo "run $i: waiting process $k ended with $rc:"; tail -n 5 "$dir/waiting-$k.log" | sed 's/^/  /'
+    fi
+  done
+  rejoins=$((rejoins + $(grep -c 'rejoining with a new participant' "$dir/waiting-0.log" || true)))
+  grep 'rejoining with a new participant' "$dir/waiting-0.log" | sed "s/^/  run $i: /" || true
   echo "run $i: $([ ${#times[@]} -gt 0 ] && echo "${times[-1]} s" ) failures so far $failed"
 done
 stop_hogs
 echo "secure_start: $RUNS runs (intruders $INTRUDERS, load $LOAD): $failed failed," \
-  "$restarts policy restart(s), $rejoins expert rejoin(s), median $(median "${times[@]:-0}") s"
+  "$restarts service restart(s) (policy, reward), $rejoins expert rejoin(s), $crashes waiting process(es) crashed, median $(median "${times[@]:-0}") s"

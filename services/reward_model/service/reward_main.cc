@@ -1,4 +1,5 @@
 // arl-reward: the reward-model service of one experiment (see reward_service.h).
+#include <chrono>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -24,14 +25,29 @@ int main(int argc, char** argv) {
   app.add_option("--store-max-bytes", store_options.max_bytes,
                  "Size limit of the store file (0: none); beyond it ratings are refused")
       ->capture_default_str();
+  double replace_after = 10.0;
+  app.add_option("--replace-after", replace_after,
+                 "Seconds without a policy service before starting again with a new DDS "
+                 "participant (then twice as long each time); 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     arl::installShutdownHandlers();
     const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
-    arl::dds::Participant participant(options.domain, "arl-reward/" + options.experiment,
-                                      options.security);
-    arl::RewardService service(participant, options.experiment, config, store, store_options);
-    service.run();
+    // A service no policy service has found starts again with a new participant (the start-up
+    // stall of Fast DDS 2.9.1), on the same store, twice as late each time (up to 16 times the
+    // first wait).
+    auto wait = std::chrono::milliseconds(static_cast<long>(replace_after * 1000));
+    for (int attempt = 0;; ++attempt) {
+      arl::dds::Participant participant(options.domain, "arl-reward/" + options.experiment,
+                                        options.security);
+      arl::RewardService service(participant, options.experiment, config, store, store_options);
+      if (service.run(wait)) break;
+      std::cerr << "[arl-reward] no policy service matched within " << wait.count() / 1000.0
+                << " s: starting again with a new participant (--replace-after)\n";
+      if (attempt < 4) wait *= 2;
+    }
   } catch (const std::exception& e) {
     std::cerr << "arl-reward: error: " << e.what() << "\n";
     arl::dds::exitProcess(2);

@@ -122,14 +122,20 @@ RewardService::RewardService(dds::Participant& participant, std::string experime
   }
 }
 
-void RewardService::run() {
+bool RewardService::run(std::chrono::milliseconds replace_after) {
   dds::DataWaiter waiter;
   waiter.attach(requests_.raw());
   waiter.attach(ratings_.raw());
   publishModelStatus(0);
   replay();
+  const auto started = std::chrono::steady_clock::now();
+  bool met_policy = false;
   while (!shutdownRequested()) {
     waiter.wait(20ms);
+    if (!met_policy && replace_after.count() > 0) {
+      met_policy = requests_.matched() > 0;
+      if (!met_policy && std::chrono::steady_clock::now() - started > replace_after) return false;
+    }
     for (const auto& r : requests_.take()) {
       if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
       if (!requester_.admits(dds::participantOf(r.info))) {
@@ -153,6 +159,7 @@ void RewardService::run() {
     }
     drainRatings(std::nullopt);  // ratings with nothing pending are acknowledged as rejected
   }
+  return true;
 }
 
 void RewardService::handleRequest(const arl::dds::RewardRequest& request, bool replaying) {

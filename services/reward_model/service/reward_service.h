@@ -40,8 +40,11 @@ class RewardService {
   RewardService(dds::Participant& participant, std::string experiment_id,
                 const pb::ExperimentConfig& config, const std::string& store_dir = "",
                 const store::StoreOptions& store_options = {});
-  // Serves until shutdownRequested().
-  void run();
+  // Serves until shutdownRequested() (returns true). With `replace_after` > 0, returns false
+  // instead when no policy service has matched its request reader by then: a pair whose
+  // discovery Fast DDS 2.9.1 never completed (DEPLOY "DDS Security"), which the caller recovers
+  // from with a new participant and a new service on the same store.
+  bool run(std::chrono::milliseconds replace_after = std::chrono::milliseconds(0));
 
  private:
   struct Episode {
