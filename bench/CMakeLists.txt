@@ -55,6 +55,8 @@ if(ARL_BUILD_TESTS)
                   -- bash ${ARL_BENCH}/store_cost.sh @BIN@ 1 2)
   arl_bench_smoke(security_overhead "dispatch, secure: \\{"
                   -- bash ${ARL_BENCH}/security_overhead.sh @BIN@ ${PROJECT_SOURCE_DIR}/configs/five_link_pi.txtpb 1 20)
+  arl_bench_smoke(secure_start "^secure_start: 1 runs .*: 0 failed"
+                  -- bash ${ARL_BENCH}/secure_start.sh @BIN@ 1 --intruders --no-load)
   arl_bench_smoke(audit_cost "^all: [0-9.]+ median [0-9.]+ s"
                   -- bash ${ARL_BENCH}/audit_cost.sh @BIN@ 1)
   arl_bench_smoke(heldout "Median of the per-variant query medians"

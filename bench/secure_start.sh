@@ -5,7 +5,8 @@
 # are waiting as well (no certificate, another CA's, an expired one, and three granted identities
 # that only listen). With --load (the default) two CPU hogs run throughout, as a parallel build
 # would. A run counts as failed when it exits non-zero or outlives its 120 s; the script reports
-# the failures, the services' and the expert's participant replacements and the median run time.
+# the failures, the services' and the expert's participant replacements and the median run time,
+# and exits 1 if any run failed (the floor is none).
 #
 # Usage: bench/secure_start.sh BUILD_DIR [RUNS] [--intruders] [--no-load]
 source "$(dirname "$0")/lib.sh" "$1"
@@ -40,7 +41,7 @@ for i in $(seq 1 "$RUNS"); do
   waiting=()
   wait_bg() { (trap - EXIT; exec "$@") > "$dir/waiting-${#waiting[@]}.log" 2>&1 & waiting+=("$!"); }
   wait_bg "$BIN/arl-expert" programmed --domain $domain --experiment sec "$CONFIG" \
-    --security "$pki/expert-programmed"
+    --security "$pki/expert-programmed" "${SETS[@]}"
   if [ "$INTRUDERS" = 1 ]; then
     for who in "" "--security $other/expert-x" "--security $pki/expert-old" \
                "--security $pki/expert-w1" "--security $pki/expert-w2" "--security $pki/expert-w3"; do
@@ -52,7 +53,7 @@ for i in $(seq 1 "$RUNS"); do
   sleep 1  # they are on the domain before the experiment starts
   t0=$(date +%s.%N)
   if timeout 120 "$BIN/arl" run "$CONFIG" --out "$dir/out" --no-progress --domain $domain \
-       --experiment sec --expert none --security "$pki" > "$dir/run.log" 2>&1; then
+       --experiment sec --expert none --security "$pki" "${SETS[@]}" > "$dir/run.log" 2>&1; then
     times+=("$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')")
   else
     failed=$((failed + 1))
@@ -77,3 +78,5 @@ done
 stop_hogs
 echo "secure_start: $RUNS runs (intruders $INTRUDERS, load $LOAD): $failed failed," \
   "$restarts service restart(s) (policy, reward), $rejoins expert rejoin(s), $crashes waiting process(es) crashed, median $(median "${times[@]:-0}") s"
+# The floor of issue 21 is no failure: a failed start (or a crash) fails the bench.
+[ "$failed" = 0 ] && [ "$crashes" = 0 ] || bench_fail "$failed failed start(s), $crashes crash(es)"

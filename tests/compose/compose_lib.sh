@@ -44,8 +44,9 @@ cfail() {
 
 # up ARGS...: starts the experiment (docker-compose up -d ARGS) and returns at once.
 up() { "${COMPOSE[@]}" up -d "$@" > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log"; cfail "compose up"; }; }
-# collect DEST: waits for the policy to finish and copies its experiment directory to DEST.
-collect() { "$SRC/deploy/docker/collect.sh" "$PROJECT" "$1" "$PROJECT" "${2:-300}" || cfail "collect"; }
+# collect DEST [SECONDS]: waits for the policy to finish (200 s by default: a hung run then
+# fails with the containers' logs inside ctest's 300 s) and copies its experiment directory.
+collect() { "$SRC/deploy/docker/collect.sh" "$PROJECT" "$1" "$PROJECT" "${2:-200}" || cfail "collect"; }
 # running SERVICE [INDEX]: the container id of a service.
 container() { "${COMPOSE[@]}" ps -q "$1" | sed -n "${2:-1}p"; }
 is_running() { [ "$(docker inspect -f '{{.State.Running}}' "$1" 2>/dev/null)" = true ]; }
