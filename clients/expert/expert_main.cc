@@ -97,12 +97,7 @@ int main(int argc, char** argv) {
   programmed->add_flag("--any-experiment", any_experiment,
                        "Rate the queries of every experiment on the domain");
   double replace_after = 10.0;
-  programmed
-      ->add_option("--replace-after", replace_after,
-                   "Seconds without a reward service reading ratings before rejoining with a new "
-                   "DDS participant (then twice as long each time); 0: never")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  arl::addReplaceAfterOption(*programmed, replace_after, "a reward service reading ratings");
 
   PersonOptions person;
   CLI::App* web = app.add_subcommand("web", "Serve the rating page through which a person rates");

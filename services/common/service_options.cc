@@ -25,6 +25,15 @@ void addSecurityOption(CLI::App& app, std::string& dir) {
   app.add_option("--security", dir, dds::kSecurityOptionHelp);
 }
 
+void addReplaceAfterOption(CLI::App& app, double& seconds, const std::string& missing) {
+  app.add_option("--replace-after", seconds,
+                 "Seconds without " + missing +
+                     " before starting again with a new DDS participant (then twice as long "
+                     "each time); 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
 void validateExperimentId(const std::string& id) {
   if (id.empty() || id.size() > 64) {
     throw std::invalid_argument("experiment id must have 1 to 64 characters, got " +

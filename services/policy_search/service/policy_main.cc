@@ -29,11 +29,8 @@ int main(int argc, char** argv) {
   app.add_option("--startup-timeout", startup_timeout, "Seconds to wait for workers and arl-reward")
       ->capture_default_str();
   double replace_after = 10.0;
-  app.add_option("--replace-after", replace_after,
-                 "Seconds without workers or arl-reward before starting again with a new DDS "
-                 "participant (then twice as long each time, within --startup-timeout); 0: never")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  arl::addReplaceAfterOption(app, replace_after,
+                             "workers or arl-reward (within --startup-timeout)");
   app.add_flag("!--no-progress", policy.progress, "No progress line");
   app.add_option("--audit-fraction", policy.dispatch.audit_fraction,
                  "Share of a simulated worker's results re-executed here after its probation")

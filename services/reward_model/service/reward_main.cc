@@ -26,11 +26,7 @@ int main(int argc, char** argv) {
                  "Size limit of the store file (0: none); beyond it ratings are refused")
       ->capture_default_str();
   double replace_after = 10.0;
-  app.add_option("--replace-after", replace_after,
-                 "Seconds without a policy service before starting again with a new DDS "
-                 "participant (then twice as long each time); 0: never")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  arl::addReplaceAfterOption(app, replace_after, "a policy service");
   CLI11_PARSE(app, argc, argv);
   try {
     arl::installShutdownHandlers();
