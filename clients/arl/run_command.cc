@@ -1,14 +1,16 @@
 #include "clients/arl/run_command.h"
 
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -74,15 +76,27 @@ std::map<std::string, std::string> securityDirs(const RunCommand& command,
   return dirs;
 }
 
-// A child process, terminated (SIGTERM, then SIGKILL) if still running when it goes.
+// A child process, terminated (SIGTERM, then SIGKILL) if still running when it goes. It also
+// gets SIGTERM when this process dies by any means (kill -9 included; PR_SET_PDEATHSIG), so
+// that no service is left running without its front end.
 class Child {
  public:
   Child(const std::string& name, const std::vector<std::string>& args) : name_(name) {
     std::vector<char*> argv;
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
-      throw std::runtime_error("cannot start " + args[0]);
+    if (access(argv[0], X_OK) != 0) {
+      throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(errno));
+    }
+    const pid_t parent = getpid();
+    // posix_spawn cannot set the parent-death signal: fork, and only system calls until exec.
+    pid_ = fork();
+    if (pid_ < 0) throw std::runtime_error("cannot start " + args[0] + ": fork failed");
+    if (pid_ == 0) {
+      // The parent may have died before prctl: then the child is already an orphan.
+      if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(127);
+      execve(argv[0], argv.data(), environ);
+      _exit(127);
     }
   }
   ~Child() { stop(); }
@@ -328,7 +342,17 @@ int runRunCommand(const RunCommand& given) {
           stopAll();
           return 2;
         }
+      } else if (s->name() == "arl-expert" && command.expert == "programmed" && c > 128 &&
+                 restarts < command.restarts) {
+        // The programmed expert is a service like the others: killed, it is started again
+        // (it rates every pending query anew, and the reward service keeps one rating each).
+        ++restarts;
+        std::cerr << "[arl] the programmed expert exited (" << describe(c)
+                  << "); restarting it (restart " << restarts << " of " << command.restarts
+                  << ")\n";
+        s = launch(s->name(), args_of.at(s->name()));
       } else if (s->name() == "arl-expert") {
+        // A person's client: the person decides whether to come back.
         gone.insert(s->name());
         std::cerr << "[arl] the expert left (" << describe(c)
                   << "); the experiment waits for an expert: start one with `arl-expert "

@@ -15,6 +15,8 @@ extern "C" void onSignal(int) { g_stop.store(true); }
 void installShutdownHandlers() {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  // A closed terminal or a dropped SSH session: stop as on Ctrl-C (the store keeps the run).
+  std::signal(SIGHUP, onSignal);
 }
 
 bool shutdownRequested() { return g_stop.load(); }

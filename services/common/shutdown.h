@@ -1,4 +1,4 @@
-// Cooperative shutdown on SIGINT / SIGTERM: services poll the flag in their event loop and
+// Cooperative shutdown on SIGINT / SIGTERM / SIGHUP: services poll the flag in their event loop and
 // leave it, so every DDS entity is deleted (a killed process leaves its peers waiting for a lease).
 #pragma once
 

@@ -3,7 +3,7 @@ include(GoogleTest)
 set(ARL_BIN ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 foreach(test equivalence worker_failure isolation crash_resume status_waits export_replay
              network_faults hw_bridge hw_demo transfer scene_plot diagnostics_plot
-             status_asking late_peers)
+             status_asking late_peers orphans)
   add_test(NAME integration.${test}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR})
   set_tests_properties(integration.${test} PROPERTIES LABELS integration TIMEOUT 300)

@@ -2,8 +2,9 @@
 # `arl status` names what an experiment waits for: no expert connected while a query is
 # pending, the reward service down after kill -9; a reward service restarted on its store and
 # an expert joining late then finish the experiment with the uninterrupted result, and
-# `arl status --stores` lists it as finished. Under `arl run`, the expert leaving does not end
-# the run: it says so and waits, and an expert started by hand finishes it.
+# `arl status --stores` lists it as finished. Under `arl run`, a person's client leaving does not
+# end the run: it says so and waits, and an expert started by hand finishes it; its own
+# programmed expert killed is started again.
 source "$(dirname "$0")/lib.sh" "$@"
 CFG="$SRC/configs/via1_budget10.txtpb"
 "$BIN/arl" experiment "$CFG" --out "$WORK/ref" --no-progress > /dev/null
@@ -32,23 +33,39 @@ same_summary "$WORK/ref/summary.json" "$WORK/run/summary.json"
 grep -q "experiment $E .* finished: 400 rollouts" "$WORK/stores.txt" ||
   { cat "$WORK/stores.txt"; fail "arl status --stores does not list the finished experiment"; }
 
-# Under arl run: the expert leaves (kill -9), the run waits and says so, a new expert finishes it.
+# Under arl run: a person's client leaves (kill -9 of the rating page), the run waits and says so,
+# and an expert started by hand finishes it.
 E2=leave-test
 "$BIN/arl" run "$CFG" --domain $DOMAIN --experiment $E2 --out "$WORK/left" --no-progress \
-  > "$WORK/left.log" 2>&1 &
+  --expert web --listen 127.0.0.1:0 > "$WORK/left.log" 2>&1 &
 ARL=$!
 PIDS+=("$ARL")
-deadline=$(( $(date +%s) + 30 ))
-until ex=$(pgrep -P $ARL -x arl-expert); do
-  [ "$(date +%s)" -lt "$deadline" ] || fail "arl run started no expert"
-  sleep 0.01
-done
-kill -9 $ex
+expert_of() {  # ARL_PID: the arl-expert child of that arl run, once there
+  local deadline=$(( $(date +%s) + 30 )) ex
+  until ex=$(pgrep -P "$1" -x arl-expert); do
+    [ "$(date +%s)" -lt "$deadline" ] || fail "arl run started no expert"
+    sleep 0.01
+  done
+  echo "$ex"
+}
+kill -9 "$(expert_of $ARL)"
 wait_for "$WORK/left.log" "the expert left" 20
 sleep 1
-kill -0 $ARL 2>/dev/null || grep -q "final true reward" "$WORK/left.log" ||
-  fail "arl run ended when the expert left"
+kill -0 $ARL 2>/dev/null || fail "arl run ended when the expert left"
 start expert2 "$BIN/arl-expert" programmed --domain $DOMAIN --experiment $E2 "$CFG"
 wait $ARL || fail "arl run failed after the expert left"
 same_summary "$WORK/ref/summary.json" "$WORK/left/summary.json"
-echo "status_waits: 3 passed, 0 failed"
+
+# Under arl run, its own programmed expert killed (kill -9) is started again like a service, and
+# the run finishes by itself with the uninterrupted result (issue 21, item 3).
+E3=restart-test
+"$BIN/arl" run "$CFG" --domain $DOMAIN --experiment $E3 --out "$WORK/again" --no-progress \
+  > "$WORK/again.log" 2>&1 &
+ARL=$!
+PIDS+=("$ARL")
+kill -9 "$(expert_of $ARL)"
+wait $ARL || { tail "$WORK/again.log"; fail "arl run failed after its programmed expert was killed"; }
+grep -q "the programmed expert exited (signal 9); restarting it" "$WORK/again.log" ||
+  { tail "$WORK/again.log"; fail "arl run did not restart its programmed expert"; }
+same_summary "$WORK/ref/summary.json" "$WORK/again/summary.json"
+echo "status_waits: 4 passed, 0 failed"
