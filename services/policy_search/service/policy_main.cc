@@ -77,7 +77,11 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     Attempt a;
     for (auto wait = ms(replace_after > 0 ? replace_after : startup_timeout);; wait *= 2) {
-      a = Attempt{};  // the endpoints, then the participant
+      // The users of the participant's endpoints first, then the participant (a member-wise
+      // assignment would delete the participant first, under the service's readers).
+      a.estop.reset();
+      a.service.reset();
+      a.participant.reset();
       a.participant = std::make_unique<arl::dds::Participant>(
           options.domain, "arl-policy/" + options.experiment, options.security);
       a.service =
