@@ -23,6 +23,7 @@ x-arl: &arl
     FASTDDS_BUILTIN_TRANSPORTS: UDPv4
     ARL_DDS_PEERS: ${ARL_NET:-10.79.0}.10,${ARL_NET:-10.79.0}.11,${ARL_NET:-10.79.0}.12
   stop_grace_period: 2s
+  restart: on-failure:5  # as in docker-compose.yml
 
 services:
   reward:

@@ -14,9 +14,9 @@ arl_warnings(arl_config)
 # arl_dds: DDS participant, QoS presets and typed endpoints (the service shells' plumbing).
 add_library(arl_dds STATIC common/dds/participant.cc common/dds/qos.cc
             common/dds/worker_filter.cc common/dds/interfaces.cc common/dds/emergency_stop.cc
-            common/dds/security.cc
+            common/dds/security.cc common/dds/experiment_role.cc
             common/convert.cc
-            common/shutdown.cc)
+            common/shutdown.cc common/repeated_line.cc)
 target_include_directories(arl_dds PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(OpenSSL REQUIRED)
 target_link_libraries(arl_dds PUBLIC arl_idl arl_sim fastrtps PRIVATE OpenSSL::Crypto)
@@ -62,9 +62,18 @@ add_library(arl_rating_book STATIC reward_model/service/rating_book.cc)
 target_include_directories(arl_rating_book PUBLIC ${PROJECT_SOURCE_DIR})
 arl_warnings(arl_rating_book)
 
-add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc
-               reward_model/service/reward_journal.cc reward_model/service/sender_budget.cc)
-target_link_libraries(arl-reward PRIVATE arl_service arl_store arl_rating_book)
+# The reward service's journal (the store's replay on resume) and its per-sender budget: libraries
+# of their own so that unit tests link them (tests/unit/reward_journal_test.cc, sender_budget_test.cc).
+add_library(arl_reward_journal STATIC reward_model/service/reward_journal.cc)
+target_link_libraries(arl_reward_journal PUBLIC arl_store)
+arl_warnings(arl_reward_journal)
+add_library(arl_sender_budget STATIC reward_model/service/sender_budget.cc)
+target_include_directories(arl_sender_budget PUBLIC ${PROJECT_SOURCE_DIR})
+arl_warnings(arl_sender_budget)
+
+add_executable(arl-reward reward_model/service/reward_service.cc reward_model/service/reward_main.cc)
+target_link_libraries(arl-reward PRIVATE arl_service arl_store arl_rating_book arl_reward_journal
+                      arl_sender_budget)
 arl_warnings(arl-reward)
 
 add_library(arl_policy_service STATIC policy_search/service/dispatcher.cc

@@ -141,8 +141,8 @@ chmod 0644 "$out/governance.xml" "$out/governance.smime"
 # service: experts write DemonstrationRequests and read Demonstrations, never RolloutRequests.
 grant_topics() {  # ROLE -> "publish topics|subscribe topics"
   case $1 in
-    reward) echo "arl/reward_reply arl/reward_query arl/rating_ack arl/model_status|arl/reward_request arl/expert_rating arl/experiment_status" ;;
-    policy) echo "arl/rollout_request arl/reward_request arl/experiment_status arl/emergency_stop arl/demonstration|arl/worker_status arl/rollout_result arl/reward_reply arl/model_status arl/demonstration_request" ;;
+    reward) echo "arl/reward_reply arl/reward_query arl/rating_ack arl/model_status arl/experiment_holder|arl/reward_request arl/expert_rating arl/experiment_status arl/experiment_holder" ;;
+    policy) echo "arl/rollout_request arl/reward_request arl/experiment_status arl/emergency_stop arl/demonstration arl/experiment_holder|arl/worker_status arl/rollout_result arl/reward_reply arl/model_status arl/demonstration_request arl/experiment_holder" ;;
     worker-*) echo "arl/worker_status arl/rollout_result|arl/rollout_request arl/emergency_stop" ;;
     expert-*) echo "arl/expert_rating arl/emergency_stop arl/query_claim arl/demonstration_request|arl/reward_query arl/rating_ack arl/experiment_status arl/query_claim arl/demonstration" ;;
     status) echo "arl/emergency_stop|arl/experiment_status arl/model_status arl/worker_status" ;;

@@ -19,5 +19,7 @@ inline constexpr const char* kQueryClaim = "arl/query_claim";
 // Demonstration on request: experts -> arl-policy, and its answers back (idl/arl.idl).
 inline constexpr const char* kDemonstrationRequest = "arl/demonstration_request";
 inline constexpr const char* kDemonstration = "arl/demonstration";
+// Who holds each experiment's policy and reward roles (experiment_role.h).
+inline constexpr const char* kExperimentHolder = "arl/experiment_holder";
 
 }  // namespace arl::topics

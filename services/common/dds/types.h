@@ -28,6 +28,7 @@ ARL_DDS_PUBSUB(EmergencyStop)
 ARL_DDS_PUBSUB(QueryClaim)
 ARL_DDS_PUBSUB(DemonstrationRequest)
 ARL_DDS_PUBSUB(Demonstration)
+ARL_DDS_PUBSUB(ExperimentHolder)
 #undef ARL_DDS_PUBSUB
 
 }  // namespace arl::dds
