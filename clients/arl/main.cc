@@ -13,6 +13,7 @@
 #include "clients/arl/scene_command.h"
 #include "clients/arl/store_commands.h"
 #include "services/common/dds/emergency_stop.h"
+#include "services/common/dds/experiment_role.h"
 #include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/wiring/config.h"
@@ -37,7 +38,10 @@ int main(int argc, char** argv) {
       "run",
       "Run one experiment as DDS services on this machine (reward, policy, workers, expert)");
   runc->add_option("config", run.config, "ExperimentConfig (default: built-in defaults)");
-  runc->add_option("--workers", run.workers, "Rollout workers")->capture_default_str();
+  runc->add_option("--workers", run.workers,
+                   "Rollout workers to start (0: use the workers already on the domain, e.g. a "
+                   "pool serving several experiments)")
+      ->capture_default_str();
   runc->add_option("--out", run.out, "Output directory")->capture_default_str();
   runc->add_option("--set", run.sets, "Text-format fragment merged over the config");
   runc->add_option("--domain", run.domain, "DDS domain id")->capture_default_str();
@@ -72,6 +76,13 @@ int main(int argc, char** argv) {
   statusc->add_option("--stores", status_stores,
                       "Also list the experiments stored under these directories (finished or "
                       "stopped runs)");
+  std::string holder_experiment, holder_role;
+  statusc->add_option("--holder", holder_experiment,
+                      "Only say which live service holds a role of this experiment (exit 1 when "
+                      "none does): a container's health check");
+  statusc->add_option("--role", holder_role, "With --holder: policy or reward")
+      ->check(CLI::IsMember({"policy", "reward"}))
+      ->default_val("policy");
 
   std::vector<std::string> dirs;
   std::string plot_out = "curves.svg", title = "ARL";
@@ -167,11 +178,18 @@ int main(int argc, char** argv) {
     if (*runc) return arl::runRunCommand(run);
     if (*exportc) return arl::runExportCommand(export_dir, export_ratings);
     if (*replayc) return arl::runReplayCommand(replay_dir);
+    if (*statusc && !holder_experiment.empty()) {
+      arl::dds::exitProcess(arl::runHolderCommand(status_domain, status_wait, status_security,
+                                                  holder_experiment, holder_role));
+    }
     if (*statusc) {
       int code = arl::runStatusCommand(status_domain, status_wait, status_security);
       if (!status_stores.empty()) code = arl::runStoresStatus(status_stores);
       arl::dds::exitProcess(code);
     }
+  } catch (const arl::dds::ExperimentTaken& e) {
+    std::cerr << "arl: refused: " << e.what() << "\n";
+    arl::dds::exitProcess(arl::kExitExperimentTaken);
   } catch (const std::exception& e) {
     std::cerr << "arl: error: " << e.what() << "\n";
     return 2;

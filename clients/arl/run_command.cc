@@ -23,6 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "services/common/dds/experiment_role.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/security.h"
 #include "services/common/dds/topics.h"
@@ -191,7 +192,7 @@ int runRunCommand(const RunCommand& given) {
   }
   const pb::ExperimentConfig config = loadConfig(command.config, command.sets);
   taskKind(config.task()).checkOverDds(config.task());
-  if (command.workers < 1) throw ConfigError("--workers must be >= 1");
+  if (command.workers < 0) throw ConfigError("--workers must be >= 0");
   if (command.expert != "programmed" && command.expert != "web" && command.expert != "tty" &&
       command.expert != "none") {
     throw ConfigError("--expert '" + command.expert + "': use web, tty, programmed or none");
@@ -233,6 +234,19 @@ int runRunCommand(const RunCommand& given) {
     return args;
   };
 
+  // Refused before anything starts when the experiment is live on the domain: one sentence, and
+  // no worker or expert of this run joins the live one. The services then only announce
+  // themselves (--holder-window 0); a restarted one looks again.
+  {
+    dds::Participant looking(command.domain, "arl-run/" + experiment,
+                             command.secure ? identity.at("policy") : std::string());
+    dds::ExperimentRole policy_role(looking, experiment, "policy");
+    dds::ExperimentRole reward_role(looking, experiment, "reward");
+    policy_role.refuseIfHeld();
+    reward_role.refuseIfHeld(std::chrono::milliseconds(0));
+    if (shutdownRequested()) return 130;
+  }
+  const std::vector<std::string> announce_only = {"--holder-window", "0"};
   // Every child with the arguments it is (re)started with.
   std::vector<std::unique_ptr<Child>> services;
   std::map<std::string, std::vector<std::string>> args_of;
@@ -242,7 +256,8 @@ int runRunCommand(const RunCommand& given) {
   };
   std::vector<std::string> reward_args = {bin + "/arl-reward"};
   if (!command.no_store) reward_args.insert(reward_args.end(), {"--store", command.store});
-  services.push_back(launch("arl-reward", secured(with(reward_args, common), "reward")));
+  services.push_back(
+      launch("arl-reward", secured(with(with(reward_args, common), announce_only), "reward")));
   for (int i = 0; i < command.workers; ++i) {
     const std::string id = experiment + "-w" + std::to_string(i + 1);
     services.push_back(
@@ -285,9 +300,12 @@ int runRunCommand(const RunCommand& given) {
                       : std::string())
               << "\n";
   }
-  std::vector<std::string> policy_args = with(
-      {bin + "/arl-policy", "--out", command.out, "--min-workers", std::to_string(command.workers)},
-      common);
+  std::vector<std::string> policy_args =
+      with(with({bin + "/arl-policy", "--out", command.out, "--min-workers",
+                 // --workers 0: the workers already on the domain (a shared pool), at least one.
+                 std::to_string(std::max(1, command.workers))},
+                common),
+           announce_only);
   if (command.no_store) {
     policy_args.push_back("--no-store");
   } else {
@@ -323,6 +341,15 @@ int runRunCommand(const RunCommand& given) {
     for (auto& s : services) s->stop();
   };
   for (;;) {
+    // A service refused to start: the experiment is live on the domain (it said so, in one
+    // sentence). Nothing was run; restarting would only be refused again.
+    for (const auto& s : services) {
+      int c = 0;
+      if (s->name() == "arl-reward" && s->exited(&c) && c == kExitExperimentTaken) {
+        stopAll();
+        return c;
+      }
+    }
     if (policy->exited(&code)) {
       // Killed by a signal: restart it; an error exit (bad config, a store it cannot use) would
       // only fail again.
@@ -416,6 +443,27 @@ std::string waitingFor(const arl::dds::ExperimentStatus& e, const arl::dds::Mode
 }
 
 }  // namespace
+
+int runHolderCommand(int domain, double wait_seconds, const std::string& security,
+                     const std::string& experiment, const std::string& role) {
+  dds::Participant participant(domain, "arl-status", security);
+  dds::ExperimentRole holders(participant, experiment, role);
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(wait_seconds * 1000));
+  std::optional<arl::dds::ExperimentHolder> h;
+  while (!h && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+    h = holders.otherHolder();
+  }
+  if (!h) {
+    std::cout << "experiment " << experiment << ": no live " << role << " service on domain "
+              << domain << "\n";
+    return 1;
+  }
+  std::cout << "experiment " << experiment << ": " << role << " held by " << dds::describeHolder(*h)
+            << "\n";
+  return 0;
+}
 
 int runStatusCommand(int domain, double wait_seconds, const std::string& security) {
   dds::Participant participant(domain, "arl-status", security);

@@ -39,6 +39,10 @@ struct RunCommand {
 
 int runRunCommand(const RunCommand& command);
 int runStatusCommand(int domain, double wait_seconds, const std::string& security = "");
+// `arl status --holder E --role R`: prints the live service holding role R of experiment E
+// (services/common/dds/experiment_role.h) and returns 0, or says there is none and returns 1.
+int runHolderCommand(int domain, double wait_seconds, const std::string& security,
+                     const std::string& experiment, const std::string& role);
 // The experiments in the stores found under `dirs` (finished or stopped).
 int runStoresStatus(const std::vector<std::string>& dirs);
 

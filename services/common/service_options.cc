@@ -34,6 +34,14 @@ void addReplaceAfterOption(CLI::App& app, double& seconds, const std::string& mi
       ->capture_default_str();
 }
 
+void addHolderWindowOption(CLI::App& app, double& seconds) {
+  app.add_option("--holder-window", seconds,
+                 "Seconds to look for a live service already holding this experiment before "
+                 "starting (0: the caller has looked, as arl run does)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
+
 void validateExperimentId(const std::string& id) {
   if (id.empty() || id.size() > 64) {
     throw std::invalid_argument("experiment id must have 1 to 64 characters, got " +

@@ -11,6 +11,10 @@
 
 namespace arl {
 
+// The exit status of a service refused at start because its experiment is live on the domain
+// (services/common/dds/experiment_role.h): `arl run` does not restart such a service.
+inline constexpr int kExitExperimentTaken = 3;
+
 struct ServiceOptions {
   int domain = 0;
   std::string experiment = "arl";
@@ -27,6 +31,10 @@ void addSecurityOption(CLI::App& app, std::string& dir);
 // then twice as long each time. A new participant is discovered afresh by everyone: the
 // recovery from the start-up stall of Fast DDS 2.9.1 (docs/DEPLOY.md "DDS Security").
 void addReplaceAfterOption(CLI::App& app, double& seconds, const std::string& missing);
+// --holder-window SECONDS (1 by default): how long arl-policy and arl-reward look for a live
+// service already holding their experiment before they start (services/common/dds/
+// experiment_role.h); 0 when the caller has looked, as `arl run` does.
+void addHolderWindowOption(CLI::App& app, double& seconds);
 // Throws std::invalid_argument unless 1-64 characters of [A-Za-z0-9._-].
 void validateExperimentId(const std::string& id);
 

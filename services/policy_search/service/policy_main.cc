@@ -5,7 +5,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "services/common/backoff.h"
 #include "services/common/dds/emergency_stop.h"
+#include "services/common/dds/experiment_role.h"
 #include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
@@ -50,6 +52,8 @@ int main(int argc, char** argv) {
                  "Experiment store directory: a restart continues the experiment it holds "
                  "(default: OUT/store with --out, else none)");
   app.add_flag("--no-store", no_store, "Keep nothing durable (even with --out)");
+  double holder_window = 1.0;
+  arl::addHolderWindowOption(app, holder_window);
   CLI11_PARSE(app, argc, argv);
   try {
     arl::installShutdownHandlers();
@@ -63,34 +67,41 @@ int main(int argc, char** argv) {
     policy.reward_timeout = ms(reward_timeout);
     policy.dispatch.rollout_timeout = ms(rollout_timeout);
     policy.startup_timeout = ms(startup_timeout);
-    // Fast DDS 2.9.1 at times never completes the discovery of one pair of participants
-    // started together (DEPLOY "DDS Security": the start-up stall). A new participant is
-    // discovered afresh by everyone, so a start that has not found its peers in
-    // `replace_after` starts again with one, waiting twice as long each time, until the
-    // start-up time-out. Nothing has run yet: the store is only reopened.
+    // A start that has not found its peers starts again with a new participant (Backoff: the
+    // start-up stall), until the start-up time-out. Nothing has run yet: the store is only
+    // reopened.
     struct Attempt {
       std::unique_ptr<arl::dds::Participant> participant;
       std::unique_ptr<arl::PolicyService> service;
       // A run that fails or is interrupted mid-rollout must not leave a robot moving.
       std::unique_ptr<arl::dds::EmergencyStopButton> estop;
+      std::unique_ptr<arl::dds::ExperimentRole> holder;
     };
     const auto start = std::chrono::steady_clock::now();
     Attempt a;
-    for (auto wait = ms(replace_after > 0 ? replace_after : startup_timeout);; wait *= 2) {
+    for (arl::Backoff backoff(ms(replace_after > 0 ? replace_after : startup_timeout));;
+         backoff.lengthen()) {
       // The users of the participant's endpoints first, then the participant (a member-wise
       // assignment would delete the participant first, under the service's readers).
       a.estop.reset();
       a.service.reset();
+      a.holder.reset();
       a.participant.reset();
       a.participant = std::make_unique<arl::dds::Participant>(
-          options.domain, "arl-policy/" + options.experiment, options.security);
+          options.domain, arl::dds::holderParticipantName("policy", options.experiment),
+          options.security);
+      // Before the store is opened: a live holder of this experiment may be writing it.
+      a.holder =
+          std::make_unique<arl::dds::ExperimentRole>(*a.participant, options.experiment, "policy");
+      a.holder->claim(std::chrono::milliseconds(static_cast<long>(holder_window * 1000)));
+      if (arl::shutdownRequested()) arl::dds::exitProcess(130);  // stopped before starting
       a.service =
           std::make_unique<arl::PolicyService>(*a.participant, options.experiment, config, policy);
       a.estop = std::make_unique<arl::dds::EmergencyStopButton>(*a.participant, options.experiment,
                                                                 "arl-policy");
       const auto left = policy.startup_timeout - (std::chrono::steady_clock::now() - start);
       const auto this_time =
-          std::min(wait, std::chrono::duration_cast<std::chrono::milliseconds>(left));
+          std::min(backoff.wait(), std::chrono::duration_cast<std::chrono::milliseconds>(left));
       const std::string missing = a.service->awaitPeers(this_time);
       if (missing.empty() || arl::shutdownRequested() ||
           std::chrono::steady_clock::now() - start >= policy.startup_timeout) {
@@ -118,6 +129,10 @@ int main(int argc, char** argv) {
               << (run.result.iterations.empty() ? 0 : run.result.iterations.back().queries)
               << " queries, " << run.wall_seconds << " s (start-up " << startup << " s, rollouts "
               << service.time().rollouts << " s, rewards " << service.time().rewards << " s)\n";
+    arl::dds::leaveIfDeletionHangs();  // the work is done: the participants go next
+  } catch (const arl::dds::ExperimentTaken& e) {
+    std::cerr << "arl-policy: refused: " << e.what() << "\n";
+    arl::dds::exitProcess(arl::kExitExperimentTaken);
   } catch (const std::exception& e) {
     std::cerr << "arl-policy: error: " << e.what() << "\n";
     arl::dds::exitProcess(2);

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "services/common/backoff.h"
+#include "services/common/dds/experiment_role.h"
 #include "services/common/dds/participant.h"
 #include "services/common/service_options.h"
 #include "services/common/shutdown.h"
@@ -27,23 +29,35 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   double replace_after = 10.0;
   arl::addReplaceAfterOption(app, replace_after, "a policy service");
+  double holder_window = 1.0;
+  arl::addHolderWindowOption(app, holder_window);
   CLI11_PARSE(app, argc, argv);
   try {
     arl::installShutdownHandlers();
     const arl::pb::ExperimentConfig config = arl::loadServiceConfig(options);
-    // A service no policy service has found starts again with a new participant (the start-up
-    // stall of Fast DDS 2.9.1), on the same store, twice as late each time (up to 16 times the
-    // first wait).
-    auto wait = std::chrono::milliseconds(static_cast<long>(replace_after * 1000));
-    for (int attempt = 0;; ++attempt) {
-      arl::dds::Participant participant(options.domain, "arl-reward/" + options.experiment,
-                                        options.security);
+    // A service no policy service has found starts again with a new participant (Backoff: the
+    // start-up stall), on the same store.
+    for (arl::Backoff backoff(std::chrono::milliseconds(static_cast<long>(replace_after * 1000)));;
+         backoff.lengthen()) {
+      arl::dds::Participant participant(
+          options.domain, arl::dds::holderParticipantName("reward", options.experiment),
+          options.security);
+      // Before the store is opened: a live holder of this experiment may be writing it.
+      arl::dds::ExperimentRole holder(participant, options.experiment, "reward");
+      holder.claim(std::chrono::milliseconds(static_cast<long>(holder_window * 1000)));
+      if (arl::shutdownRequested()) arl::dds::exitProcess(130);  // stopped before starting
       arl::RewardService service(participant, options.experiment, config, store, store_options);
-      if (service.run(wait)) break;
-      std::cerr << "[arl-reward] no policy service matched within " << wait.count() / 1000.0
+      if (service.run(backoff.wait())) {
+        arl::dds::leaveIfDeletionHangs();  // the work is done: the participant goes next
+        break;
+      }
+      std::cerr << "[arl-reward] no policy service matched within "
+                << backoff.wait().count() / 1000.0
                 << " s: starting again with a new participant (--replace-after)\n";
-      if (attempt < 4) wait *= 2;
     }
+  } catch (const arl::dds::ExperimentTaken& e) {
+    std::cerr << "arl-reward: refused: " << e.what() << "\n";
+    arl::dds::exitProcess(arl::kExitExperimentTaken);
   } catch (const std::exception& e) {
     std::cerr << "arl-reward: error: " << e.what() << "\n";
     arl::dds::exitProcess(2);
