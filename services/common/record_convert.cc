@@ -59,6 +59,10 @@ pb::RewardReplyRecord toRecord(const dds::RewardReply& r) {
   out.set_loop_utility(r.loop_utility());
   out.set_loop_sigma_ratio(r.loop_sigma_ratio());
   out.set_outcome_scale(r.outcome_scale());
+  for (const std::string& s : r.query_expert_ids()) out.add_query_expert_ids(s);
+  for (const std::string& s : r.query_client_kinds()) out.add_query_client_kinds(s);
+  put(out.mutable_query_expert_seconds(), r.query_expert_seconds());
+  for (const bool v : r.query_prediction_visible()) out.add_query_prediction_visible(v);
   return out;
 }
 
@@ -87,6 +91,13 @@ dds::RewardReply fromRecord(const pb::RewardReplyRecord& r, const std::string& e
   out.loop_utility(r.loop_utility());
   out.loop_sigma_ratio(r.loop_sigma_ratio());
   out.outcome_scale(r.outcome_scale());
+  out.query_expert_ids(
+      std::vector<std::string>(r.query_expert_ids().begin(), r.query_expert_ids().end()));
+  out.query_client_kinds(
+      std::vector<std::string>(r.query_client_kinds().begin(), r.query_client_kinds().end()));
+  out.query_expert_seconds(vec(r.query_expert_seconds()));
+  out.query_prediction_visible(
+      std::vector<bool>(r.query_prediction_visible().begin(), r.query_prediction_visible().end()));
   return out;
 }
 

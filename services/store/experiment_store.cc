@@ -167,6 +167,11 @@ int ExperimentStore::schemaVersion() {
   return static_cast<int>(s.integer(0));
 }
 
+std::string ExperimentStore::setting(const std::string& name) {
+  Statement s(db_, "PRAGMA " + name);
+  return s.step() ? s.text(0) : std::string();
+}
+
 void ExperimentStore::migrate(int target) {
   int version = schemaVersion();
   if (version >= target) return;

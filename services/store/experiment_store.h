@@ -87,6 +87,9 @@ class ExperimentStore {
 
   int schemaVersion();
   const std::string& file() const { return db_.path(); }
+  // The value of one of this connection's settings, `PRAGMA <name>` as text: "synchronous" is
+  // "2" (FULL), "journal_mode" "wal", "foreign_keys" "1" (what the durability tests read back).
+  std::string setting(const std::string& name);
 
   // The first service to open the store records the experiment; later openers must agree on
   // the experiment id (a store holds one experiment).

@@ -51,10 +51,14 @@ std::vector<PriorRating> readPriorRatings(const std::string& path, int outcome_d
 }
 
 void writeRatingsJsonl(const std::string& path, const std::vector<Query>& queries,
-                       const std::string& expert_id) {
+                       const std::vector<RatingProvenance>& provenance) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  for (const Query& q : queries) {
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const Query& q = queries[i];
+    const std::string expert_id = i < provenance.size() && !provenance[i].expert_id.empty()
+                                      ? provenance[i].expert_id
+                                      : kProgrammedExpertId;
     // nlohmann prints doubles with enough digits to read back the same value.
     const nlohmann::json j = {
         {"episode_id", q.episode_id},

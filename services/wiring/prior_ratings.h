@@ -13,8 +13,10 @@ namespace arl {
 // Reads every rating of `path`; throws ConfigError naming the file and line of the first bad
 // one (not JSON, no outcome or rating, a non-finite value, an outcome not of outcome_dim).
 std::vector<PriorRating> readPriorRatings(const std::string& path, int outcome_dim);
-// Writes the queries of a run in the same format (expert_id names who answered).
+// Writes the queries of a run in the same format; expert_id names who answered each, from
+// `provenance` (parallel to `queries`), or kProgrammedExpertId where it names nobody (an
+// in-process run's expert).
 void writeRatingsJsonl(const std::string& path, const std::vector<Query>& queries,
-                       const std::string& expert_id);
+                       const std::vector<RatingProvenance>& provenance = {});
 
 }  // namespace arl

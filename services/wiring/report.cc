@@ -264,7 +264,7 @@ nlohmann::json writeExperimentOutputs(const std::string& dir, const pb::Experime
         writeDiagnosticsCsv(stage("diagnostics-" + std::to_string(r.seed) + ".csv"), r);
       }
       writeRatingsJsonl(stage("ratings-" + std::to_string(r.seed) + ".jsonl"), r.result.queries,
-                        "programmed");
+                        r.result.provenance);
       simulation += r.simulation_seconds;
     }
     const std::string task = taskName(config);

@@ -74,6 +74,16 @@ arl::dds::RolloutResult RolloutWorker::execute(const arl::dds::RolloutRequest& r
   return result;
 }
 
+// Every result is an instance of its own (experiment, episode), unregistered once every reader
+// has acknowledged everything sent (dds::DeferredUnregister says why not at once).
+void RolloutWorker::releaseAcknowledged() { sent_.release(results_); }
+
+std::size_t RolloutWorker::clearHeldResults() {
+  std::size_t changes = 0;
+  results_.raw()->clear_history(&changes);
+  return changes;
+}
+
 void RolloutWorker::run() {
   dds::DataWaiter waiter;
   waiter.attach(requests_.raw());
@@ -83,7 +93,8 @@ void RolloutWorker::run() {
       announce();  // a heartbeat: the policy service re-assigns the work of a silent worker
       last_announce = Clock::now();
     }
-    waiter.wait(20ms);
+    waiter.wait(dds::kIdleWait);
+    releaseAcknowledged();
     for (const auto& r : requests_.take()) {
       if (!r.valid() || r.data.worker_id() != worker_id_) continue;
       if (!experiment_id_.empty() && r.data.experiment_id() != experiment_id_) continue;
@@ -91,11 +102,16 @@ void RolloutWorker::run() {
       const auto t0 = Clock::now();
       const arl::dds::RolloutResult result = execute(r.data);
       --outstanding_;
+      releaseAcknowledged();
       ++executed_;
       if (!results_.write(result)) {
         std::cerr << "[" << worker_id_ << "] could not send the result of episode "
                   << result.episode_id() << "\n";
       }
+      arl::dds::RolloutResult key;
+      key.experiment_id(result.experiment_id());
+      key.episode_id(result.episode_id());
+      sent_.add(std::move(key));
       busy_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count();
       if (Clock::now() - last_announce > 500ms) {
         announce();

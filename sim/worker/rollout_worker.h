@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "services/common/dds/deferred_unregister.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 #include "sim/task.h"
@@ -29,19 +30,26 @@ class RolloutWorker {
                 arl::dds::WorkerKind kind, std::vector<std::string> tasks, Executor executor);
   void run();  // until shutdownRequested()
   int executed() const { return executed_; }
+  // How many results and unregistrations the result writer still holds in its history, which
+  // it then clears: for tests, once the work is done (a worker that outlives experiments must
+  // hold nothing of the finished ones).
+  std::size_t clearHeldResults();
   double busySeconds() const { return busy_seconds_; }
 
  private:
   void announce();
   arl::dds::RolloutResult execute(const arl::dds::RolloutRequest& request);
   const Task& task(const std::string& task_config);
+  // Unregisters the results sent so far once every reader has acknowledged them (see run()).
+  void releaseAcknowledged();
 
   std::string worker_id_;
   std::string experiment_id_;
   dds::Writer<arl::dds::WorkerStatus> status_;
   dds::Reader<arl::dds::RolloutRequest> requests_;
   dds::Writer<arl::dds::RolloutResult> results_;
-  std::map<std::string, std::unique_ptr<Task>> tasks_;  // by task_config text
+  dds::DeferredUnregister<arl::dds::RolloutResult> sent_;  // results not unregistered yet
+  std::map<std::string, std::unique_ptr<Task>> tasks_;     // by task_config text
   arl::dds::WorkerKind kind_ = arl::dds::WORKER_SIM;
   std::vector<std::string> task_names_{"five_link", "via_point", "grasp"};
   Executor executor_;

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     arl::dds::Participant participant(domain, "arl-sim-worker/" + worker_id, security, 2.0);
     arl::RolloutWorker worker(participant, worker_id, experiment);
     worker.run();
+    arl::dds::leaveIfDeletionHangs();  // the work is done: the participant goes next
     std::cout << worker_id << ": executed " << worker.executed() << " rollouts, busy "
               << worker.busySeconds() << " s\n";
   } catch (const std::exception& e) {

@@ -38,6 +38,10 @@ class WorkerFilter final : public fd::IContentFilter {
   explicit WorkerFilter(std::string worker_id) : worker_id_(std::move(worker_id)) {}
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo& /*info*/,
                 const GUID_t& /*reader*/) const override {
+    // An unregistration or disposal carries no data, only the key hash: every worker reads it,
+    // so that the worker holding the instance can forget it (a long-lived worker otherwise keeps
+    // one instance per episode it ever ran).
+    if (payload.length == 0) return true;
     return rolloutRequestWorkerId(payload) == worker_id_;
   }
   void setWorkerId(std::string id) { worker_id_ = std::move(id); }

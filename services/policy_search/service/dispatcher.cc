@@ -306,7 +306,27 @@ void Dispatcher::takeResults() {
     assignees_.erase(id);
     ++workers_.at(r.data.worker_id()).results;
     done_.emplace(id, std::move(r.data));
+    if (!demos_.count(id)) release(id);
   }
+}
+
+Dispatcher::~Dispatcher() {
+  if (!answered_.empty()) {
+    const eprosima::fastrtps::Duration_t second(1, 0);
+    requests_.raw()->wait_for_acknowledgments(second);
+    answered_.release(requests_, true);
+    requests_.raw()->wait_for_acknowledgments(second);  // the unregistrations reach the workers
+  }
+  // The endpoints live on with the participant: they must not call this object's listeners.
+  requests_.raw()->set_listener(nullptr);
+  results_.raw()->set_listener(nullptr);
+}
+
+void Dispatcher::release(std::uint64_t id) {
+  arl::dds::RolloutRequest key;
+  key.experiment_id(experiment_id_);
+  key.episode_id(id);
+  answered_.add(std::move(key));
 }
 
 void Dispatcher::sendQueued() {
@@ -391,6 +411,7 @@ void Dispatcher::finishDemonstration(std::uint64_t id, arl::dds::RolloutResult r
   demos_done_.push_back(std::move(done));
   demo_queue_.erase(std::remove(demo_queue_.begin(), demo_queue_.end(), id), demo_queue_.end());
   demos_.erase(it);
+  if (!pending_.count(id)) release(id);
 }
 
 void Dispatcher::takeDemonstration(const dds::Received<arl::dds::RolloutResult>& r) {
@@ -449,6 +470,7 @@ void Dispatcher::pump() {
   // Results first: a result that arrived during a long wait elsewhere (a human rating) is not
   // a time-out.
   takeResults();
+  answered_.release(requests_);
   std::vector<std::uint64_t> orphans;
   expireWorkers(&orphans);
   for (std::uint64_t id : orphans) {
@@ -493,7 +515,7 @@ std::map<std::uint64_t, arl::dds::RolloutResult> Dispatcher::collect(
   pump();
   while (!all_done()) {
     if (idle_) idle_();
-    waiter.wait(20ms);
+    waiter.wait(dds::kIdleWait);
     pump();
   }
   std::map<std::uint64_t, arl::dds::RolloutResult> out;

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "services/common/dds/deferred_unregister.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/sender.h"
 #include "services/common/dds/topics.h"
@@ -78,6 +79,11 @@ class Dispatcher {
  public:
   Dispatcher(dds::Participant& participant, std::string experiment_id, std::string task_config,
              DispatchOptions options);
+  // Unregisters the requests answered since the last pump, so that the workers forget the
+  // last iteration's too (waits for the workers' acknowledgements, at most 1 s each way).
+  ~Dispatcher();
+  Dispatcher(const Dispatcher&) = delete;
+  Dispatcher& operator=(const Dispatcher&) = delete;
 
   // Queues episodes; they are sent in the order given, after anything queued before.
   void submit(const std::vector<Episode>& episodes);
@@ -105,6 +111,12 @@ class Dispatcher {
   // One round of dispatch without waiting (results in, lost work moved, queued work sent): lets
   // the caller keep workers and demonstrations going while it waits for something else.
   void poll() { pump(); }
+  // Wakes `waiter` on what poll() reads (results, worker announcements), so that a caller that
+  // waits for something else still serves them at once rather than on its next time-out.
+  void attachTo(dds::DataWaiter& waiter) {
+    waiter.attach(results_.raw());
+    waiter.attach(workers_in_.raw());
+  }
   // Called on every round of collect()'s wait (the policy service answers demonstration
   // requests there); it must not call collect().
   void setIdle(std::function<void()> idle) { idle_ = std::move(idle); }
@@ -165,6 +177,10 @@ class Dispatcher {
   // A bad result or a time-out against `worker`; quarantines it after quarantine_after.
   void blame(const std::string& worker, bool at_once = false);
   void requeue(std::uint64_t id);
+  // The episode's request is answered (its result, and any demonstration of it): unregistered,
+  // so that the workers, which outlive experiments, forget its instance, once every worker has
+  // acknowledged every request (dds::DeferredUnregister).
+  void release(std::uint64_t id);
   void sendQueued();
   // A worker that may take a request now (free slot, and it can hear us and be heard).
   bool eligible(const std::string& id, const Worker& w, Clock::time_point now);
@@ -186,6 +202,7 @@ class Dispatcher {
   dds::MatchedReaders request_readers_;
   dds::MatchedWriters result_writers_;
   dds::Writer<arl::dds::RolloutRequest> requests_;
+  dds::DeferredUnregister<arl::dds::RolloutRequest> answered_;  // requests to unregister
   dds::Reader<arl::dds::RolloutResult> results_;
   std::map<std::string, Worker> workers_;
   std::map<std::uint64_t, Assignment> assigned_;

@@ -10,6 +10,7 @@
 #include "services/common/convert.h"
 #include "services/common/dds/topics.h"
 #include "services/common/message_checks.h"
+#include "services/common/repeated_line.h"
 #include "services/common/shutdown.h"
 #include "services/experiment/iteration_diagnostics.h"
 #include "services/wiring/config.h"
@@ -189,6 +190,7 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
   dds::DataWaiter waiter;
   waiter.attach(reward_replies_.raw());
   waiter.attach(demo_requests_.raw());
+  dispatcher_.attachTo(waiter);
   // Replies not yet taken: from before any ModelStatus of the experiment (a starting reward
   // service writes both; the status may arrive second), or from another participant than the
   // reward service holding the experiment: refused (counted once), but kept while the iteration
@@ -198,19 +200,25 @@ arl::dds::RewardReply PolicyService::requestRewards(const arl::dds::RewardReques
     bool counted = false;
   };
   std::deque<Held> unverified;
+  RepeatedLine not_queued;  // a wait of hours must not write a line per time-out
   for (;;) {
     if (shutdownRequested()) throw std::runtime_error("shut down while waiting for rewards");
     // A re-send that cannot be queued within max_blocking_time (the copies sent before are
     // still unacknowledged: seen once in CI while the expert was cut off) is not fatal: those
     // copies carry the same request, and the wait below goes on.
     if (!reward_requests_.write(request)) {
-      std::cerr << "[arl-policy] the reward request of iteration " << request.iteration()
-                << " could not be queued again (earlier copies not yet acknowledged); waiting\n";
+      if (const auto repeats = not_queued.occur(Clock::now())) {
+        std::cerr << "[arl-policy] the reward request of iteration " << request.iteration()
+                  << " could not be queued again (earlier copies not yet acknowledged); waiting"
+                  << *repeats << "\n";
+      }
     }
     const auto deadline = Clock::now() + options_.reward_timeout;
     const int matches = rewardReaderMatches();
     while (Clock::now() < deadline && !shutdownRequested()) {
-      waiter.wait(20ms);
+      // What this loop serves wakes it; the time-out only paces the checks below (a waiting
+      // experiment may wait for hours: at 20 ms it cost 4 % of a core, docs/RESULTS.md).
+      waiter.wait(dds::kIdleWait);
       // The expert may be looking at a query now, and ask to see its episode again: the
       // workers (and demonstrations) keep going while the rewards are awaited.
       dispatcher_.poll();

@@ -128,12 +128,16 @@ RewardJournal::Slot RewardJournal::openQuery(std::uint32_t iteration, std::uint6
           std::to_string(q.query_id) + " asked about episode " + std::to_string(q.episode_id) +
           ": the store and this build's algorithm disagree");
     }
-    Slot slot{q.query_id, q.asked_unix_ns, std::nullopt};
+    Slot slot{q.query_id, q.asked_unix_ns, std::nullopt, "", ""};
     const auto r = ratings_.find(q.query_id);
-    if (r != ratings_.end()) slot.rating = r->second.rating;
+    if (r != ratings_.end()) {
+      slot.rating = r->second.rating;
+      slot.expert_id = r->second.expert_id;
+      slot.client_kind = r->second.client_kind;
+    }
     return slot;  // stored and unrated: re-opened under its own id
   }
-  Slot slot{next_query_id_++, nowNs(), std::nullopt};
+  Slot slot{next_query_id_++, nowNs(), std::nullopt, "", ""};
   episode_of_[slot.query_id] = episode_id;
   if (store_)
     store_->recordQuery(

@@ -39,7 +39,8 @@ class RewardJournal {
   struct Slot {
     std::uint64_t query_id = 0;
     std::int64_t asked_unix_ns = 0;
-    std::optional<double> rating;  // set: answered from the store, nothing to ask
+    std::optional<double> rating;        // set: answered from the store, nothing to ask
+    std::string expert_id, client_kind;  // with `rating`: who gave it, through what
   };
   // The query for the acquisition loop's next question about `episode_id` in `iteration`:
   // the stored one while replaying (throws std::runtime_error if the store disagrees with the

@@ -131,12 +131,15 @@ bool RewardService::run(std::chrono::milliseconds replace_after) {
   const auto started = std::chrono::steady_clock::now();
   bool met_policy = false;
   while (!shutdownRequested()) {
-    waiter.wait(20ms);
+    waiter.wait(dds::kIdleWait);
     if (!met_policy && replace_after.count() > 0) {
       met_policy = requests_.matched() > 0;
       if (!met_policy && std::chrono::steady_clock::now() - started > replace_after) return false;
     }
-    for (const auto& r : requests_.take()) {
+    std::vector<dds::Received<arl::dds::RewardRequest>> incoming = std::move(early_requests_);
+    early_requests_.clear();
+    for (auto& r : requests_.take()) incoming.push_back(std::move(r));
+    for (const auto& r : incoming) {
       if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
       if (!requester_.admits(dds::participantOf(r.info))) {
         // Another participant than the policy service holding this experiment: not answered
@@ -231,7 +234,12 @@ void RewardService::handleRequest(const arl::dds::RewardRequest& request, bool r
   if (replaying) {
     if (const auto stored = journal_.storedReply(request.iteration())) {
       checkReplay(*stored, reply);
-      return;  // answered before the restart; a repeated request gets it from answered_
+      // Answered before the restart: a repeated request gets the reply first sent, with who
+      // rated each query (the replay does not rebuild the provenance).
+      arl::dds::RewardReply first = fromRecord(*stored, experiment_id_);
+      first.request_id(reply.request_id());
+      answered_[request.iteration()].reply = std::move(first);
+      return;
     }
   }
   journal_.recordReply(reply);
@@ -307,6 +315,13 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
   query_of_episode_[episode_id] = slot.query_id;
   if (slot.rating) {  // replaying: asked and rated before the restart
     rated_queries_.insert(slot.query_id);
+    // Who rated it, for the iteration's reply (the queries CSV) and for the verdict on a late
+    // rating of it. The client's own time and what it showed are not in the store: 0 and false.
+    if (!book_.ofQuery(slot.query_id)) {
+      book_.open(slot.query_id, episode_id);
+      book_.submit(RatingSubmission{slot.query_id, slot.expert_id, *slot.rating, slot.client_kind,
+                                    0.0, false, std::isnan(*slot.rating)});
+    }
     return *slot.rating;
   }
   pending_slot_ = slot;
@@ -344,15 +359,27 @@ double RewardService::ask(std::uint64_t episode_id, int iteration, const std::st
       pending_.reset();
       return *r;
     }
+    takeRequestsWhileAsking();
     // TRANSIENT_LOCAL alone can miss a late joiner: re-announce the pending query now and then.
     if (std::chrono::steady_clock::now() - announced > 2s) {
       queries_.write(q);
       publishModelStatus(1);  // the experts connected, for `arl status`
       announced = std::chrono::steady_clock::now();
     }
-    waiter.wait(20ms);
+    waiter.wait(dds::kIdleWait);
   }
   throw std::runtime_error("shut down while waiting for a rating");
+}
+
+void RewardService::takeRequestsWhileAsking() {
+  for (auto& r : requests_.take()) {
+    // The policy's re-send of the iteration being asked about is answered when the loop ends.
+    if (r.valid() && r.data.experiment_id() == experiment_id_ &&
+        r.data.iteration() == current_iteration_ && requester_.holds(dds::participantOf(r.info))) {
+      continue;
+    }
+    if (early_requests_.size() < 100) early_requests_.push_back(std::move(r));  // run() sees them
+  }
 }
 
 std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> waiting_for) {
@@ -559,8 +586,15 @@ void RewardService::replay() {
 
 void RewardService::checkReplay(const pb::RewardReplyRecord& stored,
                                 const arl::dds::RewardReply& replayed) {
-  const pb::RewardReplyRecord now = toRecord(replayed);
-  if (now.SerializeAsString() != stored.SerializeAsString()) {
+  // What the learner uses; who rated each query is not part of the replay.
+  pb::RewardReplyRecord now = toRecord(replayed), then = stored;
+  for (pb::RewardReplyRecord* r : {&now, &then}) {
+    r->clear_query_expert_ids();
+    r->clear_query_client_kinds();
+    r->clear_query_expert_seconds();
+    r->clear_query_prediction_visible();
+  }
+  if (now.SerializeAsString() != then.SerializeAsString()) {
     std::cerr << "[arl-reward] warning: the replay of iteration " << stored.iteration()
               << " gives another reply than the one stored: the result may differ from an "
                  "uninterrupted run\n";

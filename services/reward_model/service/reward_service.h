@@ -64,6 +64,11 @@ class RewardService {
   double ask(std::uint64_t episode_id, int iteration, const std::string& task_config);
   // Acknowledges every rating in the reader; returns the accepted rating of `waiting_for`.
   std::optional<double> drainRatings(std::optional<std::uint64_t> waiting_for);
+  // Takes the RewardRequests that arrive during a query loop: a reader that is not read fills
+  // (KEEP_ALL, 4 samples per instance), and the policy's re-sends then block it for seconds and
+  // keep its writer heart-beating every 100 ms (4 % of a core while an expert takes his time).
+  // A re-send of the iteration being asked about is dropped; any other request is kept for run().
+  void takeRequestsWhileAsking();
   void publishModelStatus(int pending);
   // Amend / undo: the verdict on a correction (ExpertRating.amends_version > 0), stored and
   // scheduled for the next iteration when accepted (returns true then).
@@ -92,6 +97,7 @@ class RewardService {
   dds::SenderPin requester_{request_writers_};  // the policy service holding the experiment
   // The last request refused while another requester held the pin, and who sent it.
   std::optional<std::pair<dds::ParticipantId, arl::dds::RewardRequest>> deferred_request_;
+  std::vector<dds::Received<arl::dds::RewardRequest>> early_requests_;  // taken while asking
   dds::Writer<arl::dds::RatingAck> acks_;
   dds::Writer<arl::dds::ModelStatus> status_;
 
