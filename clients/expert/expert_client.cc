@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "clients/expert/programmed_expert.h"
+#include "services/common/backoff.h"
 #include "services/common/convert.h"
 #include "services/common/message_checks.h"
 #include "services/common/shutdown.h"
@@ -35,21 +36,21 @@ void ExpertClient::run(const RatingPolicy& rate) {
   waiter->attach(link_->acks.raw());
   auto last = std::chrono::steady_clock::now();
   auto matched_at = last;  // when a reward service last read this client's ratings
-  auto unmatched_limit = replace_after_;
+  Backoff unmatched_limit(replace_after_);
   while (!shutdownRequested()) {
     waiter->wait(20ms);
     const auto now = std::chrono::steady_clock::now();
     if (link_->ratings.matched() > 0) {
       matched_at = now;
-      unmatched_limit = replace_after_;
+      unmatched_limit.reset();
     }
     // The loop turns every 20 ms: a gap of most of a lease means this process was stopped, and
     // the others may have dropped its participant while it kept theirs.
     const bool suspended = now - last > lease_ * 2 / 3;
     // No reward service for a while: none may be running, or Fast DDS 2.9.1 never completed
     // this pair's discovery (the start-up stall, DEPLOY "DDS Security"), which a new
-    // participant recovers from. Twice as long each time, up to 16 times, while none appears.
-    const bool unmatched = replace_after_.count() > 0 && now - matched_at > unmatched_limit;
+    // participant recovers from (Backoff).
+    const bool unmatched = replace_after_.count() > 0 && now - matched_at > unmatched_limit.wait();
     if (suspended || unmatched) {
       if (suspended) {
         std::cerr << "[" << expert_id_ << "] suspended for "
@@ -60,10 +61,11 @@ void ExpertClient::run(const RatingPolicy& rate) {
                   << std::chrono::duration_cast<std::chrono::seconds>(now - matched_at).count()
                   << " s: rejoining with a new participant\n";
         matched_at = now;
-        unmatched_limit = std::min(unmatched_limit * 2, replace_after_ * 16);
+        unmatched_limit.lengthen();
       }
       waiter.reset();
-      link_.reset();  // the endpoints, then the participant
+      link_.reset();       // the endpoints, then the participant
+      finished_.forget();  // its instances went with the old writer
       link_ = std::make_unique<Link>(connect_());
       waiter = std::make_unique<dds::DataWaiter>();
       waiter->attach(link_->queries.raw());
@@ -71,11 +73,31 @@ void ExpertClient::run(const RatingPolicy& rate) {
       ++rejoins_;
     }
     last = std::chrono::steady_clock::now();
+    finished_.release(link_->ratings);
     for (const auto& q : link_->queries.take()) {
-      if (!q.valid() || q.data.closed()) continue;  // answered already
+      if (!q.valid()) {
+        // arl-reward disposes a query right after its closing sample, which a reader keeping
+        // one sample an instance may then never show: the disposal closes it too.
+        if (q.info.instance_state == dds::fd::NOT_ALIVE_DISPOSED_INSTANCE_STATE) {
+          for (auto it = answers_.begin(); it != answers_.end(); ++it) {
+            if (it->second.query != q.info.instance_handle) continue;
+            it->second.closed = true;
+            forgetIfDone(it);
+            break;
+          }
+        }
+        continue;
+      }
       const arl::dds::RewardQuery& query = q.data;
       if (!experiment_id_.empty() && query.experiment_id() != experiment_id_) continue;
-      const auto key = std::make_pair(query.experiment_id(), query.query_id());
+      const Key key(query.experiment_id(), query.query_id());
+      if (query.closed()) {  // answered (by this expert or another): never announced again
+        if (auto it = answers_.find(key); it != answers_.end()) {
+          it->second.closed = true;
+          forgetIfDone(it);
+        }
+        continue;
+      }
       if (const std::string bad = rewardQueryProblem(query); !bad.empty()) {
         if (unusable_.insert(key).second) std::cerr << "[" << expert_id_ << "] " << bad << "\n";
         continue;
@@ -90,7 +112,9 @@ void ExpertClient::run(const RatingPolicy& rate) {
         a.rating.expert_id(expert_id_);
         a.rating.rating(*r);
         a.rating.client_kind(kProgrammedExpertId);  // a machine: no expert's time to measure
+        a.query = q.info.instance_handle;
         it = answers_.emplace(key, std::move(a)).first;
+        ++rated_;
       }
       // A first announcement, or a re-announcement of a query whose rating was not yet
       // acknowledged (lost before the reader matched): send it (again).
@@ -98,12 +122,13 @@ void ExpertClient::run(const RatingPolicy& rate) {
     }
     for (const auto& a : link_->acks.take()) {
       if (!a.valid() || a.data.expert_id() != expert_id_) continue;
-      auto it = answers_.find(std::make_pair(a.data.experiment_id(), a.data.query_id()));
+      auto it = answers_.find(Key(a.data.experiment_id(), a.data.query_id()));
       if (it != answers_.end()) {
         if (it->second.acknowledged) continue;  // the answer to a re-sent copy
         // Any verdict is final but "not stored": that rating goes again on the next announcement.
         it->second.acknowledged = a.data.verdict() != arl::dds::RATING_NOT_STORED;
         if (a.data.verdict() == arl::dds::RATING_ACCEPTED) ++accepted_;
+        forgetIfDone(it);
       }
       if (a.data.verdict() != arl::dds::RATING_ACCEPTED) {
         std::cerr << "[" << expert_id_ << "] rating of query " << a.data.query_id()
@@ -114,8 +139,23 @@ void ExpertClient::run(const RatingPolicy& rate) {
 }
 
 void ExpertClient::reportAcknowledged() const {
-  std::cerr << "[" << expert_id_ << "] " << answers_.size() << " queries rated, " << accepted_
+  std::cerr << "[" << expert_id_ << "] " << rated_ << " queries rated, " << accepted_
             << " ratings acknowledged as stored\n";
+}
+
+void ExpertClient::forgetIfDone(std::map<Key, Answer>::iterator it) {
+  if (!it->second.acknowledged || !it->second.closed) return;
+  arl::dds::ExpertRating key;
+  key.experiment_id(it->second.rating.experiment_id());
+  key.query_id(it->second.rating.query_id());
+  finished_.add(std::move(key));
+  answers_.erase(it);
+}
+
+std::size_t ExpertClient::clearHeldRatings() {
+  std::size_t changes = 0;
+  link_->ratings.raw()->clear_history(&changes);
+  return changes;
 }
 
 void ExpertClient::send(Answer& a) {

@@ -11,6 +11,11 @@
 // client rejoins with a new participant, and the re-announced pending query brings its
 // unacknowledged rating again. It rejoins likewise when no reward service has read its ratings
 // for a while: a pair whose discovery Fast DDS 2.9.1 never completed is found again.
+// An expert that rates experiment after experiment (--any-experiment) keeps nothing of a query
+// once it is both acknowledged and closed: the answer is dropped and the rating's DDS instance
+// unregistered (the soak saw it grow 8.6 MB an hour, and at 100 000 ratings the writer would
+// have refused new instances). Not before both: until closed, the query may be announced again,
+// and the kept answer is what stops it being rated twice.
 #pragma once
 
 #include <chrono>
@@ -21,6 +26,7 @@
 #include <set>
 #include <string>
 
+#include "services/common/dds/deferred_unregister.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 #include "sim/task.h"
@@ -40,7 +46,12 @@ class ExpertClient {
                std::chrono::milliseconds replace_after = std::chrono::milliseconds(10000));
   void run(const RatingPolicy& rate);       // until shutdownRequested()
   int rejoins() const { return rejoins_; }  // new participants (a suspension, no reward service)
-  int rated() const { return static_cast<int>(answers_.size()); }
+  int rated() const { return rated_; }
+  // Answers still kept: queries not yet both acknowledged and closed (tests; a bounded number).
+  std::size_t held() const { return answers_.size(); }
+  // How many ratings and unregistrations the rating writer still holds in its history, which it
+  // then clears: for tests, once the client has stopped.
+  std::size_t clearHeldRatings();
   int acknowledged() const { return accepted_; }  // ACCEPTED acks received
   void reportAcknowledged() const;                // one line on stderr
 
@@ -62,11 +73,18 @@ class ExpertClient {
   struct Answer {
     arl::dds::ExpertRating rating;
     bool acknowledged = false;
+    bool closed = false;  // the reward service announced the query answered (or disposed it)
+    dds::fd::InstanceHandle_t query;  // the query's instance here: a disposal names only that
   };
   // Send `a` unless acknowledged; a rating is never asked for twice.
   void send(Answer& a);
-  std::map<std::pair<std::string, std::uint64_t>, Answer> answers_;  // by (experiment, query)
-  std::set<std::pair<std::string, std::uint64_t>> unusable_;  // malformed queries, reported once
+  using Key = std::pair<std::string, std::uint64_t>;  // (experiment, query)
+  // Drops the answer of `it` once it is acknowledged and closed, and unregisters its rating.
+  void forgetIfDone(std::map<Key, Answer>::iterator it);
+  std::map<Key, Answer> answers_;
+  std::set<Key> unusable_;                                    // malformed queries, reported once
+  dds::DeferredUnregister<arl::dds::ExpertRating> finished_;  // ratings no longer needed
+  int rated_ = 0;
   int accepted_ = 0;
 };
 

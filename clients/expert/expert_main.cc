@@ -31,6 +31,7 @@ struct PersonOptions {
   std::string listen = "127.0.0.1:8080";
   std::string token_file;
   std::string security;
+  double replace_after = 10.0;
 };
 
 void addPersonOptions(CLI::App& app, PersonOptions& o) {
@@ -39,11 +40,19 @@ void addPersonOptions(CLI::App& app, PersonOptions& o) {
                  "Experiment whose queries to show (default: every experiment on the domain)");
   app.add_option("--expert-id", o.expert_id, "Your name in the record (default: $USER)");
   arl::addSecurityOption(app, o.security);
+  arl::addReplaceAfterOption(app, o.replace_after,
+                             "a reward service reading ratings while queries are pending");
 }
 
 std::string defaultExpertId() {
   const char* user = std::getenv("USER");
   return user && *user ? user : "expert-" + std::to_string(getpid());
+}
+
+arl::RatingDesk::Connect connectAs(const PersonOptions& o, const std::string& expert_id) {
+  return [o, expert_id] {
+    return std::make_unique<arl::dds::Participant>(o.domain, "arl-expert/" + expert_id, o.security);
+  };
 }
 
 int runWeb(const PersonOptions& o) {
@@ -55,22 +64,25 @@ int runWeb(const PersonOptions& o) {
   }
   if (!o.experiment.empty()) arl::validateExperimentId(o.experiment);
   const std::string expert_id = o.expert_id.empty() ? defaultExpertId() : o.expert_id;
-  arl::dds::Participant participant(o.domain, "arl-expert/" + expert_id, o.security);
-  arl::RatingDesk desk(participant, expert_id, o.experiment, "web");
+  arl::RatingDesk desk(connectAs(o, expert_id), expert_id, o.experiment, "web",
+                       std::chrono::milliseconds(3000),
+                       std::chrono::milliseconds(static_cast<long>(o.replace_after * 1000)));
   arl::WebServer server(desk, web);
   const std::string url =
       server.start() + (web.token.empty() ? "" : "?token=<the token in " + o.token_file + ">");
   std::cout << "arl-expert: rating page for " << expert_id << " at " << url << std::endl;
   while (!arl::shutdownRequested()) desk.poll(20ms);
   server.stop();
+  arl::dds::leaveIfDeletionHangs();  // the work is done: the participant goes next
   return 0;
 }
 
 int runTty(const PersonOptions& o) {
   if (!o.experiment.empty()) arl::validateExperimentId(o.experiment);
   const std::string expert_id = o.expert_id.empty() ? defaultExpertId() : o.expert_id;
-  arl::dds::Participant participant(o.domain, "arl-expert/" + expert_id, o.security);
-  arl::RatingDesk desk(participant, expert_id, o.experiment, "tty");
+  arl::RatingDesk desk(connectAs(o, expert_id), expert_id, o.experiment, "tty",
+                       std::chrono::milliseconds(3000),
+                       std::chrono::milliseconds(static_cast<long>(o.replace_after * 1000)));
   std::atomic<bool> done{false};
   std::thread dds([&] {
     while (!done && !arl::shutdownRequested()) desk.poll(20ms);
@@ -79,6 +91,7 @@ int runTty(const PersonOptions& o) {
   const int code = tty.run();
   done = true;
   dds.join();
+  arl::dds::leaveIfDeletionHangs();  // the work is done: the participant goes next
   return code;
 }
 
@@ -127,6 +140,7 @@ int main(int argc, char** argv) {
         std::chrono::milliseconds(static_cast<long>(replace_after * 1000)));
     client.run(arl::programmedRatings(config.expert().noise_std(), config.seed()));
     client.reportAcknowledged();
+    arl::dds::leaveIfDeletionHangs();  // the work is done: the participant goes next
   } catch (const std::exception& e) {
     std::cerr << "arl-expert: error: " << e.what() << "\n";
     arl::dds::exitProcess(2);

@@ -12,40 +12,118 @@ namespace {
 constexpr std::size_t kAcksKept = 500;
 }  // namespace
 
-RatingDesk::RatingDesk(dds::Participant& participant, std::string expert_id,
-                       std::string experiment_id, std::string client_kind)
+RatingDesk::Link::Link(std::unique_ptr<dds::Participant> p, const std::string& experiment_id,
+                       const std::string& source)
+    : participant(std::move(p)),
+      queries(*participant, topics::kRewardQuery, dds::TopicClass::kQuery),
+      ratings(*participant, topics::kExpertRating, dds::TopicClass::kWork),
+      acks(*participant, topics::kRatingAck, dds::TopicClass::kWork),
+      status(*participant, topics::kExperimentStatus, dds::TopicClass::kState),
+      estop(*participant, experiment_id, source),
+      claims_out(*participant, topics::kQueryClaim, dds::TopicClass::kState),
+      claims_in(*participant, topics::kQueryClaim, dds::TopicClass::kState),
+      demo_requests(*participant, topics::kDemonstrationRequest, dds::TopicClass::kWork),
+      demos_in(*participant, topics::kDemonstration, dds::TopicClass::kWork) {
+  waiter.attach(claims_in.raw());
+  waiter.attach(demos_in.raw());
+  waiter.attach(queries.raw());
+  waiter.attach(acks.raw());
+  waiter.attach(status.raw());
+}
+
+RatingDesk::RatingDesk(Connect connect, std::string expert_id, std::string experiment_id,
+                       std::string client_kind, std::chrono::milliseconds lease,
+                       std::chrono::milliseconds replace_after)
     : expert_id_(std::move(expert_id)),
       experiment_id_(std::move(experiment_id)),
       client_kind_(std::move(client_kind)),
-      queries_(participant, topics::kRewardQuery, dds::TopicClass::kQuery),
-      ratings_(participant, topics::kExpertRating, dds::TopicClass::kWork),
-      acks_(participant, topics::kRatingAck, dds::TopicClass::kWork),
-      status_(participant, topics::kExperimentStatus, dds::TopicClass::kState),
-      estop_(participant, experiment_id_, client_kind_ + ":" + expert_id_),
-      claims_out_(participant, topics::kQueryClaim, dds::TopicClass::kState),
-      claims_in_(participant, topics::kQueryClaim, dds::TopicClass::kState),
-      demo_requests_(participant, topics::kDemonstrationRequest, dds::TopicClass::kWork),
-      demos_in_(participant, topics::kDemonstration, dds::TopicClass::kWork),
+      connect_(std::move(connect)),
+      lease_(lease),
+      replace_after_(replace_after),
+      link_(std::make_unique<Link>(connect_(), experiment_id_, client_kind_ + ":" + expert_id_)),
+      last_poll_(std::chrono::steady_clock::now()),
+      matched_at_(last_poll_),
+      unmatched_limit_(replace_after),
       // Milliseconds since the epoch: new across restarts, and exact in the page's JavaScript
       // numbers (< 2^53).
       next_demo_id_(
           static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
                                          std::chrono::system_clock::now().time_since_epoch())
-                                         .count())) {
-  waiter_.attach(claims_in_.raw());
-  waiter_.attach(demos_in_.raw());
-  waiter_.attach(queries_.raw());
-  waiter_.attach(acks_.raw());
-  waiter_.attach(status_.raw());
+                                         .count())) {}
+
+int RatingDesk::emergencyStop(const std::string& reason) {
+  std::lock_guard<std::mutex> lock(link_mutex_);
+  return link_->estop.press(reason, std::chrono::seconds(1));
+}
+
+int RatingDesk::rejoins() const {
+  std::lock_guard<std::mutex> lock(link_mutex_);
+  return rejoins_;
+}
+
+void RatingDesk::rejoinIfCut(std::chrono::steady_clock::time_point now,
+                             std::chrono::milliseconds waited) {
+  bool waiting;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    waiting = !pending_.empty();
+  }
+  // Nothing pending, nobody to read ratings: no reason to read their absence as a stall.
+  if (!waiting || link_->ratings.matched() > 0) {
+    matched_at_ = now;
+    unmatched_limit_.reset();
+  }
+  // poll() is called again and again: a gap of most of a lease beyond its wait since the last
+  // one ended means this process was stopped, and the others may have dropped its participant
+  // while it kept theirs.
+  const bool suspended = now - last_poll_ > waited + lease_ * 2 / 3;
+  // Queries came, so a reward service runs, but none reads this client's ratings: Fast DDS 2.9.1
+  // did not complete this pair's discovery, which a new participant recovers from (Backoff).
+  const bool unmatched = replace_after_.count() > 0 && now - matched_at_ > unmatched_limit_.wait();
+  if (!suspended && !unmatched) return;
+  if (suspended) {
+    std::cerr
+        << "[" << expert_id_ << "] suspended for "
+        << std::chrono::duration_cast<std::chrono::milliseconds>(now - last_poll_ - waited).count()
+        << " ms: rejoining with a new participant\n";
+  } else {
+    std::cerr << "[" << expert_id_
+              << "] queries are pending but no reward service read ratings for "
+              << std::chrono::duration_cast<std::chrono::seconds>(now - matched_at_).count()
+              << " s: rejoining with a new participant\n";
+    matched_at_ = now;
+    unmatched_limit_.lengthen();
+  }
+  std::optional<Key> claimed;
+  std::chrono::steady_clock::time_point claimed_since;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    claimed = own_claim_;
+    claimed_since = own_claim_since_;
+  }
+  {
+    std::lock_guard<std::mutex> lock(link_mutex_);
+    link_.reset();  // the endpoints, then the participant
+    link_ = std::make_unique<Link>(connect_(), experiment_id_, client_kind_ + ":" + expert_id_);
+    ++rejoins_;
+  }
+  // The claim shown lives on: the new writer announces it (its client renews it as before).
+  if (claimed) {
+    claim(claimed->first, claimed->second);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (own_claim_ == claimed) own_claim_since_ = claimed_since;
+  }
 }
 
 void RatingDesk::poll(std::chrono::milliseconds timeout) {
-  waiter_.wait(timeout);
-  const auto queries = queries_.take();
-  const auto acks = acks_.take();
-  const auto statuses = status_.take();
-  const auto claims = claims_in_.take();
-  const auto demos = demos_in_.take();
+  link_->waiter.wait(timeout);
+  // After the wait: a process stopped is most likely stopped inside it.
+  rejoinIfCut(std::chrono::steady_clock::now(), timeout);
+  const auto queries = link_->queries.take();
+  const auto acks = link_->acks.take();
+  const auto statuses = link_->status.take();
+  const auto claims = link_->claims_in.take();
+  const auto demos = link_->demos_in.take();
   std::vector<arl::dds::ExpertRating> resend;
   std::vector<arl::dds::DemonstrationRequest> resend_demos;
   {
@@ -241,8 +319,10 @@ void RatingDesk::poll(std::chrono::milliseconds timeout) {
     }
     if (any) changed();
   }
-  for (const auto& r : resend) ratings_.write(r);
-  for (const auto& r : resend_demos) demo_requests_.write(r);
+  std::lock_guard<std::mutex> lock(link_mutex_);
+  for (const auto& r : resend) link_->ratings.write(r);
+  for (const auto& r : resend_demos) link_->demo_requests.write(r);
+  last_poll_ = std::chrono::steady_clock::now();
 }
 
 void RatingDesk::writeClaimRelease(const Key& key) {
@@ -251,7 +331,8 @@ void RatingDesk::writeClaimRelease(const Key& key) {
   r.query_id(key.second);
   r.expert_id(expert_id_);
   r.released(true);
-  claims_out_.write(r);
+  std::lock_guard<std::mutex> link(link_mutex_);
+  link_->claims_out.write(r);
 }
 
 void RatingDesk::claim(const std::string& experiment_id, std::uint64_t query_id,
@@ -266,7 +347,8 @@ void RatingDesk::claim(const std::string& experiment_id, std::uint64_t query_id,
   c.query_id(query_id);
   c.expert_id(expert_id_);
   c.lease_seconds(1e-3 * static_cast<double>(lease.count()));
-  claims_out_.write(c);
+  std::lock_guard<std::mutex> link(link_mutex_);
+  link_->claims_out.write(c);
 }
 
 void RatingDesk::release(std::chrono::milliseconds flush) {
@@ -277,7 +359,8 @@ void RatingDesk::release(std::chrono::milliseconds flush) {
     own_claim_.reset();
   }
   if (flush.count() > 0) {
-    claims_out_.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+    std::lock_guard<std::mutex> link(link_mutex_);
+    link_->claims_out.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
         static_cast<std::int32_t>(flush.count() / 1000),
         static_cast<std::uint32_t>((flush.count() % 1000) * 1000000)));
   }
@@ -331,7 +414,7 @@ std::pair<std::optional<std::uint64_t>, std::string> RatingDesk::requestDemonstr
                                   " is still on its way; wait for it"};
       }
     }
-    if (demo_requests_.matched() == 0) {
+    if (std::lock_guard<std::mutex> link(link_mutex_); link_->demo_requests.matched() == 0) {
       return {std::nullopt,
               "no arl-policy is listening on this domain (not started, or its experiment ended)"};
     }
@@ -350,7 +433,8 @@ std::pair<std::optional<std::uint64_t>, std::string> RatingDesk::requestDemonstr
     r.episode_id(episode_id);
     changed();
   }
-  if (!demo_requests_.write(r)) {
+  if (std::unique_lock<std::mutex> link(link_mutex_); !link_->demo_requests.write(r)) {
+    link.unlock();
     std::lock_guard<std::mutex> lock(mutex_);
     for (DemoEvent& e : demos_) {
       if (e.request_id == r.request_id()) e.state = DemoEvent::State::kFailed;
@@ -419,7 +503,7 @@ std::optional<std::string> RatingDesk::amend(const std::string& experiment_id,
     r.withdraw(withdraw);
     sent_[key] = Sent{r, false, own->second.query, std::chrono::steady_clock::now()};
   }
-  if (!ratings_.write(r)) {
+  if (std::lock_guard<std::mutex> link(link_mutex_); !link_->ratings.write(r)) {
     return "the amendment of query " + std::to_string(query_id) + " could not be sent now";
   }
   return std::nullopt;
@@ -486,7 +570,8 @@ std::optional<std::string> RatingDesk::submit(const PersonRating& r) {
     rating.cant_judge(r.cant_judge);
     sent_[key] = Sent{rating, false, pending_.at(key), std::chrono::steady_clock::now()};
   }
-  if (!ratings_.write(rating)) {
+  if (std::unique_lock<std::mutex> link(link_mutex_); !link_->ratings.write(rating)) {
+    link.unlock();
     // Still recorded as sent: the query's next announcement brings it again.
     std::cerr << "[" << expert_id_ << "] could not send the rating of query " << r.query_id
               << " now; it goes again on the query's next announcement\n";

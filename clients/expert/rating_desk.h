@@ -4,19 +4,26 @@
 // thread calls poll(); every other member is safe to call from any thread. A rating counts as
 // delivered once acknowledged: when the reward service re-announces a query whose rating was
 // not yet acknowledged (written before its reader matched), the same rating goes again.
+// A client suspended (SIGSTOP, a laptop asleep) past its participant's lease has been dropped by
+// the others while it kept them, and Fast DDS 2.9 does not exchange the endpoints again
+// (eProsima/Fast-DDS#155): the desk then rejoins with a new participant, as the programmed expert
+// does, and the re-announced pending queries bring its unacknowledged ratings again.
 #pragma once
 
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "services/common/backoff.h"
 #include "services/common/dds/emergency_stop.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
@@ -102,8 +109,14 @@ struct PersonRating {
 
 class RatingDesk {
  public:
-  RatingDesk(dds::Participant& participant, std::string expert_id, std::string experiment_id,
-             std::string client_kind);
+  using Connect = std::function<std::unique_ptr<dds::Participant>()>;
+  // `connect` makes the participant, again after a suspension longer than two thirds of `lease`
+  // (its lease duration). replace_after: queries are pending but no reward service has read this
+  // client's ratings for this long (Fast DDS 2.9.1's start-up stall): rejoin too (0: never).
+  RatingDesk(Connect connect, std::string expert_id, std::string experiment_id,
+             std::string client_kind,
+             std::chrono::milliseconds lease = std::chrono::milliseconds(3000),
+             std::chrono::milliseconds replace_after = std::chrono::milliseconds(10000));
 
   // Reads what arrived on DDS (waits up to `timeout` for something). Call from one thread.
   void poll(std::chrono::milliseconds timeout);
@@ -171,9 +184,9 @@ class RatingDesk {
   // The expert's emergency stop: every robot bridge of the desk's experiment (of the whole
   // domain when the desk shows every experiment) stops at once. Returns the bridges on the domain
   // that heard it (each one stops if it serves that experiment).
-  int emergencyStop(const std::string& reason) {
-    return estop_.press(reason, std::chrono::seconds(1));
-  }
+  int emergencyStop(const std::string& reason);
+  // New participants since the start (a suspension, a reward service that never read ratings).
+  int rejoins() const;
 
  private:
   using Key = std::pair<std::string, std::uint64_t>;  // (experiment, query)
@@ -188,20 +201,39 @@ class RatingDesk {
   static constexpr std::chrono::seconds kCorrectionRetry{5};
   void changed();                          // with mutex_ held
   void writeClaimRelease(const Key& key);  // with mutex_ held
+  // Replaces the participant and every endpoint when this client was suspended or is unmatched.
+  void rejoinIfCut(std::chrono::steady_clock::time_point now, std::chrono::milliseconds waited);
+
+  // The participant and its endpoints: replaced as a whole on a rejoin.
+  struct Link {
+    Link(std::unique_ptr<dds::Participant> p, const std::string& experiment_id,
+         const std::string& source);
+    std::unique_ptr<dds::Participant> participant;
+    dds::Reader<arl::dds::RewardQuery> queries;
+    dds::Writer<arl::dds::ExpertRating> ratings;
+    dds::Reader<arl::dds::RatingAck> acks;
+    dds::Reader<arl::dds::ExperimentStatus> status;
+    dds::EmergencyStopButton estop;
+    dds::Writer<arl::dds::QueryClaim> claims_out;
+    dds::Reader<arl::dds::QueryClaim> claims_in;
+    dds::Writer<arl::dds::DemonstrationRequest> demo_requests;
+    dds::Reader<arl::dds::Demonstration> demos_in;
+    dds::DataWaiter waiter;
+  };
 
   std::string expert_id_;
   std::string experiment_id_;
   std::string client_kind_;
-  dds::Reader<arl::dds::RewardQuery> queries_;
-  dds::Writer<arl::dds::ExpertRating> ratings_;
-  dds::Reader<arl::dds::RatingAck> acks_;
-  dds::Reader<arl::dds::ExperimentStatus> status_;
-  dds::EmergencyStopButton estop_;
-  dds::Writer<arl::dds::QueryClaim> claims_out_;
-  dds::Reader<arl::dds::QueryClaim> claims_in_;
-  dds::Writer<arl::dds::DemonstrationRequest> demo_requests_;
-  dds::Reader<arl::dds::Demonstration> demos_in_;
-  dds::DataWaiter waiter_;
+  Connect connect_;
+  std::chrono::milliseconds lease_;
+  std::chrono::milliseconds replace_after_;
+  // The poll thread reads link_ freely (only it replaces it); every other thread, and the
+  // replacement, hold link_mutex_. Lock order: mutex_, then link_mutex_.
+  mutable std::mutex link_mutex_;
+  std::unique_ptr<Link> link_;
+  int rejoins_ = 0;
+  std::chrono::steady_clock::time_point last_poll_, matched_at_;
+  Backoff unmatched_limit_;
 
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;

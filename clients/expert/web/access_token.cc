@@ -1,5 +1,9 @@
 #include "clients/expert/web/access_token.h"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -7,7 +11,11 @@
 namespace arl {
 
 bool isLoopback(const std::string& host) {
-  return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0;
+  if (host == "localhost" || host == "::1" || host == "[::1]") return true;
+  // 127.0.0.0/8 as a numeric address only: a host name that merely begins with "127."
+  // ("127.example.org") resolves wherever its DNS says, and the page would be open there.
+  in_addr a{};
+  return inet_pton(AF_INET, host.c_str(), &a) == 1 && (ntohl(a.s_addr) >> 24) == 127;
 }
 
 std::string readTokenFile(const std::string& path) {

@@ -7,7 +7,8 @@
 
 namespace arl {
 
-// True for addresses that only this machine can reach (127.0.0.0/8, ::1, localhost).
+// True for addresses that only this machine can reach (127.0.0.0/8 as a numeric address, ::1,
+// localhost); false for any other host name, even one that begins with "127.".
 bool isLoopback(const std::string& host);
 // The token in `path` (surrounding whitespace removed); throws std::invalid_argument naming the
 // problem (unreadable, or shorter than 16 characters).
