@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
     std::cout << worker_id << ": executed " << worker.executed() << " rollouts, busy "
               << worker.busySeconds() << " s, " << client.retried() << " re-executed, "
               << client.reconnections() << " reconnections\n";
+    arl::dds::leaveIfDeletionHangs();  // the robot is stopped: the participant goes next
   } catch (const std::exception& e) {
     std::cerr << "arl-hw-bridge: error: " << e.what() << "\n";
     arl::dds::exitProcess(2);

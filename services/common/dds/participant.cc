@@ -1,8 +1,13 @@
 #include "services/common/dds/participant.h"
 
+#include <atomic>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <iostream>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -55,7 +60,52 @@ Participant::Participant(int domain, const std::string& name, const std::string&
   }
 }
 
+namespace {
+
+std::atomic<long long> deletion_limit_ms{0};  // 0: no watch (leaveIfDeletionHangs)
+
+// Watches one deletion from a thread of its own; see leaveIfDeletionHangs.
+class DeletionWatch {
+ public:
+  DeletionWatch(const std::string& name, std::chrono::milliseconds limit, int code)
+      : thread_([this, name, limit, code] {
+          std::unique_lock<std::mutex> lock(mutex_);
+          if (done_cv_.wait_for(lock, limit, [this] { return done_; })) return;
+          std::cerr << "[" << name << "] Fast DDS did not delete this participant within "
+                    << limit.count() / 1000.0
+                    << " s (a deadlock inside Fast DDS 2.9.1): leaving without it\n";
+          std::cout.flush();
+          std::cerr.flush();
+          std::fflush(nullptr);
+          std::_Exit(code);
+        }) {}
+  ~DeletionWatch() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    done_cv_.notify_all();
+    thread_.join();
+  }
+  DeletionWatch(const DeletionWatch&) = delete;
+  DeletionWatch& operator=(const DeletionWatch&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable done_cv_;
+  bool done_ = false;
+  std::thread thread_;  // last: started once the members it uses exist
+};
+
+}  // namespace
+
+void leaveIfDeletionHangs(std::chrono::milliseconds limit) { deletion_limit_ms = limit.count(); }
+
 Participant::~Participant() {
+  std::optional<DeletionWatch> watch;
+  if (const long long limit = deletion_limit_ms.load(); limit > 0) {
+    watch.emplace(name_, std::chrono::milliseconds(limit), std::uncaught_exceptions() > 0 ? 2 : 0);
+  }
   participant_->delete_contained_entities();
   fd::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }

@@ -86,6 +86,17 @@ class Participant {
   std::map<std::string, fd::Topic*> topics_;
 };
 
+// A process must not hang in Fast DDS's teardown once its work is over: 2.9.1 can deadlock while
+// deleting a participant whose peers leave at the same moment (a secure participant, seen in
+// bench/secure_start.sh: the event thread waits for a reader's mutex held by the thread handling
+// a crypto token, which waits for the SecurityManager's lock, held by the thread removing a
+// remote participant, which waits for the event thread; the family of eProsima/Fast-DDS#2500).
+// Once this is called, a Participant whose deletion takes longer than `limit` ends the process
+// with one line on stderr: exit code 0, or 2 if it was deleted while an exception unwound. Each
+// executable calls it once its work is done, before its participants go (a participant replaced
+// mid-work is not watched: leaving then would pass for the end); tests do not.
+void leaveIfDeletionHangs(std::chrono::milliseconds limit = std::chrono::seconds(10));
+
 // Ends the process with `code` once every Participant has been deleted. Fast DDS 2.9's factory
 // destructor, run at exit, sleeps 100 ms with nothing left to tear down; a distributed run pays
 // that once per process on its critical path, so DDS executables leave through here.
@@ -114,6 +125,11 @@ class Writer {
   }
   bool waitForReaders(int count, std::chrono::milliseconds timeout) {
     return dds::waitForReaders(writer_, count, timeout);
+  }
+  // Every sample written so far has been acknowledged by every matched reader (no waiting).
+  bool acknowledged() const {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 0)) ==
+           ReturnCode_t::RETCODE_OK;
   }
   int matched() const {
     fd::PublicationMatchedStatus s;
@@ -190,6 +206,11 @@ class Reader {
 };
 
 // Blocks until one of the attached readers has data, or the time-out passes.
+// How long a service's loop sleeps when nothing arrives. The readers it serves wake it at once;
+// the time-out only paces its periodic checks (re-sends, re-announcements, time-outs), so a
+// service that waits for hours for a rating costs a fraction of a percent of a core.
+inline constexpr std::chrono::milliseconds kIdleWait{200};
+
 class DataWaiter {
  public:
   void attach(fd::DataReader* reader);
