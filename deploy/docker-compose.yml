@@ -28,6 +28,11 @@ x-arl: &arl
   depends_on:
     discovery: {condition: service_healthy}
   stop_grace_period: 2s
+  # A service that crashes (killed, out of memory) comes back by itself on its store; one that
+  # finished (exit 0) does not; one that keeps failing (a bad config, exit 2; its experiment
+  # live elsewhere, exit 3) is given up after 5 tries. `docker stop` / `docker kill` are an
+  # operator's decision, which Docker does not undo.
+  restart: on-failure:5
 
 services:
   discovery:
@@ -36,6 +41,7 @@ services:
     depends_on: []
     command: ["fast-discovery-server", "-i", "0", "-l", "0.0.0.0", "-p", "11811"]
     stop_signal: SIGINT  # the server leaves on SIGINT; SIGTERM would wait for the kill
+    restart: unless-stopped
 
   # Ratings are acknowledged once committed to the store: `docker restart` loses none.
   reward:
@@ -44,6 +50,15 @@ services:
               "${ARL_CONFIG:-/opt/arl/configs/five_link_pi.txtpb}", "--set", "${ARL_SET:-}",
               "--store", "/data/${ARL_EXPERIMENT:-arl}/store"]
     volumes: ["outputs:/data"]
+    # Healthy while its participant announces itself as the holder of the experiment's reward
+    # role on DDS (`docker ps` shows it; services/common/dds/experiment_holder.h).
+    healthcheck:
+      test: ["CMD", "arl", "status", "--domain", "${ARL_DOMAIN:-0}", "--wait", "3", "--holder",
+             "${ARL_EXPERIMENT:-arl}", "--role", "reward"]
+      interval: 30s
+      timeout: 10s
+      start_period: 20s
+      retries: 3
 
   policy:
     <<: *arl
@@ -52,6 +67,15 @@ services:
               "--out", "/data/${ARL_EXPERIMENT:-arl}", "--min-workers", "${ARL_MIN_WORKERS:-1}",
               "--no-progress"]
     volumes: ["outputs:/data"]
+    # Healthy while its participant announces itself as the holder of the experiment's policy
+    # role on DDS (`docker ps` shows it; services/common/dds/experiment_holder.h).
+    healthcheck:
+      test: ["CMD", "arl", "status", "--domain", "${ARL_DOMAIN:-0}", "--wait", "3", "--holder",
+             "${ARL_EXPERIMENT:-arl}", "--role", "policy"]
+      interval: 30s
+      timeout: 10s
+      start_period: 20s
+      retries: 3
 
   # Scalable: --scale worker=N. Each names itself sim-<container id>-<pid>.
   worker:

@@ -13,8 +13,19 @@ COMPOSE=(docker-compose -f "${ARL_COMPOSE_FILE:-$(cd "$(dirname "$0")/.." && pwd
          -p "$PROJECT")
 policy=$("${COMPOSE[@]}" ps -q policy)
 [ -n "$policy" ] || { echo "collect: project $PROJECT has no policy container" >&2; exit 1; }
-code=$(timeout "$TIMEOUT" docker wait "$policy") ||
-  { echo "collect: the policy of $PROJECT did not finish within $TIMEOUT s" >&2; exit 1; }
+deadline=$(( $(date +%s) + TIMEOUT ))
+# A policy that crashed is started again by its restart policy (docker-compose.yml): its exit
+# code is not the experiment's end, so wait again while Docker restarts it.
+while :; do
+  left=$(( deadline - $(date +%s) ))
+  code=$( [ "$left" -gt 0 ] && timeout "$left" docker wait "$policy") ||
+    { echo "collect: the policy of $PROJECT did not finish within $TIMEOUT s" >&2; exit 1; }
+  [ "$code" != 0 ] || break
+  sleep 1
+  state=$(docker inspect -f '{{.State.Restarting}} {{.State.Running}}' "$policy")
+  [ "$state" != "false false" ] || break
+  echo "collect: the policy of $PROJECT exited with code $code; Docker restarts it" >&2
+done
 if [ "$code" != 0 ]; then
   docker logs --tail 20 "$policy" >&2
   echo "collect: the policy of $PROJECT exited with code $code" >&2

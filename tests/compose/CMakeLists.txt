@@ -6,7 +6,8 @@ add_test(NAME compose.image
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/image.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR})
 set_tests_properties(compose.image PROPERTIES LABELS compose TIMEOUT 900 FIXTURES_SETUP arl_image
                                               RUN_SERIAL TRUE)
-foreach(test equivalence worker_kill expert_disconnect scale reward_restart expert_web secure)
+foreach(test equivalence worker_kill expert_disconnect scale reward_restart crash_restart expert_web
+             secure)
   add_test(NAME compose.${test}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR})
   set_tests_properties(compose.${test} PROPERTIES LABELS compose TIMEOUT 300
