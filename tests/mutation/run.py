@@ -7,7 +7,8 @@ catches is reported as SURVIVED and the script exits 1.
 Usage: tests/mutation/run.py SOURCE_DIR BUILD_DIR [NAME ...]
   SOURCE_DIR must be a git checkout with no uncommitted change to the mutated files (the script
   restores them with `git checkout`). BUILD_DIR: a configured build of it. Takes ~1 min per
-  mutation on 2 cores (one library file recompiled, the unit tests relinked and run)."""
+  mutation on 2 cores (one library file recompiled, the unit tests relinked and run).
+The service code has a list of its own that runs through main() here: tests/mutation/services.py."""
 import pathlib
 import re
 import subprocess
@@ -75,19 +76,22 @@ def run(cmd, cwd=None):
     return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
 
 
-def main():
+def main(mutations=MUTATIONS, target=None, usage=__doc__):
+    """Applies each of `mutations` in turn (all, or those named on the command line), rebuilding
+    `target` (None: everything) and running `ctest -L unit`; prints the table, exits 1 if any
+    mutation is not caught."""
     if len(sys.argv) < 3:
-        sys.exit(__doc__)
+        sys.exit(usage)
     src, build = pathlib.Path(sys.argv[1]).resolve(), pathlib.Path(sys.argv[2]).resolve()
     wanted = set(sys.argv[3:])
-    unknown = wanted - {m[0] for m in MUTATIONS}
+    unknown = wanted - {m[0] for m in mutations}
     if unknown:
         sys.exit(f"unknown mutation(s): {', '.join(sorted(unknown))}")
-    files = sorted({m[1] for m in MUTATIONS})
+    files = sorted({m[1] for m in mutations})
     dirty = run(["git", "status", "--porcelain", "--"] + files, cwd=src).stdout.strip()
     if dirty:
         sys.exit(f"{src}: uncommitted changes to mutated files:\n{dirty}")
-    build_cmd = ["cmake", "--build", str(build), "-j2"]
+    build_cmd = ["cmake", "--build", str(build), "-j2"] + (["--target", target] if target else [])
     test_cmd = ["ctest", "--test-dir", str(build), "-L", "unit", "-j2", "--timeout", "120"]
     baseline = run(build_cmd)
     if baseline.returncode != 0:
@@ -95,7 +99,7 @@ def main():
     if run(test_cmd).returncode != 0:
         sys.exit("the unit tests fail on the unmutated tree: fix that first")
     rows, survived = [], []
-    for name, rel, old, new, what in MUTATIONS:
+    for name, rel, old, new, what in mutations:
         if wanted and name not in wanted:
             continue
         path = src / rel

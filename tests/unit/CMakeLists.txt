@@ -1,6 +1,10 @@
 # GoogleTest unit suites: one executable per concept, each test registered with CTest.
 include(GoogleTest)
 
+# Every unit test executable: `cmake --build . --target arl_unit_tests` builds what `ctest -L unit`
+# runs and nothing else (tests/mutation/run.py rebuilds only these after each mutation).
+add_custom_target(arl_unit_tests)
+
 # arl_unit_test(<name> LIBS <targets...>): builds tests/unit/<name>.cc against the given libraries.
 function(arl_unit_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
@@ -9,6 +13,7 @@ function(arl_unit_test name)
   target_compile_definitions(${name} PRIVATE ARL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   arl_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  add_dependencies(arl_unit_tests ${name})
 endfunction()
 
 arl_unit_test(reward_model_test LIBS arl_reward_model)
@@ -34,3 +39,11 @@ arl_unit_test(prior_ratings_test LIBS arl_config arl_expert)
 arl_unit_test(bridge_test LIBS arl_bridge)
 arl_unit_test(dispatcher_test LIBS arl_policy_service)
 arl_unit_test(demonstration_gate_test LIBS arl_policy_service)
+arl_unit_test(repeated_line_test LIBS arl_dds)
+arl_unit_test(backoff_test LIBS arl_service_options)
+arl_unit_test(sender_budget_test LIBS arl_sender_budget)
+arl_unit_test(reward_journal_test LIBS arl_reward_journal)
+arl_unit_test(access_token_test LIBS arl_web_expert)
+arl_unit_test(rating_verdict_test LIBS arl_checks)
+arl_unit_test(worker_filter_test LIBS arl_dds)
+arl_unit_test(record_convert_test LIBS arl_store)

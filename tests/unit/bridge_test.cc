@@ -1,9 +1,12 @@
 // Tests the hardware bridge's pieces without a robot: the frame encoding byte for byte (as
-// docs/HARDWARE.md documents it), bad and late frames, and the limits check.
+// docs/HARDWARE.md documents it), bad and late frames, the frame size limit both ways, and the
+// joint limits check, each bound in each direction.
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -149,6 +152,131 @@ TEST(JointLimitsTest, RobotInfoListsMustMatchTheJoints) {
   EXPECT_THROW(limitsFrom(info), BridgeError);
   info.add_acceleration_max(1);
   EXPECT_EQ(limitsFrom(info).acceleration_max.size(), 2u);
+}
+
+// Issue 21, item 8: every limit in both directions. One joint at rest, the other (joint 1)
+// driven to a value; the limits are asymmetric and differ per joint, so that a bound taken from
+// the wrong side or the wrong joint lets the frame through.
+pb::JointTrajectory oneFrameOfJoint1(double q1_first, double v1_first, double q1, double v1) {
+  pb::JointTrajectory t;
+  t.set_joints(2);
+  t.set_time_step(0.5);
+  for (double v : {0.0, q1_first, 0.0, q1}) t.add_positions(v);
+  for (double v : {0.0, v1_first, 0.0, v1}) t.add_velocities(v);
+  return t;
+}
+
+JointLimits asymmetric() {
+  JointLimits l;
+  l.position_min = {-3.0, -0.5};  // joint 1 may go to -0.5 below and 2 above
+  l.position_max = {3.0, 2.0};
+  l.velocity_max = {9.0, 1.5};
+  l.acceleration_max = {90.0, 4.0};
+  return l;
+}
+
+std::string why(const pb::JointTrajectory& t) {
+  const auto v = checkTrajectory(t, asymmetric());
+  return v ? *v : std::string();
+}
+
+TEST(JointLimitsTest, EachPositionBoundHoldsOnItsSide) {
+  EXPECT_EQ(why(oneFrameOfJoint1(0, 0, 1.9, 0)), "");
+  EXPECT_EQ(why(oneFrameOfJoint1(0, 0, -0.4, 0)), "");
+  EXPECT_EQ(why(oneFrameOfJoint1(2.0, 0, 2.0, 0)), "") << "the upper bound itself is allowed";
+  EXPECT_EQ(why(oneFrameOfJoint1(-0.5, 0, -0.5, 0)), "") << "the lower bound itself is allowed";
+  EXPECT_EQ(why(oneFrameOfJoint1(0, 0, 2.1, 0)),
+            "position (max) limit: joint 1 at frame 1 (t = 0.5 s) is 2.1, the limit 2");
+  EXPECT_EQ(why(oneFrameOfJoint1(0, 0, -0.6, 0)),
+            "position (min) limit: joint 1 at frame 1 (t = 0.5 s) is -0.6, the limit -0.5");
+  EXPECT_EQ(why(oneFrameOfJoint1(-0.6, 0, 0, 0)),
+            "position (min) limit: joint 1 at frame 0 (t = 0 s) is -0.6, the limit -0.5");
+}
+
+TEST(JointLimitsTest, TheVelocityBoundHoldsInBothDirections) {
+  EXPECT_EQ(why(oneFrameOfJoint1(0, 1.4, 0, 1.5)), "") << "the bound itself is allowed";
+  EXPECT_EQ(why(oneFrameOfJoint1(0, -1.4, 0, -1.5)), "");
+  EXPECT_EQ(why(oneFrameOfJoint1(0, 1.4, 0, 1.6)),
+            "velocity limit: joint 1 at frame 1 (t = 0.5 s) is 1.6, the limit 1.5");
+  EXPECT_EQ(why(oneFrameOfJoint1(0, -1.4, 0, -1.6)),
+            "velocity limit: joint 1 at frame 1 (t = 0.5 s) is -1.6, the limit 1.5");
+  EXPECT_EQ(why(oneFrameOfJoint1(0, -1.6, 0, -1.5)),
+            "velocity limit: joint 1 at frame 0 (t = 0 s) is -1.6, the limit 1.5");
+}
+
+TEST(JointLimitsTest, TheAccelerationBoundHoldsSpeedingUpAndSlowingDown) {
+  // dt = 0.5 s: a velocity change of 2 rad/s is 4 rad/s^2, the limit; 2.5 is 5.
+  EXPECT_EQ(why(oneFrameOfJoint1(0, -1.0, 0, 1.0)), "");
+  EXPECT_EQ(why(oneFrameOfJoint1(0, 1.0, 0, -1.0)), "");
+  const std::string up = why(oneFrameOfJoint1(0, -1.0, 0, 1.25));
+  EXPECT_EQ(up, "acceleration limit: joint 1 at frame 1 (t = 0.5 s) is 4.5, the limit 4");
+  const std::string down = why(oneFrameOfJoint1(0, 1.0, 0, -1.0 - 0.25));
+  EXPECT_EQ(down, "acceleration limit: joint 1 at frame 1 (t = 0.5 s) is -4.5, the limit 4");
+}
+
+TEST(JointLimitsTest, ANonFiniteValueAnywhereIsRefused) {
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  EXPECT_NE(why(oneFrameOfJoint1(0, 0, nan, 0)).find("finite-value"), std::string::npos);
+  EXPECT_NE(why(oneFrameOfJoint1(0, 0, 0, nan)).find("finite-value"), std::string::npos);
+  EXPECT_NE(why(oneFrameOfJoint1(0, 0, 0, inf)).find("finite-value"), std::string::npos);
+  EXPECT_NE(why(oneFrameOfJoint1(0, -inf, 0, 0)).find("finite-value"), std::string::npos);
+}
+
+TEST(JointLimitsTest, AMalformedTrajectoryIsRefusedBeforeItsValues) {
+  pb::JointTrajectory t = oneFrameOfJoint1(0, 0, 0, 0);
+  t.set_time_step(0.0);
+  EXPECT_EQ(why(t), "malformed trajectory: time_step must be > 0");
+  t = oneFrameOfJoint1(0, 0, 0, 0);
+  t.add_velocities(0.0);
+  EXPECT_NE(why(t).find("malformed trajectory"), std::string::npos);
+  t = oneFrameOfJoint1(0, 0, 0, 0);
+  t.add_positions(0.0);
+  EXPECT_NE(why(t).find("malformed trajectory"), std::string::npos);
+}
+
+// The frame size limit in both directions: a frame beyond it is neither sent nor read (an
+// announced length just above it is refused before any body is read; one at it is awaited).
+TEST(BridgeFrameTest, TheFrameLimitHoldsInBothDirections) {
+  {
+    Pair p;
+    pb::BridgeFrame big;
+    for (std::uint32_t i = 0; i <= kMaxFrameBytes / 8; ++i) big.mutable_outcome()->add_outcome(1.0);
+    try {
+      p.a.send(big, Clock::now() + 300ms);
+      FAIL() << "a frame beyond the limit was sent";
+    } catch (const BridgeError& e) {
+      EXPECT_EQ(e.kind(), BridgeError::Kind::kProtocol) << e.what();
+    }
+    char byte;
+    EXPECT_EQ(::recv(p.raw, &byte, 1, MSG_DONTWAIT), -1) << "bytes of a refused frame were written";
+  }
+  const auto announce = [](Pair& p, std::uint32_t n) {
+    const unsigned char head[] = {
+        static_cast<unsigned char>(n >> 24), static_cast<unsigned char>(n >> 16),
+        static_cast<unsigned char>(n >> 8), static_cast<unsigned char>(n)};
+    ASSERT_EQ(::write(p.raw, head, 4), 4);
+  };
+  {
+    Pair p;
+    announce(p, kMaxFrameBytes + 1);
+    try {
+      p.a.receive(Clock::now() + 200ms);
+      FAIL() << "a frame announced beyond the limit was awaited";
+    } catch (const BridgeError& e) {
+      EXPECT_EQ(e.kind(), BridgeError::Kind::kProtocol) << e.what();
+    }
+  }
+  {
+    Pair p;
+    announce(p, kMaxFrameBytes);
+    try {
+      p.a.receive(Clock::now() + 200ms);
+      FAIL() << "no body came, yet a frame was read";
+    } catch (const BridgeError& e) {
+      EXPECT_EQ(e.kind(), BridgeError::Kind::kTimeout)
+          << "a frame at the limit is allowed: " << e.what();
+    }
+  }
 }
 
 TEST(DesiredTrajectoryTest, FiveLinkAndGraspHaveJointsViaPointDoesNot) {

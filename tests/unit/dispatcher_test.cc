@@ -235,6 +235,52 @@ TEST_F(DispatcherTest, ADemonstrationGoesToTheWorkerThatRanItAndNeverIntoLearnin
   EXPECT_FALSE(d_->finished(8));
 }
 
+// Workers outlive experiments, and a reader keeps every alive instance (one per episode): the
+// dispatcher unregisters a request once it is answered, and the worker's reader forgets it.
+TEST_F(DispatcherTest, AnAnsweredRequestIsUnregisteredAndTheWorkerForgetsIt) {
+  start();
+  Peer w1("dispatch-test-w1");
+  join(w1, "w1");
+  d_->submit({episode(3), episode(4)});
+  std::vector<arl::dds::RolloutRequest> got;
+  ASSERT_TRUE(pumpUntil([&] {
+    for (auto& r : w1.requests.take()) {
+      if (r.valid()) got.push_back(r.data);
+    }
+    return got.size() == 2;
+  }));
+  const auto known = [&](const arl::dds::RolloutRequest& r) {
+    return w1.requests.raw()->lookup_instance(const_cast<arl::dds::RolloutRequest*>(&r)) !=
+           eprosima::fastdds::dds::HANDLE_NIL;
+  };
+  const auto& third = got[0].episode_id() == 3 ? got[0] : got[1];
+  const auto& fourth = got[0].episode_id() == 3 ? got[1] : got[0];
+  EXPECT_TRUE(known(third));
+  w1.answer(3, "w1", truth(episode(3)));
+  ASSERT_TRUE(finished(3));
+  int unregistered = 0;
+  ASSERT_TRUE(pumpUntil([&] {
+    for (auto& r : w1.requests.take()) unregistered += !r.valid();
+    return unregistered == 1;
+  })) << "episode 3's request was not unregistered";
+  EXPECT_FALSE(known(third));
+  EXPECT_TRUE(known(fourth)) << "an unanswered request was unregistered";
+  // The last answer of a run, and the dispatcher goes at once: its request is unregistered all
+  // the same (by the pump that took the answer, or on the way out), and the endpoints, which
+  // live on with the participant, no longer call the gone dispatcher's listeners (they did: a
+  // double free when the worker's participant then left).
+  w1.answer(4, "w1", truth(episode(4)));
+  ASSERT_TRUE(finished(4));
+  d_.reset();
+  const auto deadline = Clock::now() + 5s;
+  while (unregistered < 2 && Clock::now() < deadline) {
+    w1.requests.wait(20ms);
+    for (auto& r : w1.requests.take()) unregistered += !r.valid();
+  }
+  EXPECT_EQ(unregistered, 2) << "the last answered request was not unregistered";
+  EXPECT_FALSE(known(fourth));
+}
+
 TEST_F(DispatcherTest, RefusesAResultFromAWorkerNotSentTheEpisode) {
   options_.in_flight = 1;
   start();

@@ -1,12 +1,13 @@
 // The experiment store on real SQLite files: round trips of every record, one rating per query,
 // ids that survive reopening, the schema migration from version 1, and refusals of a newer
-// schema, a corrupt file, a locked store and a full one.
+// schema, a corrupt file, a locked store and a full one; the durability settings read back.
 #include "services/store/experiment_store.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -319,6 +320,54 @@ TEST_F(StoreTest, FullStoreRefusesTheRatingAndSaysWhy) {
     EXPECT_NE(std::string(e.what()).find("full"), std::string::npos) << e.what();
   }
   EXPECT_EQ(s.ratings().size(), 1u);
+}
+
+// The durability settings (issue 21, item 8): WAL with a sync on every commit and foreign keys on,
+// read back from the connection; a reopened store keeps WAL; a write waits busy_ms for a lock.
+TEST_F(StoreTest, DurabilitySettingsAreThoseOfTheHeader) {
+  {
+    ExperimentStore s(file_);
+    EXPECT_EQ(s.setting("journal_mode"), "wal");
+    EXPECT_EQ(s.setting("synchronous"), "2");  // FULL: the log is synced on every commit
+    EXPECT_EQ(s.setting("foreign_keys"), "1");
+    fill(s);
+  }
+  StoreOptions existing;
+  existing.existing = true;
+  ExperimentStore again(file_, existing);
+  EXPECT_EQ(again.setting("journal_mode"), "wal");
+  EXPECT_EQ(again.setting("synchronous"), "2");
+  EXPECT_EQ(again.setting("foreign_keys"), "1");
+  Database plain(file_, false, 100);  // WAL is a property of the file, not the connection
+  Statement mode(plain, "PRAGMA journal_mode");
+  ASSERT_TRUE(mode.step());
+  EXPECT_EQ(mode.text(0), "wal");
+}
+
+TEST_F(StoreTest, ARatingOfAQueryNeverAskedIsRefusedByTheForeignKey) {
+  ExperimentStore s(file_);
+  fill(s);
+  try {
+    s.recordRating(rating(99, 10.0));
+    FAIL() << "stored a rating of query 99, which was never asked";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.code(), SQLITE_CONSTRAINT) << e.what();
+  }
+}
+
+TEST_F(StoreTest, AWriteWaitsBusyMsForAnotherConnectionsLock) {
+  StoreOptions patient;
+  patient.busy_ms = 400;
+  ExperimentStore s(file_, patient);
+  fill(s);
+  Database other(file_, false, 100);
+  other.exec("BEGIN EXCLUSIVE");
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(s.recordRating(rating(2, 5.0)), StoreError);
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  EXPECT_GE(waited, std::chrono::milliseconds(300)) << "the write gave up without waiting";
+  EXPECT_LT(waited, std::chrono::seconds(5));
+  other.exec("ROLLBACK");
 }
 
 }  // namespace

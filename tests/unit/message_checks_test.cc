@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/rating_samples.h"
+
 #include "services/reward_model/service/rating_verdict.h"
 
 namespace arl {
@@ -138,13 +140,7 @@ TEST(MessageChecksTest, RewardQuery) {
 
 // --- arl-reward's verdict on a rating ----------------------------------------------------------
 
-arl::dds::ExpertRating rating(std::uint64_t query, double value, const std::string& who = "anna") {
-  arl::dds::ExpertRating r;
-  r.query_id(query);
-  r.rating(value);
-  r.expert_id(who);
-  return r;
-}
+using test::rating;
 
 RatingContext pendingOn(std::uint64_t query) {
   RatingContext c;

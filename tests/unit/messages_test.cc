@@ -29,7 +29,7 @@ const std::set<std::string> kTestedDdsTypes = {
     "DisplayTrajectory", "WorkerStatus",         "RolloutRequest", "RolloutResult",
     "RewardRequest",     "RewardReply",          "RewardQuery",    "ExpertRating",
     "RatingAck",         "ExperimentStatus",     "ModelStatus",    "EmergencyStop",
-    "QueryClaim",        "DemonstrationRequest", "Demonstration"};
+    "QueryClaim",        "DemonstrationRequest", "Demonstration",  "ExperimentHolder"};
 
 // Serialises `in` with its PubSubType into a payload of the size the type asks for, then
 // deserialises it into a fresh sample.
@@ -324,6 +324,23 @@ TEST(DdsMessagesTest, QueryClaim) {
   EXPECT_TRUE(out.released());
 }
 
+TEST(DdsMessagesTest, ExperimentHolder) {
+  dds::ExperimentHolder in;
+  in.experiment_id("exp-42");
+  in.role("reward");
+  in.participant("arl-reward/exp-42");
+  in.host("lab-pc");
+  in.pid(4242);
+  in.since_unix_ns(1766324402123456789LL);
+  const dds::ExperimentHolder out = cdrRoundTrip<dds::ExperimentHolderPubSubType>(in);
+  EXPECT_EQ(out.experiment_id(), "exp-42");
+  EXPECT_EQ(out.role(), "reward");
+  EXPECT_EQ(out.participant(), "arl-reward/exp-42");
+  EXPECT_EQ(out.host(), "lab-pc");
+  EXPECT_EQ(out.pid(), 4242);
+  EXPECT_EQ(out.since_unix_ns(), 1766324402123456789LL);
+}
+
 TEST(DdsMessagesTest, DemonstrationRequest) {
   dds::DemonstrationRequest in;
   in.experiment_id("exp-42");
@@ -402,7 +419,7 @@ std::set<std::string> idlStructs() {
 
 TEST(DdsMessagesTest, EveryIdlStructIsRoundTripped) {
   const std::set<std::string> declared = idlStructs();
-  EXPECT_EQ(declared.size(), 15u);
+  EXPECT_EQ(declared.size(), 16u);
   EXPECT_EQ(declared, kTestedDdsTypes);
 }
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -50,13 +51,33 @@ TEST(PriorRatingsTest, WrittenRatingsReadBackExactly) {
   queries[0] = Query{7, 0, (Outcome(3) << 0.1, 1.0 / 3.0, -2.5e-7).finished(), 123.456789012345, 4};
   queries[1] = Query{19, 2, (Outcome(3) << 17.25, 8.0, 1e300).finished(), -999.0, 3.5};
   const std::string path = tempPath("roundtrip.jsonl");
-  writeRatingsJsonl(path, queries, "programmed");
+  writeRatingsJsonl(path, queries);
   const std::vector<PriorRating> back = readPriorRatings(path, 3);
   ASSERT_EQ(back.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(back[i].outcome, queries[i].outcome);  // bit for bit
     EXPECT_EQ(back[i].rating, queries[i].rating);
   }
+  std::filesystem::remove(path);
+}
+
+// Each line names the expert who gave that rating (a person's, or another expert's, over DDS),
+// not the programmed expert for all: an in-process run's provenance names nobody.
+TEST(PriorRatingsTest, EachRatingNamesTheExpertWhoGaveIt) {
+  std::vector<Query> queries(3);
+  for (std::size_t i = 0; i < 3; ++i) queries[i] = Query{i, 0, Outcome::Constant(1, 0.5), 1.0, 1};
+  std::vector<RatingProvenance> provenance(2);
+  provenance[0].expert_id = "alice";
+  provenance[0].client_kind = "web";
+  const std::string path = tempPath("provenance.jsonl");
+  writeRatingsJsonl(path, queries, provenance);
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_NE(lines[0].find("\"expert_id\":\"alice\""), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find("\"expert_id\":\"programmed\""), std::string::npos) << lines[1];
+  EXPECT_NE(lines[2].find("\"expert_id\":\"programmed\""), std::string::npos) << lines[2];
   std::filesystem::remove(path);
 }
 
@@ -96,7 +117,7 @@ TEST(PriorRatingsTest, TransferWithNoQueriesLearnsFromThePriorAlone) {
   const ExperimentResult learned = run(source);
   ASSERT_GE(learned.queries.size(), 5u);
   const std::string path = tempPath("transfer.jsonl");
-  writeRatingsJsonl(path, learned.queries, "programmed");
+  writeRatingsJsonl(path, learned.queries, learned.provenance);
 
   // A new run (another seed) that may not ask: without the prior it cannot learn anything
   // (mu = 0 everywhere), with it it does, and it asks nothing.
