@@ -16,7 +16,7 @@ run_plain() {
 intruder() {
   local name=$1; shift
   start "intr_$name" "$BIN/intruder" --domain "$DOMAIN" --seconds 120 --experiment sec \
-    --report "$WORK/intr_$name.report" "$@"
+    --report "$WORK/intr_$name.report" --progress "$WORK/intr_$name.progress" "$@"
   wait_for "$WORK/intr_$name.report" '^ready\|^participant refused' 20
 }
 stop_intruder() {

@@ -9,6 +9,8 @@
 //   reader arl/reward_query samples=N matched=M     (M: writers it ever matched)
 //   writer arl/expert_rating written=N matched=M    (M: readers it ever matched)
 //   writer arl/rollout_request refused              (local access control refused it)
+// With --progress FILE it also keeps FILE holding those lines as they stand (rewritten whole
+// every 200 ms), so that a test can wait for a match instead of sleeping a guessed time.
 #include <signal.h>
 
 #include <atomic>
@@ -189,6 +191,9 @@ int main(int argc, char** argv) {
   std::string own_ca, report_file;
   app.add_option("--report", report_file,
                  "Write the report here (default: stdout, where Fast DDS also logs)");
+  std::string progress_file;
+  app.add_option("--progress", progress_file,
+                 "Keep the report as it stands in this file, rewritten every 200 ms");
   app.add_option("--permissions-ca", own_ca,
                  "A make-pki.sh OUT of the intruder's own: its ca.pem and governance.smime "
                  "replace --security's, so that permissions it signed pass the local check");
@@ -284,6 +289,7 @@ int main(int argc, char** argv) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     unsigned long long episode = 1000000;
     auto last_blind = std::chrono::steady_clock::now() - 1s;
+    auto last_progress = last_blind;
     while (!stop && std::chrono::steady_clock::now() < end) {
       in.drain<arl::dds::RewardQuery>(queries, [&](const arl::dds::RewardQuery& q) {
         in.write(ratings, forged(q.experiment_id(), q.query_id()));
@@ -325,6 +331,16 @@ int main(int argc, char** argv) {
         }
       }
       in.updateMatches();
+      if (!progress_file.empty() && std::chrono::steady_clock::now() - last_progress > 200ms) {
+        last_progress = std::chrono::steady_clock::now();
+        // Written aside and renamed, so a reader never sees half a report.
+        const std::string partial = progress_file + ".partial";
+        {
+          std::ofstream snapshot(partial);
+          in.report(snapshot);
+        }
+        std::filesystem::rename(partial, progress_file);
+      }
       std::this_thread::sleep_for(10ms);
     }
     in.updateMatches();

@@ -18,7 +18,12 @@ run_plain plain
 # --- Control: security off, the intruder gets through ------------------------------------------
 start_waiting_run open_run
 intruder open
-sleep 2
+# Until it has matched every service it attacks: the run ends soon after the expert joins, and an
+# intruder whose discovery of the policy took longer than a fixed pause would fail the control.
+for seen in '^reader arl/reward_query samples=[1-9]' '^writer arl/expert_rating .* matched=[1-9]' \
+  '^writer arl/rollout_result .* matched=[1-9]' '^writer arl/worker_status .* matched=[1-9]'; do
+  wait_for "$WORK/intr_open.progress" "$seen" 30
+done
 finish_run open_run
 stop_intruder open
 intruder_report open > "$WORK/open.txt"
@@ -50,6 +55,8 @@ intruder expert --security "$pki/expert-mallory" --only requests_out,replies,req
 intruder worker --security "$pki/worker-9" --only ratings,queries,acks,requests_out
 intruder reader --security "$pki/expert-reader" --only queries
 sleep 3  # the handshakes, accepted or refused, are over
+# The control reads a query before the run ends (a fixed pause alone raced its discovery).
+wait_for "$WORK/intr_reader.progress" '^reader arl/reward_query samples=[1-9]' 30
 finish_run secure "$pki"
 for c in nocert otherca expired expert worker reader; do stop_intruder "$c"; done
 
