@@ -14,6 +14,7 @@ function(arl_cli_case name expected)
   set_tests_properties(cli.experiment_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${expected}"
                        LABELS unit)
 endfunction()
+add_dependencies(arl_unit_tests arl)  # the cli.* cases are unit tests too
 set(cli_out --out ${CMAKE_BINARY_DIR}/cli-test-out)
 arl_cli_case(seeds_zero "--seeds must be at least 1, got 0" --seeds 0 ${cli_out})
 arl_cli_case(jobs_negative "--jobs must be at least 1 [(]or 0: one per core[)], got -1" --jobs -1 ${cli_out})

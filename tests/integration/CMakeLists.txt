@@ -3,7 +3,7 @@ include(GoogleTest)
 set(ARL_BIN ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 foreach(test equivalence worker_failure isolation crash_resume status_waits export_replay
              network_faults hw_bridge hw_demo transfer scene_plot diagnostics_plot
-             status_asking late_peers orphans)
+             status_asking late_peers orphans person_suspend live_id)
   add_test(NAME integration.${test}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${test}.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR})
   set_tests_properties(integration.${test} PROPERTIES LABELS integration TIMEOUT 300)
@@ -36,6 +36,11 @@ add_executable(expert_client_test expert_client_test.cc)
 target_link_libraries(expert_client_test PRIVATE arl_expert_client GTest::gtest_main)
 arl_warnings(expert_client_test)
 gtest_discover_tests(expert_client_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
+
+add_executable(rating_desk_test rating_desk_test.cc)
+target_link_libraries(rating_desk_test PRIVATE arl_rating_desk GTest::gtest_main)
+arl_warnings(rating_desk_test)
+gtest_discover_tests(rating_desk_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)
 
 add_executable(reward_store_test reward_store_test.cc)
 target_link_libraries(reward_store_test PRIVATE arl_dds arl_store GTest::gtest_main)
@@ -117,3 +122,8 @@ add_test(NAME integration.web_demo
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/web_demo.sh ${ARL_BIN} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/web_demo_screens)
 set_tests_properties(integration.web_demo PROPERTIES LABELS integration TIMEOUT 400)
+
+add_executable(rollout_worker_test rollout_worker_test.cc)
+target_link_libraries(rollout_worker_test PRIVATE arl_worker GTest::gtest_main)
+arl_warnings(rollout_worker_test)
+gtest_discover_tests(rollout_worker_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 60)

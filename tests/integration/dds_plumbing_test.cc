@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
+#include "services/common/dds/experiment_role.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/topics.h"
 #include "services/common/dds/worker_filter.h"
@@ -216,6 +218,200 @@ TEST(DiscoveryTest, ArlEndpointsAnnounceNoTypeWhileAPlainOneDoes) {
   }
   watcher->delete_contained_entities();
   factory->delete_participant(watcher);
+}
+
+// One holder of each role of an experiment (experiment_role.h): a second claimant of the same role
+// is refused with a sentence naming the first; another role or another experiment is not; once the
+// holder has left, the role is free again.
+TEST(ExperimentRoleTest, ASecondHolderOfARoleIsRefusedNamingTheFirstUntilItLeaves) {
+  const int domain = 120 + static_cast<int>(getpid() % 30);
+  auto first = std::make_unique<Participant>(domain, "arl-reward/e1");
+  auto role = std::make_unique<ExperimentRole>(*first, "e1", "reward");
+  role->claim(1000ms);
+  Participant second(domain, "arl-reward/e1-again");
+  {
+    ExperimentRole again(second, "e1", "reward");
+    try {
+      again.claim(1000ms, 500ms);
+      FAIL() << "a second reward service of e1 was let in";
+    } catch (const ExperimentTaken& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("experiment 'e1' is already running on this DDS domain: its reward-model "
+                          "service is arl-reward/e1 (pid " +
+                          std::to_string(getpid())),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find(" UTC; stop it first, or give another --experiment"), std::string::npos)
+          << what;
+    }
+  }
+  {
+    ExperimentRole policy(second, "e1", "policy");
+    EXPECT_NO_THROW(policy.claim(1000ms, 500ms));
+    ExperimentRole other(second, "e2", "reward");
+    EXPECT_NO_THROW(other.claim(1000ms, 500ms));
+  }
+  // The holder leaves: its announcement goes with its writer.
+  role.reset();
+  first.reset();
+  Participant third(domain, "arl-reward/e1-later");
+  ExperimentRole later(third, "e1", "reward");
+  const auto t0 = Clock::now();
+  EXPECT_NO_THROW(later.claim(1000ms));
+  EXPECT_LT(Clock::now() - t0, 4s);
+}
+
+// A worker reads every episode as a new instance (key: experiment, episode). Fast DDS 2.9 keeps
+// a reader's instance for as long as it is alive, even with no sample left in it: a worker that
+// served hundreds of experiments grew by about 4.5 kB a rollout (docs/RESULTS.md, the soak). The
+// policy unregisters each request once answered; the instance must then be gone from the
+// worker's reader, through the worker filter, and the other worker must not keep it either.
+TEST(WorkerFilterTest, AnUnregisteredRequestLeavesNoInstanceInTheWorkersReader) {
+  const int domain = 100 + static_cast<int>(getpid() % 20);
+  Participant policy(domain, "instances-policy");
+  Participant worker(domain, "instances-worker");
+  Writer<arl::dds::RolloutRequest> requests(policy, topics::kRolloutRequest, TopicClass::kWork);
+  Reader<arl::dds::RolloutRequest> mine(worker, topics::kRolloutRequest, TopicClass::kWork,
+                                        "arl/rollout_request/w-a", kWorkerFilterExpression,
+                                        {"'w-a'"}, kWorkerFilterClass);
+  Reader<arl::dds::RolloutRequest> theirs(worker, topics::kRolloutRequest, TopicClass::kWork,
+                                          "arl/rollout_request/w-b", kWorkerFilterExpression,
+                                          {"'w-b'"}, kWorkerFilterClass);
+  // Both ends of both matches. A reader that matches while the writer is writing can miss the
+  // unregistrations (Fast DDS 2.9.1, measured: 2 in 200 runs lost them for good); that is not
+  // what this test is about.
+  ASSERT_TRUE(requests.waitForReaders(2, 10s));
+  ASSERT_TRUE(mine.waitForWriters(1, 10s));
+  ASSERT_TRUE(theirs.waitForWriters(1, 10s));
+  std::vector<arl::dds::RolloutRequest> sent;
+  for (std::uint64_t e = 0; e < 4; ++e) {
+    arl::dds::RolloutRequest r;
+    r.experiment_id("instances");
+    r.episode_id(e);
+    r.worker_id("w-a");
+    r.omega(std::vector<double>(10, 1.0));
+    ASSERT_TRUE(requests.write(r));
+    sent.push_back(r);
+  }
+  const auto known = [](const Reader<arl::dds::RolloutRequest>& reader,
+                        const arl::dds::RolloutRequest& r) {
+    return reader.raw()->lookup_instance(const_cast<arl::dds::RolloutRequest*>(&r)) !=
+           fd::HANDLE_NIL;
+  };
+  int taken = 0;
+  for (const auto deadline = Clock::now() + 10s; taken < 4 && Clock::now() < deadline;) {
+    mine.wait(20ms);
+    for (const auto& s : mine.take()) taken += s.valid();
+  }
+  ASSERT_EQ(taken, 4);
+  for (const auto& r : sent) EXPECT_TRUE(known(mine, r)) << "episode " << r.episode_id();
+  // Answered: episodes 0 and 2 are unregistered.
+  ASSERT_TRUE(requests.unregister(sent[0]));
+  ASSERT_TRUE(requests.unregister(sent[2]));
+  int gone = 0;
+  for (const auto deadline = Clock::now() + 10s; gone < 2 && Clock::now() < deadline;) {
+    mine.wait(20ms);
+    for (const auto& s : mine.take()) gone += !s.valid();
+  }
+  EXPECT_EQ(gone, 2) << "the unregistrations did not pass the worker filter";
+  EXPECT_FALSE(known(mine, sent[0]));
+  EXPECT_TRUE(known(mine, sent[1]));
+  EXPECT_FALSE(known(mine, sent[2]));
+  EXPECT_TRUE(known(mine, sent[3]));
+  // The other worker got the two unregistrations and no request; it keeps nothing.
+  int valid = 0, invalid = 0;
+  for (const auto deadline = Clock::now() + 10s; invalid < 2 && Clock::now() < deadline;) {
+    theirs.wait(20ms);
+    for (const auto& s : theirs.take()) (s.valid() ? valid : invalid) += 1;
+  }
+  EXPECT_EQ(valid, 0);
+  EXPECT_EQ(invalid, 2);
+  for (const auto& r : sent) EXPECT_FALSE(known(theirs, r)) << "episode " << r.episode_id();
+}
+
+// On a loaded machine a holder's announcement can come later than the look's window. A
+// participant discovered under a holder's name is waited for (up to the lease): a holder heard
+// 2 s after a 0.5 s window is still refused; a participant of that name that never claims delays
+// the look by the lease, not for ever.
+TEST(ExperimentRoleTest, AHolderDiscoveredButNotYetHeardIsWaitedFor) {
+  const int domain = 150 + static_cast<int>(getpid() % 10);
+  Participant holder(domain, holderParticipantName("policy", "e3"));
+  ExperimentRole held(holder, "e3", "policy");
+  std::thread late([&] {
+    std::this_thread::sleep_for(2s);
+    held.claim(0ms);
+  });
+  Participant looking(domain, "arl-run/e3");
+  ExperimentRole look(looking, "e3", "policy");
+  bool refused = false;
+  try {
+    look.refuseIfHeld(500ms, 3500ms);
+  } catch (const ExperimentTaken& e) {
+    refused = true;
+    EXPECT_NE(std::string(e.what()).find("service is arl-policy/e3 (pid"), std::string::npos)
+        << e.what();
+  }
+  late.join();
+  EXPECT_TRUE(refused) << "a holder heard after the window was let in";
+
+  Participant silent(domain, holderParticipantName("reward", "e3"));
+  Participant looking_again(domain, "arl-run/e3-again");
+  ExperimentRole reward(looking_again, "e3", "reward");
+  const auto t0 = Clock::now();
+  EXPECT_NO_THROW(reward.refuseIfHeld(500ms, 1500ms));
+  EXPECT_LT(Clock::now() - t0, 4s);
+}
+
+// leaveIfDeletionHangs: a participant whose deletion hangs (here: a listener that never returns
+// holds the reader's lock, as the thread handling a crypto token did in Fast DDS 2.9.1's
+// deadlock) ends the process after the limit, with exit code 0 and the reason on stderr; one
+// that is deleted in time does not.
+TEST(ParticipantDeletionTest, AHangingDeletionEndsTheProcessAfterTheLimitAndANormalOneDoesNot) {
+  const int domain = 20 + static_cast<int>((getpid() + 53) % 200);
+  leaveIfDeletionHangs(2s);
+  { Participant quick(domain, "deleted-in-time"); }
+  leaveIfDeletionHangs(0ms);
+  SUCCEED() << "a deletion within the limit did not end the process";
+
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        struct Stuck : fd::DataReaderListener {
+          void on_data_available(fd::DataReader*) override {
+            entered = true;
+            for (;;) std::this_thread::sleep_for(1h);  // never returns
+          }
+          std::atomic<bool> entered{false};
+        } stuck;
+        auto writer_side = std::make_unique<Participant>(domain, "writes");
+        auto reader_side = std::make_unique<Participant>(domain, "stuck-reader");
+        Writer<arl::dds::WorkerStatus> status(*writer_side, topics::kWorkerStatus,
+                                              TopicClass::kWorker);
+        Reader<arl::dds::WorkerStatus> reader(*reader_side, topics::kWorkerStatus,
+                                              TopicClass::kWorker);
+        reader.raw()->set_listener(&stuck, fd::StatusMask::data_available());
+        if (!status.waitForReaders(1, 10s)) std::_Exit(3);
+        // The write may deliver in-process on this thread, into the listener that never returns.
+        std::thread([&status] {
+          arl::dds::WorkerStatus s;
+          s.worker_id("w");
+          status.write(s);
+        }).detach();
+        for (const auto deadline = Clock::now() + 10s; !stuck.entered;) {
+          if (Clock::now() > deadline) std::_Exit(4);
+          std::this_thread::sleep_for(5ms);
+        }
+        // Without the watch the deletion would hang for good: end it as a failure instead.
+        std::thread([] {
+          std::this_thread::sleep_for(20s);
+          std::_Exit(6);
+        }).detach();
+        leaveIfDeletionHangs(500ms);
+        reader_side.reset();  // hangs on the reader's lock
+        std::_Exit(5);        // not reached
+      },
+      ::testing::ExitedWithCode(0),
+      "\\[stuck-reader\\] Fast DDS did not delete this participant within 0.5 s");
 }
 
 }  // namespace

@@ -5,8 +5,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,25 +20,17 @@
 #include "services/common/dds/sender.h"
 #include "services/common/dds/topics.h"
 #include "services/common/shutdown.h"
+#include "tests/integration/reward_side.h"
 
 namespace arl {
 namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
+namespace fd = eprosima::fastdds::dds;
 
-std::vector<arl::dds::ExpertRating> ratingsWithin(dds::Reader<arl::dds::ExpertRating>& reader,
-                                                  std::chrono::milliseconds within) {
-  std::vector<arl::dds::ExpertRating> out;
-  const auto deadline = Clock::now() + within;
-  while (Clock::now() < deadline && out.empty()) {
-    reader.wait(20ms);
-    for (const auto& r : reader.take()) {
-      if (r.valid()) out.push_back(r.data);
-    }
-  }
-  return out;
-}
+using test::pendingQuery;
+using test::ratingsWithin;
 
 // The client's loop on a thread of its own, stopped however the test ends (a failed ASSERT
 // returns early); `asked` counts the expert's ratings, each taking `think`.
@@ -56,18 +50,6 @@ struct RunningExpert {
   std::atomic<int> asked{0};
   std::thread thread;
 };
-
-// A query as the reward service sends it (clients refuse an empty scale).
-arl::dds::RewardQuery pendingQuery(const std::string& experiment, std::uint64_t query_id) {
-  arl::dds::RewardQuery q;
-  q.experiment_id(experiment);
-  q.query_id(query_id);
-  q.episode_id(query_id + 100);
-  q.scale_min(0.0);
-  q.scale_max(1000.0);
-  q.outcome({0.5});
-  return q;
-}
 
 TEST(ExpertClientTest, ResendsAnUnacknowledgedRatingOnReannouncementAndStopsOnceAcknowledged) {
   const int domain = 205 + static_cast<int>(getpid() % 25);
@@ -191,6 +173,80 @@ TEST(ExpertClientTest, RejoinsWhileNoRewardServiceReadsItsRatingsAndStaysOnceOne
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0].query_id(), 4u);
   EXPECT_EQ(running.asked.load(), 1);
+}
+
+// An expert that rates experiment after experiment keeps nothing of a query once it is both
+// acknowledged and closed (in either order): its rating's instance is unregistered, so that the
+// reward service sees the instance end, and the client holds no answer and no rating. A query
+// only acknowledged is still kept (the first test: a re-announcement must not ask again).
+TEST(ExpertClientTest, KeepsNothingOfAQueryOnceAcknowledgedAndClosed) {
+  clearShutdownRequest();
+  const int domain = 205 + static_cast<int>((getpid() + 5) % 25);
+  dds::Participant service(domain, "fake-reward-service");
+  dds::Writer<arl::dds::RewardQuery> queries(service, topics::kRewardQuery,
+                                             dds::TopicClass::kQuery);
+  dds::Reader<arl::dds::ExpertRating> ratings(service, topics::kExpertRating,
+                                              dds::TopicClass::kWork);
+  dds::Writer<arl::dds::RatingAck> acks(service, topics::kRatingAck, dds::TopicClass::kWork);
+  ExpertClient expert(
+      [domain] { return std::make_unique<dds::Participant>(domain, "expert-forgets"); }, "expert-4",
+      "");
+  auto running = std::make_unique<RunningExpert>(expert);
+  ASSERT_TRUE(queries.waitForReaders(1, 10s));
+  ASSERT_TRUE(ratings.waitForWriters(1, 10s));
+  ASSERT_TRUE(acks.waitForReaders(1, 10s));
+  std::this_thread::sleep_for(300ms);  // the client's side of the matches as well
+  std::map<fd::InstanceHandle_t, std::uint64_t> query_of;  // the ratings' instances
+  std::set<std::uint64_t> rated, ended;
+  const auto collect = [&](std::chrono::milliseconds within) {
+    for (const auto until = Clock::now() + within; Clock::now() < until;) {
+      ratings.wait(20ms);
+      for (const auto& r : ratings.take()) {
+        if (r.valid()) {
+          query_of[r.info.instance_handle] = r.data.query_id();
+          rated.insert(r.data.query_id());
+        } else if (r.info.instance_state != fd::ALIVE_INSTANCE_STATE) {  // unregistered
+          auto it = query_of.find(r.info.instance_handle);
+          ASSERT_NE(it, query_of.end()) << "an instance ended that was never rated";
+          ended.insert(it->second);
+        }
+      }
+    }
+  };
+  const auto ack = [&](std::uint64_t id) {
+    arl::dds::RatingAck a;
+    a.experiment_id("ec-forget");
+    a.query_id(id);
+    a.expert_id("expert-4");
+    a.verdict(arl::dds::RATING_ACCEPTED);
+    ASSERT_TRUE(acks.write(a));
+  };
+  const auto close = [&](std::uint64_t id) {  // as arl-reward ends a query
+    arl::dds::RewardQuery q = pendingQuery("ec-forget", id);
+    q.closed(true);
+    ASSERT_TRUE(queries.write(q));
+    queries.dispose(q);
+    queries.unregister(q);
+  };
+  for (const std::uint64_t id : {7u, 8u}) ASSERT_TRUE(queries.write(pendingQuery("ec-forget", id)));
+  collect(1s);
+  ASSERT_EQ(rated, (std::set<std::uint64_t>{7, 8}));
+  EXPECT_TRUE(ended.empty()) << "a rating was unregistered before its query was done";
+  ack(7);
+  close(7);  // acknowledged, then closed
+  close(8);
+  collect(500ms);
+  EXPECT_EQ(ended, (std::set<std::uint64_t>{7})) << "8 is closed but not yet acknowledged";
+  ack(8);  // closed, then acknowledged
+  collect(2s);
+  EXPECT_EQ(ended, (std::set<std::uint64_t>{7, 8}));
+  EXPECT_EQ(running->asked.load(), 2);
+  running.reset();  // the client stops
+  clearShutdownRequest();
+  EXPECT_EQ(expert.held(), 0u) << "answers kept of queries acknowledged and closed";
+  EXPECT_EQ(expert.clearHeldRatings(), 0u) << "ratings or unregistrations kept in the history";
+  EXPECT_EQ(expert.rated(), 2);
+  EXPECT_EQ(expert.acknowledged(), 2);
 }
 
 }  // namespace

@@ -40,7 +40,8 @@ const char* const kConfig =
 class RewardProcess {
  public:
   RewardProcess(int domain, const std::string& store, const std::string& log,
-                std::vector<std::string> extra = {}) {
+                std::vector<std::string> extra = {})
+      : log_(log) {
     const std::string bin = ARL_BIN_DIR "/arl-reward";
     std::vector<std::string> args = {bin,
                                      "--domain",
@@ -61,7 +62,19 @@ class RewardProcess {
     EXPECT_EQ(posix_spawn(&pid_, bin.c_str(), &actions, nullptr, argv.data(), environ), 0);
     posix_spawn_file_actions_destroy(&actions);
   }
-  ~RewardProcess() { stop(SIGTERM); }
+  // A service that does not stop when asked is a failure of its own, said with its log, not a
+  // test that hangs until ctest's time-out.
+  ~RewardProcess() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    if (waitExit(std::chrono::seconds(30)) == -1) {
+      std::ifstream f(log_);
+      std::stringstream out;
+      out << f.rdbuf();
+      ADD_FAILURE() << "arl-reward did not exit within 30 s of SIGTERM; its log:\n" << out.str();
+      stop(SIGKILL);
+    }
+  }
   void stop(int signal) {
     if (pid_ <= 0) return;
     kill(pid_, signal);
@@ -83,6 +96,7 @@ class RewardProcess {
   }
 
  private:
+  std::string log_;
   pid_t pid_ = -1;
 };
 
