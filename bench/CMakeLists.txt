@@ -57,6 +57,12 @@ if(ARL_BUILD_TESTS)
                   -- bash ${ARL_BENCH}/security_overhead.sh @BIN@ ${PROJECT_SOURCE_DIR}/configs/five_link_pi.txtpb 1 20)
   arl_bench_smoke(secure_start "^secure_start: 1 runs .*: 0 failed"
                   -- bash ${ARL_BENCH}/secure_start.sh @BIN@ 1 --intruders --no-load)
+  arl_bench_smoke(waiting_cost "^waiting_cost: arl-reward [0-9.]+ % of a core"
+                  -- bash ${ARL_BENCH}/waiting_cost.sh @BIN@ 10 2)
+  arl_bench_smoke(shared_workers "all 3 results equal their in-process runs"
+                  -- bash ${ARL_BENCH}/shared_workers.sh @BIN@ 3 2)
+  arl_bench_smoke(soak "^soak: [0-9]+ runs in [0-9]+ s, every result equal"
+                  -- bash ${ARL_BENCH}/soak.sh @BIN@ 0.01 @OUT@ 5)
   arl_bench_smoke(audit_cost "^all: [0-9.]+ median [0-9.]+ s"
                   -- bash ${ARL_BENCH}/audit_cost.sh @BIN@ 1)
   arl_bench_smoke(heldout "Median of the per-variant query medians"
