@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -329,6 +330,69 @@ TEST_F(RewardStoreTest, RefusesUnusableStoresSayingWhy) {
   std::filesystem::create_directories(store());
   std::ofstream(file) << std::string(10000, 'z');  // not a database
   refused("corrupt");
+}
+
+// An expert that outlives experiments (the programmed expert of a worker pool) reads one ack
+// per rating. Each is an instance in its reader; Fast DDS 2.9.1 keeps an instance whose writer
+// left without unregistering it for the reader's life (the soak: 7.6 instances a run). So
+// arl-reward unregisters each ack once delivered, and the last ones before it exits.
+TEST_F(RewardStoreTest, AnExpertKeepsNoInstanceOfTheAcksItRead) {
+  dds::Participant p(domain_, "reward-acks-test");
+  dds::Writer<arl::dds::RewardRequest> requests(p, topics::kRewardRequest, dds::TopicClass::kWork);
+  dds::Reader<arl::dds::RewardQuery> queries(p, topics::kRewardQuery, dds::TopicClass::kQuery);
+  dds::Writer<arl::dds::ExpertRating> ratings(p, topics::kExpertRating, dds::TopicClass::kWork);
+  dds::Reader<arl::dds::RatingAck> acks(p, topics::kRatingAck, dds::TopicClass::kWork);
+  auto reward = std::make_unique<RewardProcess>(domain_, store(), log());
+  ASSERT_TRUE(requests.waitForReaders(1, 20s));
+  ASSERT_TRUE(ratings.waitForReaders(1, 20s));
+  ASSERT_TRUE(acks.waitForWriters(1, 20s));
+  ASSERT_TRUE(requests.write(request(0, 1, {0.5, 0.4, 0.3})));
+  const auto known = [&](std::uint64_t query_id) {
+    arl::dds::RatingAck key;
+    key.experiment_id("store-test");
+    key.query_id(query_id);
+    return acks.raw()->lookup_instance(&key) != eprosima::fastdds::dds::HANDLE_NIL;
+  };
+  // Takes acks (noting the accepted ones) until `until` holds or `within` has passed.
+  std::set<std::uint64_t> accepted;
+  const auto drain = [&](const std::function<bool()>& until, std::chrono::seconds within) {
+    for (const auto deadline = Clock::now() + within; !until() && Clock::now() < deadline;) {
+      acks.wait(20ms);
+      for (const auto& a : acks.take()) {
+        if (a.valid() && a.data.verdict() == arl::dds::RATING_ACCEPTED) {
+          accepted.insert(a.data.query_id());
+        }
+      }
+    }
+    return until();
+  };
+  std::set<std::uint64_t> asked;
+  const auto rateNext = [&] {
+    for (const auto deadline = Clock::now() + 20s; Clock::now() < deadline;) {
+      for (const auto& q : takeValid(queries, 100ms)) {
+        if (q.closed() || !asked.insert(q.query_id()).second) continue;
+        arl::dds::ExpertRating r;
+        r.experiment_id("store-test");
+        r.query_id(q.query_id());
+        r.expert_id("test");
+        r.rating(900.0);
+        EXPECT_TRUE(ratings.write(r));
+        return q.query_id();
+      }
+    }
+    ADD_FAILURE() << "no new query";
+    return std::uint64_t{0};
+  };
+  const std::uint64_t first = rateNext();
+  EXPECT_TRUE(drain([&] { return accepted.count(first) > 0; }, 10s));
+  // Delivered: unregistered, and once taken, gone from this reader.
+  EXPECT_TRUE(drain([&] { return !known(first); }, 10s)) << "the ack of query " << first;
+  // And once arl-reward has stopped, nothing of its acks is left here (the last ones it
+  // unregisters before it exits, whether or not the loop already had).
+  const std::uint64_t second = rateNext();
+  EXPECT_TRUE(drain([&] { return accepted.count(second) > 0; }, 10s));
+  reward.reset();  // SIGTERM, waits for the exit
+  EXPECT_TRUE(drain([&] { return !known(second); }, 5s)) << "the ack of query " << second;
 }
 
 }  // namespace

@@ -162,6 +162,9 @@ bool RewardService::run(std::chrono::milliseconds replace_after) {
     }
     drainRatings(std::nullopt);  // ratings with nothing pending are acknowledged as rejected
   }
+  // The last acks: delivered, then unregistered, so that no expert's reader keeps them.
+  acks_.raw()->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  sent_acks_.release(acks_, /*force=*/true);
   return true;
 }
 
@@ -384,6 +387,7 @@ void RewardService::takeRequestsWhileAsking() {
 
 std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> waiting_for) {
   std::optional<double> accepted;
+  sent_acks_.release(acks_);
   for (const auto& r : ratings_.take()) {
     if (!r.valid() || r.data.experiment_id() != experiment_id_) continue;
     const arl::dds::ExpertRating& rating = r.data;
@@ -459,6 +463,7 @@ std::optional<double> RewardService::drainRatings(std::optional<std::uint64_t> w
       continue;  // a flood from one sender: dropped unacknowledged, counted below
     }
     acks_.write(ack);
+    sent_acks_.add(ack);
   }
   if (const std::uint64_t dropped = budget_.takeDropped()) {
     dropped_ratings_ += dropped;

@@ -23,6 +23,7 @@
 #include <utility>
 
 #include "arl.pb.h"
+#include "services/common/dds/deferred_unregister.h"
 #include "services/common/dds/participant.h"
 #include "services/common/dds/sender.h"
 #include "services/common/dds/topics.h"
@@ -99,6 +100,9 @@ class RewardService {
   std::optional<std::pair<dds::ParticipantId, arl::dds::RewardRequest>> deferred_request_;
   std::vector<dds::Received<arl::dds::RewardRequest>> early_requests_;  // taken while asking
   dds::Writer<arl::dds::RatingAck> acks_;
+  // Each ack is an instance in every expert's reader; a long-lived expert (the programmed one
+  // serving many experiments) would keep one per rating for ever, after this service is gone.
+  dds::DeferredUnregister<arl::dds::RatingAck> sent_acks_;
   dds::Writer<arl::dds::ModelStatus> status_;
 
   std::map<std::uint64_t, Episode> episodes_;        // every episode seen, by id
