@@ -54,16 +54,10 @@ same_summary "$WORK/plain/summary.json" "$WORK/secure/summary.json"
 # gets a private /dev/shm (a mount namespace), copied every 20 ms while it runs.
 shm_run() {
   local name=$1; shift
-  if ! shm_try "$name" "$@"; then
-    # The start-up pairing stall of secure participants on Fast DDS 2.9.1 (docs/DEPLOY.md, "DDS
-    # Security", known problems): seen once in CI on this SHM-only run. It is not what this
-    # test checks (what the segments hold), so one fresh try, said out loud; a second stall fails.
-    grep -q "no rollout worker appeared" "$WORK/$name.log" || fail "$name: arl run over shared memory failed"
-    echo "RETRIED: $name stalled at start-up (no rollout worker paired); trying once more"
-    mv "$WORK/$name.log" "$WORK/$name.stalled.log"
-    rm -rf "$WORK/$name" "$WORK/$name.pcap" "$WORK/$name.done"
-    shm_try "$name" "$@" || fail "$name: arl run over shared memory failed (twice)"
-  fi
+  # No retry: a service that pairs with no peer within 10 s starts again with a new participant
+  # (the Fast DDS 2.9.1 start-up stall, docs/DEPLOY.md "DDS Security"), so a stalled start
+  # finishes late instead of failing; a failure here is a failure.
+  shm_try "$name" "$@" || fail "$name: arl run over shared memory failed: $(tail -3 "$WORK/$name.log")"
   [ "$(stat -c %s "$WORK/$name.pcap")" -gt 100000 ] || fail "$name: no shared memory was seen"
 }
 shm_try() {
