@@ -49,6 +49,16 @@ up() { "${COMPOSE[@]}" up -d "$@" > "$WORK/up.log" 2>&1 || { cat "$WORK/up.log";
 collect() { "$SRC/deploy/docker/collect.sh" "$PROJECT" "$1" "$PROJECT" "${2:-200}" || cfail "collect"; }
 # running SERVICE [INDEX]: the container id of a service.
 container() { "${COMPOSE[@]}" ps -q "$1" | sed -n "${2:-1}p"; }
+# up_slow_five_link: the fault tests' run. five_link_pi with rollouts of 2.5 times the work
+# (0.4 ms ODE step) and one worker, so that the run outlasts a fault begun after the first
+# answered query; its in-process result in $WORK/inproc first, to compare with.
+up_slow_five_link() {
+  CONFIG=five_link_pi.txtpb
+  export ARL_SET='total_rollouts: 400 task { five_link { time_step: 0.0004 } }'
+  "$BIN/arl" experiment "$SRC/configs/$CONFIG" --set "$ARL_SET" --out "$WORK/inproc" \
+    --no-progress > /dev/null
+  ARL_CONFIG=/opt/arl/configs/$CONFIG ARL_MIN_WORKERS=1 up --scale worker=1
+}
 is_running() { [ "$(docker inspect -f '{{.State.Running}}' "$1" 2>/dev/null)" = true ]; }
 # cpu_seconds CONTAINER: CPU time of the container's main process so far (from the host's /proc).
 cpu_seconds() {

@@ -5,10 +5,7 @@
 # `docker-compose up`, and the experiment ends with the in-process result, every rating stored
 # once. Their health checks (`arl status --holder`) say healthy again after the restart.
 source "$(dirname "$0")/compose_lib.sh" "$@"
-CONFIG=five_link_pi.txtpb
-export ARL_SET='total_rollouts: 400 task { five_link { time_step: 0.0004 } }'
-"$BIN/arl" experiment "$SRC/configs/$CONFIG" --set "$ARL_SET" --out "$WORK/inproc" --no-progress > /dev/null
-ARL_CONFIG=/opt/arl/configs/$CONFIG ARL_MIN_WORKERS=1 up --scale worker=1
+up_slow_five_link
 reward=$(container reward)
 policy=$(container policy)
 answered() {

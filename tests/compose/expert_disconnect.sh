@@ -3,12 +3,7 @@
 # participant lease, 3 s, expires everywhere), then reconnected with its address: the pending
 # queries reach it again and the experiment ends with the in-process result.
 source "$(dirname "$0")/compose_lib.sh" "$@"
-CONFIG=five_link_pi.txtpb
-# Rollouts of 2.5 times the work (0.4 ms ODE step) and one worker: iteration 9 comes seconds after
-# the first query, time enough to see that query answered and take the expert away.
-export ARL_SET='total_rollouts: 400 task { five_link { time_step: 0.0004 } }'
-"$BIN/arl" experiment "$SRC/configs/$CONFIG" --set "$ARL_SET" --out "$WORK/inproc" --no-progress > /dev/null
-ARL_CONFIG=/opt/arl/configs/$CONFIG ARL_MIN_WORKERS=1 up --scale worker=1
+up_slow_five_link
 expert=$(container expert)
 policy=$(container policy)
 network="${PROJECT}_arl"

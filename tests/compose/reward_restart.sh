@@ -4,12 +4,7 @@
 # ends with the in-process result. No rating is lost and none is stored twice: the store holds
 # exactly the ratings of queries-1.csv, each once.
 source "$(dirname "$0")/compose_lib.sh" "$@"
-CONFIG=five_link_pi.txtpb
-# As in expert_disconnect.sh: slower rollouts and one worker, so that the run outlasts a restart
-# begun after the first answered query.
-export ARL_SET='total_rollouts: 400 task { five_link { time_step: 0.0004 } }'
-"$BIN/arl" experiment "$SRC/configs/$CONFIG" --set "$ARL_SET" --out "$WORK/inproc" --no-progress > /dev/null
-ARL_CONFIG=/opt/arl/configs/$CONFIG ARL_MIN_WORKERS=1 up --scale worker=1
+up_slow_five_link
 reward=$(container reward)
 policy=$(container policy)
 deadline=$(( $(date +%s) + 120 ))
